@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark). Figures are reported as ratios measured in one run.

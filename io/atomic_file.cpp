@@ -1,0 +1,43 @@
+#include "atomic_file.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <system_error>
+
+#include "file_error.h"
+
+namespace markerlab {
+
+void writeFileAtomically(const std::filesystem::path& path, std::string_view contents) {
+  namespace fs = std::filesystem;
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw FileError(path, "", "cannot write: folder " + folder.string() + " does not exist");
+  // A unique name per call so that two writers of the same target never share a temp file.
+  std::random_device rd;
+  const fs::path temp =
+      folder / ("." + path.filename().string() + ".tmp" + std::to_string(rd() & 0xFFFFFF));
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw FileError(path, "", std::string("cannot create temporary file: ") +
+                                            std::strerror(errno));
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      fs::remove(temp, ec);
+      throw FileError(path, "", "write failed (disk full?)");
+    }
+  }
+  fs::rename(temp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw FileError(path, "", "cannot rename temporary file into place: " + ec.message());
+  }
+}
+
+}  // namespace markerlab

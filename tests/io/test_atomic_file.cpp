@@ -1,0 +1,42 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "io/atomic_file.h"
+#include "io/file_error.h"
+
+using namespace markerlab;
+namespace fs = std::filesystem;
+
+static std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(AtomicFile, ReplacesContentAndLeavesNoTemporaryFile) {
+  const fs::path dir = fs::temp_directory_path() / ("markerlab_atomic_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path target = dir / "results.json";
+  writeFileAtomically(target, "first");
+  writeFileAtomically(target, "second, longer");
+  EXPECT_EQ(slurp(target), "second, longer");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1);
+  fs::remove_all(dir);
+}
+
+TEST(AtomicFile, MissingFolderIsAnErrorNamingThePath) {
+  const fs::path target = fs::temp_directory_path() / "markerlab_no_such_folder" / "x.json";
+  try {
+    writeFileAtomically(target, "x");
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("markerlab_no_such_folder"), std::string::npos);
+  }
+}
