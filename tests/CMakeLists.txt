@@ -13,6 +13,7 @@ function(markerlab_test name)
 endfunction()
 
 markerlab_test(markerlab_core_tests LIBS markerlab_core LABELS core SOURCES
-  core/test_layout.cpp)
+  core/test_layout.cpp core/test_demo_study.cpp)
 markerlab_test(markerlab_io_tests LIBS markerlab_io LABELS io SOURCES
-  io/test_atomic_file.cpp)
+  io/test_atomic_file.cpp io/test_c3d.cpp io/test_csv_take.cpp io/test_scan_io.cpp
+  io/test_weights_csv.cpp)
