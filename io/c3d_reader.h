@@ -1,1 +1,37 @@
 #pragma once
+// Reads the 3D points of a C3D file (c3d.org) into a Take. Analog data is skipped: MarkerLab
+// needs only marker trajectories. See spec/c3d.md for the format facts this relies on.
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+
+#include "core/take.h"
+
+namespace markerlab {
+
+// What the file says about itself, after the fallbacks (parameter, else header) are applied.
+// For diagnostics, tests and the CLI's "info" output; the Take is the actual result.
+struct C3dInfo {
+  std::string processor;  // "Intel", "DEC" or "MIPS"
+  bool floatStorage = false;
+  double pointScale = 0.0;  // negative means float storage
+  int pointsUsed = 0;
+  int labelCount = 0;  // names in POINT:LABELS, LABELS2, ...: can exceed pointsUsed
+  int frames = 0;
+  int firstFrame = 0, lastFrame = 0;  // as numbered by the file (usually from 1)
+  double rateHz = 0.0;
+  int analogSamplesPerFrame = 0;  // skipped, but part of every frame's size
+  int parameterBlock = 0;         // 1-based block numbers, as the file counts them
+  int dataStartBlock = 0;
+  std::string units;  // POINT:UNITS as written (trimmed); the Take is in mm regardless
+};
+
+// Throws FileError (naming the place: header word, parameter block and byte, frame) when the
+// file cannot be read as a C3D file with at least one uniquely labelled point and one frame.
+// Invalid samples (negative residual word) become NaN in all three coordinates.
+// residualWords, when given, receives the raw residual word of every sample (frames x points):
+// negative = invalid, 0 = interpolated, otherwise camera mask and residual.
+Take readC3d(const std::filesystem::path& path, C3dInfo* info = nullptr,
+             Eigen::MatrixXf* residualWords = nullptr);
+
+}  // namespace markerlab

@@ -1,1 +1,242 @@
-// placeholder: being written
+#include "csv_take.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <unordered_map>
+#include <vector>
+
+#include "atomic_file.h"
+#include "file_error.h"
+
+namespace markerlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::string_view kRateKey = "rate_hz=";
+constexpr const char* kAxes = "XYZ";
+
+std::string readWholeFile(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw FileError(path, "", "no such file");
+  if (fs::is_directory(path, ec)) throw FileError(path, "", "is a folder, not a CSV file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw FileError(path, "", "read failed");
+  return text;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> splitCells(std::string_view line) {
+  std::vector<std::string_view> cells;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      cells.push_back(line.substr(start));
+      return cells;
+    }
+    cells.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+}
+
+bool isNanText(std::string_view s) {
+  return s.size() == 3 && (s[0] == 'n' || s[0] == 'N') && (s[1] == 'a' || s[1] == 'A') &&
+         (s[2] == 'n' || s[2] == 'N');
+}
+
+// from_chars, not strtod: locale-independent, and it reports how much it consumed so that
+// "1.5x" is an error rather than 1.5.
+bool parseDouble(std::string_view s, double& value) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty()) return false;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(value);
+}
+
+std::string place(std::size_t line, std::size_t column) {
+  return "line " + std::to_string(line) + " column " + std::to_string(column);
+}
+
+void appendNumber(std::string& out, double v) {
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, ec == std::errc() ? end : buffer);
+}
+
+}  // namespace
+
+Take readCsvTake(const fs::path& path, double rateHz) {
+  const std::string text = readWholeFile(path);
+  if (text.empty())
+    throw FileError(path, "", "the file is empty (expected a header 'frame,<name>_X,...')");
+
+  // Lines as views; line numbers from 1, as an editor shows them. Spreadsheets put a UTF-8
+  // byte order mark in front of the header: skipped.
+  std::vector<std::string_view> lines;
+  const std::size_t bom = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
+  for (std::size_t start = bom; start < text.size();) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string_view line(text.data() + start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back(line);
+    start = end + 1;
+  }
+
+  double rate = rateHz;
+  std::size_t i = 0;
+  for (; i < lines.size(); ++i) {
+    const std::string_view line = trim(lines[i]);
+    if (line.empty()) continue;
+    if (line.front() != '#') break;
+    const std::string_view comment = trim(line.substr(1));
+    if (comment.substr(0, kRateKey.size()) != kRateKey) continue;  // other comments: ignored
+    const std::string_view value = trim(comment.substr(kRateKey.size()));
+    if (!parseDouble(value, rate) || rate <= 0.0)
+      throw FileError(
+          path, "line " + std::to_string(i + 1),
+          "expected a positive frame rate after 'rate_hz=', found '" + std::string(value) + "'");
+  }
+  if (i == lines.size())
+    throw FileError(path, "", "no header line (expected 'frame,<name>_X,<name>_Y,<name>_Z,...')");
+
+  const std::size_t headerLine = i + 1;
+  const std::vector<std::string_view> header = splitCells(lines[i]);
+  if (trim(header[0]) != "frame")
+    throw FileError(
+        path, place(headerLine, 1),
+        "expected the header to start with 'frame', found '" + std::string(header[0]) + "'");
+  if (header.size() == 1)
+    throw FileError(path, place(headerLine, 2),
+                    "the header has no marker columns (expected <name>_X,<name>_Y,<name>_Z "
+                    "after 'frame')");
+  if ((header.size() - 1) % 3 != 0)
+    throw FileError(path, place(headerLine, header.size()),
+                    "the header has " + std::to_string(header.size() - 1) +
+                        " columns after 'frame' (expected 3 per marker: <name>_X,<name>_Y,"
+                        "<name>_Z)");
+  Take take;
+  take.source = path.string();
+  take.rateHz = rate;
+  std::unordered_map<std::string, std::size_t> columnOf;
+  for (std::size_t c = 1; c < header.size(); c += 3) {
+    const std::string_view first = header[c];
+    if (first.size() < 3 || first.substr(first.size() - 2) != "_X")
+      throw FileError(path, place(headerLine, c + 1),
+                      "expected a column '<name>_X', found '" + std::string(first) + "'");
+    const std::string name(first.substr(0, first.size() - 2));
+    for (std::size_t a = 1; a < 3; ++a) {
+      const std::string expected = name + '_' + kAxes[a];
+      if (header[c + a] != expected)
+        throw FileError(path, place(headerLine, c + a + 1),
+                        "expected '" + expected + "', found '" + std::string(header[c + a]) +
+                            "' (each marker has _X, _Y, _Z columns in that order)");
+    }
+    if (const auto [it, fresh] = columnOf.emplace(name, c + 1); !fresh)
+      throw FileError(path, place(headerLine, c + 1),
+                      "marker '" + name + "' appears twice (also at column " +
+                          std::to_string(it->second) + "; expected unique names)");
+    take.markerNames.push_back(name);
+  }
+
+  const std::size_t columns = header.size() - 1;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> values;
+  std::size_t frames = 0;
+  for (++i; i < lines.size(); ++i) {
+    if (trim(lines[i]).empty()) continue;  // e.g. the empty "line" after the final newline
+    const std::size_t lineNumber = i + 1;
+    const std::vector<std::string_view> cells = splitCells(lines[i]);
+    if (cells.size() != header.size())
+      throw FileError(path, place(lineNumber, std::min(cells.size(), header.size()) + 1),
+                      "the row has " + std::to_string(cells.size()) + " cells, the header has " +
+                          std::to_string(header.size()));
+    const std::string_view frameCell = trim(cells[0]);
+    double frameValue = 0.0;
+    if (!parseDouble(frameCell, frameValue) || frameValue != static_cast<double>(frames))
+      throw FileError(path, place(lineNumber, 1),
+                      "expected frame index " + std::to_string(frames) + ", found '" +
+                          std::string(frameCell) + "' (rows are frames 0, 1, 2, ... in order)");
+    const std::size_t rowStart = values.size();
+    values.resize(rowStart + columns);
+    for (std::size_t c = 1; c < cells.size(); ++c) {
+      const std::string_view cell = trim(cells[c]);
+      double v = nan;
+      if (!cell.empty() && !isNanText(cell) && !parseDouble(cell, v))
+        throw FileError(path, place(lineNumber, c + 1),
+                        "expected a number, found '" + std::string(cell) + "' (column " +
+                            std::string(header[c]) + "; empty or NaN for a missing sample)");
+      values[rowStart + c - 1] = v;
+    }
+    // A marker is present or absent as a whole: a lone missing coordinate makes a gap.
+    for (std::size_t m = 0; m < columns; m += 3) {
+      double* xyz = &values[rowStart + m];
+      if (std::isnan(xyz[0]) || std::isnan(xyz[1]) || std::isnan(xyz[2]))
+        xyz[0] = xyz[1] = xyz[2] = nan;
+    }
+    ++frames;
+  }
+  take.positionsMm = Eigen::Map<const FrameMatrix>(values.data(), static_cast<Eigen::Index>(frames),
+                                                   static_cast<Eigen::Index>(columns));
+  return take;
+}
+
+void writeCsvTake(const fs::path& path, const Take& take) {
+  if (take.positionsMm.cols() != 3 * take.markerCount())
+    throw FileError(path, "",
+                    "cannot write a take with " + std::to_string(take.markerCount()) +
+                        " marker names but " + std::to_string(take.positionsMm.cols()) +
+                        " columns (expected 3 per marker)");
+  for (const std::string& name : take.markerNames)
+    if (name.empty() || name.find_first_of(",\r\n") != std::string::npos)
+      throw FileError(path, "",
+                      "cannot write marker name '" + name +
+                          "' as a CSV column (expected a non-empty name without commas or "
+                          "line breaks)");
+
+  std::string out;
+  out.reserve(static_cast<std::size_t>(take.positionsMm.size()) * 12 + 64);
+  if (std::isfinite(take.rateHz) && take.rateHz > 0.0) {
+    out += "# ";
+    out += kRateKey;
+    appendNumber(out, take.rateHz);
+    out += '\n';
+  }
+  out += "frame";
+  for (const std::string& name : take.markerNames)
+    for (int a = 0; a < 3; ++a) {
+      out += ',';
+      out += name;
+      out += '_';
+      out += kAxes[a];
+    }
+  out += '\n';
+  for (Eigen::Index f = 0; f < take.positionsMm.rows(); ++f) {
+    out += std::to_string(f);
+    for (Eigen::Index c = 0; c < take.positionsMm.cols(); ++c) {
+      out += ',';
+      if (const double v = take.positionsMm(f, c); std::isfinite(v)) appendNumber(out, v);
+    }
+    out += '\n';
+  }
+  writeFileAtomically(path, out);
+}
+
+}  // namespace markerlab
