@@ -1,8 +1,92 @@
+// markerlab-cli: batch use of the MarkerLab library. Thin: parses arguments, calls core and io,
+// prints. Exit status: 0 ok, 1 bad input (the message names the file and the fault),
+// 2 internal error.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "core/error.h"
+
+namespace {
+
+const char* kUsage =
+    R"(markerlab-cli )" MARKERLAB_VERSION R"( - marker selection for facial motion capture
+
+Usage:
+  markerlab-cli analyze STUDY.json --out DIR [options]
+  markerlab-cli demo --out DIR [options]
+  markerlab-cli info FILE
+  markerlab-cli bench [STUDY.json] [--restarts N] [--threads T]
+  markerlab-cli --help | --version
+
+analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sweep and the
+         evaluation. Writes DIR/results.json and DIR/curve.csv.
+demo     Writes the built-in demo study (three synthetic actors) under DIR/study and analyses
+         it into DIR. Needs no files.
+info     Tells what a take (.c3d, .csv), scan (.obj, .ply, .off, .stl), layout (.layout.json)
+         or study (.study.json) holds.
+bench    Times the full default analysis (of STUDY.json, else the demo study).
+
+Options of analyze and demo:
+  --restarts N        k-means restarts per k (default 1000)
+  --seed S            random seed (default 1); the same seed gives the same output
+  --threads T         worker threads (default: all cores); never changes the output
+  --variance V        PCA variance kept, 0..1 (default 0.98)
+  --k-min K           smallest k of the sweep (default 2)
+  --k-max K           largest k (default: the number of face features)
+  --solver MODE       bounded (0<=w<=1, default), nonneg (w>=0) or none
+  --max-gap F         interpolate gaps up to F frames for the PCA input (default 30)
+  --basis-window W    hold (default: the run of frames the actor holds the expression) or a
+                      number N for a fixed window of +-N frames
+  --hold-tolerance MM how far a face marker may move and still be in the hold (default 1.0)
+  --best-rule R       knee (default) or threshold
+  --best-threshold X  with --best-rule threshold: the largest acceptable error
+  --knee-weight X     with knee: weight of the error against the marker count (default 1)
+  --absolute-rows     cluster |eigenvector rows| (the sign-invariant PFA variant)
+  --force             overwrite an existing DIR/results.json
+  --quiet             no progress output
+
+Exit status: 0 ok, 1 bad input, 2 internal error.
+)";
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  (void)argc;
-  (void)argv;
-  std::cout << "markerlab-cli 0.1.0\n";
-  return 0;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      std::cout << kUsage;
+      return args.empty() ? 1 : 0;
+    }
+    if (args[0] == "--version") {
+      std::cout << "markerlab-cli " MARKERLAB_VERSION "\n";
+      return 0;
+    }
+    const std::string command = args[0];
+    args.erase(args.begin());
+    if (command == "analyze") return markerlab::cli::analyzeCommand(args, false);
+    if (command == "demo") return markerlab::cli::analyzeCommand(args, true);
+    if (command == "info") return markerlab::cli::infoCommand(args);
+    if (command == "bench") return markerlab::cli::benchCommand(args);
+    std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";
+    return 1;
+  } catch (const markerlab::Cancelled&) {
+    std::cerr << "markerlab-cli: cancelled\n";
+    return 1;
+  } catch (const markerlab::InputError& e) {
+    std::cerr << "markerlab-cli: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "markerlab-cli: internal error: " << e.what() << "\n";
+    return 2;
+  }
 }

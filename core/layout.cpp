@@ -27,10 +27,10 @@ void Layout::validate() const {
                        "', which is not in the layout");
     const auto& partner = markers[it->second];
     if (partner.mirror != m.name)
-      throw InputError("mirror pair is not reciprocal: '" + m.name + "' names '" + m.mirror +
-                       "', but '" + m.mirror + "' names " +
-                       (partner.mirror.empty() ? std::string("no mirror")
-                                               : "'" + partner.mirror + "'"));
+      throw InputError(
+          "mirror pair is not reciprocal: '" + m.name + "' names '" + m.mirror + "', but '" +
+          m.mirror + "' names " +
+          (partner.mirror.empty() ? std::string("no mirror") : "'" + partner.mirror + "'"));
     if (partner.role != m.role)
       throw InputError("mirror pair '" + m.name + "'/'" + m.mirror +
                        "' mixes a head and a face marker");
@@ -51,8 +51,12 @@ static std::vector<int> markersWithRole(const Layout& layout, MarkerRole role) {
   return out;
 }
 
-std::vector<int> Layout::headMarkers() const { return markersWithRole(*this, MarkerRole::Head); }
-std::vector<int> Layout::faceMarkers() const { return markersWithRole(*this, MarkerRole::Face); }
+std::vector<int> Layout::headMarkers() const {
+  return markersWithRole(*this, MarkerRole::Head);
+}
+std::vector<int> Layout::faceMarkers() const {
+  return markersWithRole(*this, MarkerRole::Face);
+}
 
 std::vector<MarkerGroup> Layout::faceGroups() const {
   std::vector<MarkerGroup> groups;

@@ -9,7 +9,7 @@
 namespace markerlab {
 
 struct ProgressStep {
-  std::string stage;  // e.g. "actor A: k-means k=12"
+  std::string stage;      // e.g. "actor A: k-means k=12"
   double fraction = 0.0;  // of the whole job, 0..1
 };
 

@@ -35,15 +35,16 @@ void validateActor(const Actor& actor) {
                          " (frames 0.." + std::to_string(n - 1) + ")");
     };
     checkFrame("the neutral", actor.basis->neutralFrame);
-    for (const auto& [shape, frame] : actor.basis->shapeFrames) checkFrame("'" + shape + "'", frame);
+    for (const auto& [shape, frame] : actor.basis->shapeFrames)
+      checkFrame("'" + shape + "'", frame);
   }
   if (actor.scans) {
     const auto& scans = actor.scans;
     for (std::size_t i = 0; i < scans->shapes.size(); ++i)
       if (scans->shapes[i].rows() != scans->neutral.rows())
-        throw InputError("actor '" + actor.name + "': scan of '" + scans->shapeNames[i] +
-                         "' has " + std::to_string(scans->shapes[i].rows()) +
-                         " vertices, the neutral " + std::to_string(scans->neutral.rows()));
+        throw InputError("actor '" + actor.name + "': scan of '" + scans->shapeNames[i] + "' has " +
+                         std::to_string(scans->shapes[i].rows()) + " vertices, the neutral " +
+                         std::to_string(scans->neutral.rows()));
     for (const auto& m : actor.layout.markers)
       if (m.vertex && *m.vertex >= scans->vertexCount())
         throw InputError("actor '" + actor.name + "': marker '" + m.name + "' sits on vertex " +
@@ -60,8 +61,7 @@ void validateActor(const Actor& actor) {
     }
     for (const auto& shape : actor.scans->shapeNames)
       if (!basisShapes.count(shape))
-        throw InputError("actor '" + actor.name + "': scan '" + shape +
-                         "' has no basis frame");
+        throw InputError("actor '" + actor.name + "': scan '" + shape + "' has no basis frame");
   }
   if (actor.truth.size() != actor.takes.size() && !actor.truth.empty())
     throw Error("actor '" + actor.name + "': truth is not parallel to the takes");

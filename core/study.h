@@ -25,7 +25,7 @@ struct Actor {
   std::optional<Scans> scans;  // absent for a plain capture
   std::optional<BasisFrames> basis;
   std::optional<Take> basisTake;
-  std::vector<Take> takes;                      // the performances that are analysed
+  std::vector<Take> takes;                        // the performances that are analysed
   std::vector<std::optional<WeightTable>> truth;  // parallel to takes; test data only
 
   bool isPlainCapture() const { return !scans || !basis || !basisTake; }

@@ -11,9 +11,9 @@ namespace markerlab {
 using FrameMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct Take {
-  std::string source;                   // where it came from (a path), for messages
+  std::string source;                    // where it came from (a path), for messages
   std::vector<std::string> markerNames;  // column order of positionsMm, 3 columns each
-  FrameMatrix positionsMm;              // NaN marks a gap (an invalid sample), never 0
+  FrameMatrix positionsMm;               // NaN marks a gap (an invalid sample), never 0
   double rateHz = 0.0;
 
   int frameCount() const { return static_cast<int>(positionsMm.rows()); }

@@ -22,8 +22,9 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
       folder / ("." + path.filename().string() + ".tmp" + std::to_string(rd() & 0xFFFFFF));
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw FileError(path, "", std::string("cannot create temporary file: ") +
-                                            std::strerror(errno));
+    if (!out)
+      throw FileError(path, "",
+                      std::string("cannot create temporary file: ") + std::strerror(errno));
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
     if (!out) {

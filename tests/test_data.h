@@ -23,8 +23,9 @@ inline std::optional<std::filesystem::path> dataDir() {
 }  // namespace markerlab::test
 
 // Skips the current test when the shared data is absent; defines `data` (a path) otherwise.
-#define MARKERLAB_REQUIRE_DATA(data)                                                      \
-  const auto data##Opt = ::markerlab::test::dataDir();                                    \
-  if (!data##Opt) GTEST_SKIP() << "shared test data not found (set MARKERLAB_DATA or put " \
-                                  "it at ../shared/data)";                                \
+#define MARKERLAB_REQUIRE_DATA(data)                                         \
+  const auto data##Opt = ::markerlab::test::dataDir();                       \
+  if (!data##Opt)                                                            \
+    GTEST_SKIP() << "shared test data not found (set MARKERLAB_DATA or put " \
+                    "it at ../shared/data)";                                 \
   const std::filesystem::path data = *data##Opt

@@ -7,9 +7,9 @@ using namespace markerlab;
 
 static Layout smallLayout() {
   Layout l;
-  l.markers = {{"H1", MarkerRole::Head, "", {}},         {"H2", MarkerRole::Head, "", {}},
-               {"H3", MarkerRole::Head, "", {}},         {"Brow_L", MarkerRole::Face, "Brow_R", 4},
-               {"Nose", MarkerRole::Face, "", 7},        {"Brow_R", MarkerRole::Face, "Brow_L", 5}};
+  l.markers = {{"H1", MarkerRole::Head, "", {}},  {"H2", MarkerRole::Head, "", {}},
+               {"H3", MarkerRole::Head, "", {}},  {"Brow_L", MarkerRole::Face, "Brow_R", 4},
+               {"Nose", MarkerRole::Face, "", 7}, {"Brow_R", MarkerRole::Face, "Brow_L", 5}};
   return l;
 }
 

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "io/atomic_file.h"
 #include "io/file_error.h"
@@ -19,7 +19,8 @@ static std::string slurp(const fs::path& p) {
 }
 
 TEST(AtomicFile, ReplacesContentAndLeavesNoTemporaryFile) {
-  const fs::path dir = fs::temp_directory_path() / ("markerlab_atomic_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("markerlab_atomic_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path target = dir / "results.json";
   writeFileAtomically(target, "first");

@@ -1,0 +1,371 @@
+#include "commands.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "core/analysis.h"
+#include "core/demo_study.h"
+#include "core/error.h"
+#include "core/marker_data.h"
+#include "core/parallel.h"
+#include "io/c3d_reader.h"
+#include "io/file_error.h"
+#include "io/json_util.h"
+#include "io/layout_io.h"
+#include "io/results_io.h"
+#include "io/scan_io.h"
+#include "io/study_io.h"
+#include "io/take_io.h"
+
+namespace markerlab::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTool = std::string("markerlab ") + MARKERLAB_VERSION;
+
+[[noreturn]] void usageError(const std::string& what) {
+  throw InputError(what + " (see markerlab-cli --help)");
+}
+
+// Removes "--name value" from args and returns the value.
+std::optional<std::string> takeOption(std::vector<std::string>& args, const std::string& name) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] != name) continue;
+    if (i + 1 >= args.size()) usageError(name + " needs a value");
+    std::string value = args[i + 1];
+    args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+    return value;
+  }
+  return std::nullopt;
+}
+
+bool takeFlag(std::vector<std::string>& args, const std::string& name) {
+  auto it = std::find(args.begin(), args.end(), name);
+  if (it == args.end()) return false;
+  args.erase(it);
+  return true;
+}
+
+long long parseInteger(const std::string& name, const std::string& text, long long min,
+                       long long max) {
+  std::size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty())
+    usageError(name + " expects a whole number, got '" + text + "'");
+  if (v < min || v > max)
+    usageError(name + " must be in " + std::to_string(min) + ".." + std::to_string(max) + ", got " +
+               text);
+  return v;
+}
+
+double parseNumber(const std::string& name, const std::string& text, double min, double max) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v))
+    usageError(name + " expects a number, got '" + text + "'");
+  if (v < min || v > max) {
+    std::ostringstream s;
+    s << name << " must be in " << min << ".." << max << ", got " << text;
+    usageError(s.str());
+  }
+  return v;
+}
+
+AnalysisParameters parseParameters(std::vector<std::string>& args) {
+  AnalysisParameters p;
+  if (auto v = takeOption(args, "--restarts"))
+    p.pfa.restarts = static_cast<int>(parseInteger("--restarts", *v, 1, 1000000));
+  if (auto v = takeOption(args, "--seed"))
+    p.pfa.seed = static_cast<std::uint64_t>(parseInteger("--seed", *v, 0, 1LL << 62));
+  if (auto v = takeOption(args, "--threads"))
+    p.pfa.threads = static_cast<int>(parseInteger("--threads", *v, 0, 1024));
+  if (auto v = takeOption(args, "--variance"))
+    p.variance = parseNumber("--variance", *v, 1e-6, 1.0);
+  if (auto v = takeOption(args, "--k-min"))
+    p.pfa.kMin = static_cast<int>(parseInteger("--k-min", *v, 1, 100000));
+  if (auto v = takeOption(args, "--k-max"))
+    p.pfa.kMax = static_cast<int>(parseInteger("--k-max", *v, 1, 100000));
+  if (auto v = takeOption(args, "--solver")) p.solver = parseSolverMode(*v);
+  if (auto v = takeOption(args, "--max-gap"))
+    p.maxGapFrames = static_cast<int>(parseInteger("--max-gap", *v, 0, 1000000));
+  if (auto v = takeOption(args, "--basis-window")) {
+    if (*v != "hold") {
+      p.basisWindow.fixed = true;
+      p.basisWindow.fixedHalfWidth =
+          static_cast<int>(parseInteger("--basis-window", *v, 0, 100000));
+    }
+  }
+  if (auto v = takeOption(args, "--hold-tolerance"))
+    p.basisWindow.holdToleranceMm = parseNumber("--hold-tolerance", *v, 0.0, 1000.0);
+  if (auto v = takeOption(args, "--best-rule")) p.bestRule.kind = parseBestSetRule(*v);
+  if (auto v = takeOption(args, "--best-threshold"))
+    p.bestRule.threshold = parseNumber("--best-threshold", *v, 0.0, 1e30);
+  if (auto v = takeOption(args, "--knee-weight"))
+    p.bestRule.errorWeight = parseNumber("--knee-weight", *v, 1e-6, 1e6);
+  if (takeFlag(args, "--absolute-rows")) p.pfa.absoluteRows = true;
+  if (p.pfa.kMax > 0 && p.pfa.kMax < p.pfa.kMin)
+    usageError("--k-max " + std::to_string(p.pfa.kMax) + " is below --k-min " +
+               std::to_string(p.pfa.kMin));
+  return p;
+}
+
+// A progress bar on a terminal; on a pipe or a log file, one line per stage so the log stays
+// readable.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool quiet) : quiet_(quiet), terminal_(isatty(STDERR_FILENO) != 0) {}
+  ~ProgressPrinter() { finish(); }
+  void operator()(const ProgressStep& step) {
+    if (quiet_) return;
+    std::lock_guard lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    if (terminal_) {
+      if (now - last_ < std::chrono::milliseconds(100) && step.fraction < 1.0) return;
+      last_ = now;
+      const int width = 30;
+      const int filled = static_cast<int>(std::lround(std::clamp(step.fraction, 0.0, 1.0) * width));
+      std::string stage = step.stage.substr(0, 45);
+      std::fprintf(stderr, "\r[%s%s] %3d%% %-45s", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(),
+                   static_cast<int>(std::lround(step.fraction * 100)), stage.c_str());
+      std::fflush(stderr);
+      dirty_ = true;
+      return;
+    }
+    // Lines: a new stage word (not every k), or every 10 %.
+    const std::string kind = step.stage.substr(0, step.stage.find(" k="));
+    const int decile = static_cast<int>(step.fraction * 10);
+    if (kind == lastKind_ && decile == lastDecile_) return;
+    lastKind_ = kind;
+    lastDecile_ = decile;
+    std::fprintf(stderr, "%3d%% %s\n", static_cast<int>(std::lround(step.fraction * 100)),
+                 step.stage.c_str());
+  }
+  void finish() {
+    if (dirty_) std::fprintf(stderr, "\n");
+    dirty_ = false;
+  }
+
+ private:
+  bool quiet_, terminal_;
+  bool dirty_ = false;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_{};
+  std::string lastKind_;
+  int lastDecile_ = -1;
+};
+
+void printSummary(const StudyAnalysis& analysis) {
+  for (const ActorAnalysis& a : analysis.actors) {
+    std::cout << "actor " << a.name << ": " << a.faceMarkerNames.size() << " face + "
+              << a.headMarkerNames.size() << " head markers, " << a.framesUsed
+              << " complete frames, q = " << a.q << " (" << std::setprecision(4)
+              << 100 * a.explainedVariance << " % variance), " << a.sweep.size() << " values of k";
+    if (a.truthRmse) std::cout << ", truth RMSE " << std::setprecision(3) << *a.truthRmse;
+    std::cout << "\n";
+    if (a.best >= 0) {
+      const SweepPoint& b = a.sweep[a.best];
+      std::cout << "  best set (" << a.bestRule << "): k = " << b.k << ", " << b.faceMarkers.size()
+                << " face markers, "
+                << (a.metric == ErrorMetric::WeightMse ? "weight MSE " : "reconstruction error ")
+                << std::setprecision(4) << b.error
+                << (a.metric == ErrorMetric::WeightMse ? "" : " mm") << "\n";
+    }
+  }
+}
+
+}  // namespace
+
+int analyzeCommand(std::vector<std::string> args, bool demo) {
+  const auto outOption = takeOption(args, "--out");
+  const bool force = takeFlag(args, "--force");
+  const bool quiet = takeFlag(args, "--quiet");
+  AnalysisParameters parameters = parseParameters(args);
+  if (!outOption) usageError("--out DIR is required");
+  const fs::path out = *outOption;
+  fs::path studyPath;
+  if (demo) {
+    if (!args.empty()) usageError("unexpected argument '" + args.front() + "'");
+    const fs::path studyFolder = out / "study";
+    if (!force && fs::exists(studyFolder / "demo.study.json"))
+      throw FileError(studyFolder / "demo.study.json", "",
+                      "exists already; pass --force to overwrite");
+    std::cerr << "writing the demo study to " << studyFolder.string() << "\n";
+    studyPath = writeStudyFiles(makeDemoStudy(), studyFolder, "demo");
+  } else {
+    if (args.size() != 1)
+      usageError(args.empty() ? "analyze needs a STUDY.json"
+                              : "unexpected argument '" + args[1] + "'");
+    studyPath = args[0];
+  }
+  // Refuse before an hour of work, not after it.
+  if (!force && fs::exists(out / "results.json"))
+    throw FileError(out / "results.json", "",
+                    "exists already; choose another folder or pass --force");
+  ProgressPrinter printer(quiet);
+  Progress progress([&](const ProgressStep& s) { printer(s); });
+  if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
+  const Study study = readStudy(studyPath, &progress);
+  const StudyAnalysis analysis = analyzeStudy(study, parameters, &progress);
+  printer.finish();
+  writeResults(out, analysis, kTool, force);
+  printSummary(analysis);
+  std::cout << "wrote " << (out / "results.json").string() << " and "
+            << (out / "curve.csv").string() << "\n";
+  return 0;
+}
+
+int infoCommand(const std::vector<std::string>& args) {
+  if (args.size() != 1) usageError("info needs exactly one FILE");
+  const fs::path path = args[0];
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".json") {
+    const auto j = json_util::readJsonFile(path);
+    const std::string format = j.is_object() && j.contains("format") && j["format"].is_string()
+                                   ? j["format"].get<std::string>()
+                                   : "";
+    if (format == "markerlab-layout") {
+      const Layout layout = readLayout(path);
+      const auto groups = layout.faceGroups();
+      int pairs = 0;
+      for (const auto& g : groups) pairs += g.markers.size() == 2;
+      std::cout << path.string() << ": layout, " << layout.markers.size()
+                << " markers: " << layout.headMarkers().size() << " head, "
+                << layout.faceMarkers().size() << " face (" << pairs << " left/right pairs, "
+                << groups.size() - pairs << " midline)\n";
+      for (const auto& m : layout.markers)
+        std::cout << "  " << std::left << std::setw(24) << m.name
+                  << (m.role == MarkerRole::Head ? "head" : "face")
+                  << (m.mirror.empty() ? "" : "  mirror " + m.mirror)
+                  << (m.vertex ? "  vertex " + std::to_string(*m.vertex) : "") << "\n";
+      return 0;
+    }
+    if (format == "markerlab-study") {
+      const Study study = readStudy(path);
+      std::cout << path.string() << ": study, " << study.actors.size() << " actors\n";
+      for (const Actor& a : study.actors) {
+        std::cout << "  actor " << a.name << ": " << a.layout.faceMarkers().size() << " face + "
+                  << a.layout.headMarkers().size() << " head markers";
+        if (a.scans)
+          std::cout << ", scans: neutral with " << a.scans->vertexCount() << " vertices and "
+                    << a.scans->shapes.size() << " shapes";
+        else
+          std::cout << ", plain capture (no scans: judged by reconstruction error)";
+        std::cout << "\n";
+        if (a.basisTake)
+          std::cout << "    basis take " << a.basisTake->source << ": " << a.basisTake->frameCount()
+                    << " frames, neutral frame " << a.basis->neutralFrame << "\n";
+        for (const Take& t : a.takes)
+          std::cout << "    take " << t.source << ": " << t.frameCount() << " frames at "
+                    << t.rateHz << " Hz\n";
+      }
+      return 0;
+    }
+    throw FileError(path, "format", "expected \"markerlab-layout\" or \"markerlab-study\"");
+  }
+  if (ext == ".c3d" || ext == ".csv" || ext == ".trc") {
+    C3dInfo c3d;
+    const bool isC3d = ext == ".c3d";
+    const Take take = isC3d ? readC3d(path, &c3d) : readTake(path);
+    std::cout << path.string() << ": take, " << take.markerCount() << " markers, "
+              << take.frameCount() << " frames at " << take.rateHz << " Hz ("
+              << std::setprecision(4) << (take.rateHz > 0 ? take.frameCount() / take.rateHz : 0.0)
+              << " s)\n";
+    if (isC3d)
+      std::cout << "  C3D: " << c3d.processor << ", " << (c3d.floatStorage ? "float" : "integer")
+                << " storage, POINT:SCALE " << c3d.pointScale << ", units "
+                << (c3d.units.empty() ? "(none: mm)" : c3d.units) << ", "
+                << c3d.analogSamplesPerFrame << " analog samples per frame\n";
+    const auto gaps = gapReport(take.positionsMm);
+    long invalid = 0;
+    for (const auto& g : gaps) invalid += g.invalidFrames;
+    std::cout << "  gaps: " << invalid << " invalid of "
+              << static_cast<long>(take.frameCount()) * take.markerCount() << " samples\n";
+    for (int m = 0; m < take.markerCount(); ++m) {
+      std::cout << "  " << std::left << std::setw(24) << take.markerNames[m];
+      if (gaps[m].invalidFrames == 0)
+        std::cout << "no gaps\n";
+      else
+        std::cout << gaps[m].invalidFrames << " invalid frames in " << gaps[m].runs
+                  << " gaps, longest " << gaps[m].longestRun << "\n";
+    }
+    return 0;
+  }
+  if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") {
+    const ScanMesh mesh = readScan(path);
+    const Eigen::Vector3d lo = mesh.vertices.colwise().minCoeff(),
+                          hi = mesh.vertices.colwise().maxCoeff();
+    std::cout << path.string() << ": scan, " << mesh.vertices.rows() << " vertices, "
+              << mesh.triangles.rows() << " triangles, bounding box (" << lo.transpose() << ") .. ("
+              << hi.transpose() << ") mm\n";
+    return 0;
+  }
+  throw FileError(
+      path, "",
+      "unknown kind of file '" + ext +
+          "' (expected .c3d, .csv, .obj, .ply, .off, .stl, .layout.json or .study.json)");
+}
+
+int benchCommand(std::vector<std::string> args) {
+  const bool quiet = !takeFlag(args, "--progress");
+  AnalysisParameters parameters = parseParameters(args);
+  if (args.size() > 1) usageError("unexpected argument '" + args[1] + "'");
+  using Clock = std::chrono::steady_clock;
+  const auto loadStarted = Clock::now();
+  const Study study = args.empty() ? makeDemoStudy() : readStudy(args[0]);
+  const double loadSeconds = std::chrono::duration<double>(Clock::now() - loadStarted).count();
+  ProgressPrinter printer(quiet);
+  Progress progress([&](const ProgressStep& s) { printer(s); });
+  std::cout << "bench: " << (args.empty() ? std::string("built-in demo study") : args[0]) << ", "
+            << parameters.pfa.restarts << " restarts, threads "
+            << resolveThreadCount(parameters.pfa.threads) << "; loading took " << std::fixed
+            << std::setprecision(3) << loadSeconds << " s\n";
+  std::cout
+      << "actor        total s   prepare s   PFA s   evaluate s   k values   k-means runs/s\n";
+  double total = 0;
+  long long runs = 0;
+  double pfaTotal = 0;
+  for (const Actor& actor : study.actors) {
+    const auto started = Clock::now();
+    const ActorAnalysis a = analyzeActor(actor, parameters, &progress);
+    const double s = std::chrono::duration<double>(Clock::now() - started).count();
+    total += s;
+    runs += a.timings.kMeansRuns;
+    pfaTotal += a.timings.pfa;
+    std::cout << std::left << std::setw(12) << a.name << std::right << std::setw(8) << s
+              << std::setw(12) << a.timings.preparation << std::setw(8) << a.timings.pfa
+              << std::setw(13) << a.timings.evaluation << std::setw(11) << a.sweep.size()
+              << std::setw(17) << std::setprecision(0)
+              << (a.timings.pfa > 0 ? a.timings.kMeansRuns / a.timings.pfa : 0.0)
+              << std::setprecision(3) << "\n";
+  }
+  std::cout << std::left << std::setw(12) << "total" << std::right << std::setw(8) << total
+            << std::setw(37) << "" << std::setw(17) << std::setprecision(0)
+            << (pfaTotal > 0 ? runs / pfaTotal : 0.0) << "\n";
+  return 0;
+}
+
+}  // namespace markerlab::cli

@@ -1,0 +1,11 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace markerlab::cli {
+
+int analyzeCommand(std::vector<std::string> args, bool demo);
+int infoCommand(const std::vector<std::string>& args);
+int benchCommand(std::vector<std::string> args);
+
+}  // namespace markerlab::cli

@@ -1,0 +1,308 @@
+#include "analysis.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <map>
+#include <numeric>
+
+#include "error.h"
+#include "parallel.h"
+#include "pca.h"
+#include "stabilizer.h"
+
+namespace markerlab {
+
+namespace {
+
+// The reference head pose: the basis neutral frame (Curio et al.: the neutral face defines the
+// head frame), else the take's first frame with every head marker valid. If the neutral frame
+// lacks a head marker, the nearest frame that has them all.
+Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<int>& head,
+                               int preferredFrame, const std::string& what) {
+  const int frames = static_cast<int>(positions.rows());
+  auto complete = [&](int f) {
+    for (int m : head)
+      if (!sampleValid(positions, f, m)) return false;
+    return true;
+  };
+  for (int offset = 0; offset < frames; ++offset)
+    for (int f : {preferredFrame - offset, preferredFrame + offset})
+      if (f >= 0 && f < frames && complete(f)) return markerColumns(positions, f, head);
+  throw InputError(what +
+                   ": no frame has every head marker valid, so there is no reference "
+                   "head pose for stabilisation");
+}
+
+FrameMatrix faceColumns(const FrameMatrix& positions, const std::vector<int>& face) {
+  FrameMatrix out(positions.rows(), 3 * static_cast<int>(face.size()));
+  for (std::size_t i = 0; i < face.size(); ++i)
+    out.middleCols(3 * static_cast<int>(i), 3) = positions.middleCols(3 * face[i], 3);
+  return out;
+}
+
+struct PreparedTake {
+  StabilisedTake stabilised;
+  FrameMatrix face;  // stabilised face markers, gaps NaN
+  TakeSummary summary;
+};
+
+PreparedTake prepareTake(const Take& take, const Layout& layout, const std::vector<int>& head,
+                         const std::vector<int>& face, const Eigen::Matrix3Xd& reference) {
+  PreparedTake p;
+  FrameMatrix ordered = inLayoutOrder(take, layout, &p.summary.ignoredMarkers);
+  p.summary.gaps = gapReport(ordered);
+  p.stabilised = stabilise(ordered, head, reference);
+  p.face = faceColumns(p.stabilised.positionsMm, face);
+  p.summary.source = take.source;
+  p.summary.frames = take.frameCount();
+  p.summary.rateHz = take.rateHz;
+  p.summary.framesSkipped = p.stabilised.framesSkipped;
+  p.summary.headResidualRmsMm = p.stabilised.headResidualRmsMm;
+  p.summary.headResidualMaxMm = p.stabilised.headResidualMaxMm;
+  return p;
+}
+
+// Truth weights re-ordered to the basis shapes and aligned to the take's frames.
+Eigen::MatrixXd alignedTruth(const WeightTable& truth, const std::vector<std::string>& shapes,
+                             int frames, const std::string& take) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(frames, static_cast<int>(shapes.size()),
+                                                  std::numeric_limits<double>::quiet_NaN());
+  std::vector<int> column(shapes.size());
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    column[s] = truth.shapeIndex(shapes[s]);
+    if (column[s] < 0)
+      throw InputError("truth of take " + take + " has no column for shape '" + shapes[s] + "'");
+  }
+  for (std::size_t r = 0; r < truth.frames.size(); ++r) {
+    const int f = truth.frames[r];
+    if (f < 0 || f >= frames) continue;
+    for (std::size_t s = 0; s < shapes.size(); ++s)
+      out(f, static_cast<int>(s)) = truth.values(static_cast<int>(r), column[s]);
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                                 const std::vector<char>& frameValid,
+                                 const std::vector<int>& faceMarkers, int* notConverged) {
+  SetWeightSolver set(solver, faceMarkers);
+  const int frames = static_cast<int>(displacementsMm.rows());
+  Eigen::MatrixXd out(frames, solver.shapeCount());
+  Eigen::VectorXd w(solver.shapeCount());
+  for (int f = 0; f < frames; ++f) {
+    if (!frameValid[f]) {
+      out.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    set.solve(displacementsMm.row(f).data(), w.data());
+    out.row(f) = w.transpose();
+  }
+  if (notConverged) *notConverged += set.nonConverged();
+  return out;
+}
+
+ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress, double progressStart, double progressSpan) {
+  validateActor(actor);
+  auto report = [&](const std::string& stage, double within) {
+    if (!progress) return;
+    progress->throwIfCancelled();
+    progress->report("actor " + actor.name + ": " + stage, progressStart + progressSpan * within);
+  };
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  };
+  const auto started = Clock::now();
+  report("stabilising", 0.0);
+  const Layout& layout = actor.layout;
+  const std::vector<int> head = layout.headMarkers();
+  const std::vector<int> face = layout.faceMarkers();
+  const int faceCount = static_cast<int>(face.size());
+
+  ActorAnalysis out;
+  out.name = actor.name;
+  out.faceMarkerLayoutIndex = face;
+  for (int m : face) out.faceMarkerNames.push_back(layout.markers[m].name);
+  for (int m : head) out.headMarkerNames.push_back(layout.markers[m].name);
+  out.metric = actor.isPlainCapture() ? ErrorMetric::ReconstructionMm : ErrorMetric::WeightMse;
+
+  // One reference pose for all takes of the actor, so that every take and the basis share
+  // one head frame.
+  Eigen::Matrix3Xd reference;
+  if (!actor.isPlainCapture()) {
+    reference = referenceHead(inLayoutOrder(*actor.basisTake, layout), head,
+                              actor.basis->neutralFrame, "basis take " + actor.basisTake->source);
+  } else {
+    reference = referenceHead(inLayoutOrder(actor.takes.front(), layout), head, 0,
+                              "take " + actor.takes.front().source);
+  }
+
+  std::vector<PreparedTake> takes;
+  for (const Take& take : actor.takes)
+    takes.push_back(prepareTake(take, layout, head, face, reference));
+
+  // The basis and the complete set's weights (the reference the MSE is measured against).
+  std::optional<WeightSolver> solver;
+  std::vector<FrameMatrix> displacements;
+  if (!actor.isPlainCapture()) {
+    report("building the basis", 0.04);
+    PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference);
+    try {
+      out.basis = buildBasis(basisTake.face, actor.basisTake->rateHz, actor.basis->neutralFrame,
+                             actor.basis->shapeFrames, parameters.basisWindow, out.faceMarkerNames);
+    } catch (const InputError& e) {
+      throw InputError("actor '" + actor.name + "': " + e.what());
+    }
+    out.basisTake = basisTake.summary;
+    solver.emplace(out.basis->shapesMm, parameters.solver);
+    std::vector<int> all(faceCount);
+    std::iota(all.begin(), all.end(), 0);
+    for (std::size_t t = 0; t < takes.size(); ++t) {
+      FrameMatrix d = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
+      out.referenceWeights.push_back(solveTakeWeights(*solver, d, takes[t].stabilised.frameValid,
+                                                      all, &out.solverNotConverged));
+      displacements.push_back(std::move(d));
+    }
+    // Ground truth, where the study has it (test data): how well the complete set does.
+    double squared = 0.0;
+    long count = 0;
+    for (std::size_t t = 0; t < takes.size(); ++t) {
+      if (t >= actor.truth.size() || !actor.truth[t]) continue;
+      const Eigen::MatrixXd truth = alignedTruth(*actor.truth[t], out.basis->shapeNames,
+                                                 takes[t].summary.frames, takes[t].summary.source);
+      const Eigen::MatrixXd diff = out.referenceWeights[t] - truth;
+      double takeSquared = 0.0;
+      long takeCount = 0;
+      for (Eigen::Index i = 0; i < diff.size(); ++i)
+        if (std::isfinite(diff.data()[i]))
+          takeSquared += diff.data()[i] * diff.data()[i], ++takeCount;
+      if (takeCount) takes[t].summary.truthRmse = std::sqrt(takeSquared / takeCount);
+      squared += takeSquared;
+      count += takeCount;
+    }
+    if (count) out.truthRmse = std::sqrt(squared / count);
+  }
+
+  // PFA input: stabilised face markers, short gaps filled, complete frames only.
+  report("PCA", 0.08);
+  std::vector<FrameMatrix> filled;
+  long complete = 0;
+  for (auto& t : takes) {
+    FrameMatrix f = t.face;
+    out.samplesFilled += fillShortGaps(f, parameters.maxGapFrames);
+    for (int r = 0; r < f.rows(); ++r) {
+      if (!t.stabilised.frameValid[r]) continue;
+      if (f.row(r).allFinite())
+        ++complete;
+      else
+        ++out.framesIncomplete;
+    }
+    filled.push_back(std::move(f));
+  }
+  FrameMatrix samples(complete, 3 * faceCount);
+  {
+    long row = 0;
+    for (std::size_t t = 0; t < takes.size(); ++t)
+      for (int r = 0; r < filled[t].rows(); ++r)
+        if (takes[t].stabilised.frameValid[r] && filled[t].row(r).allFinite())
+          samples.row(row++) = filled[t].row(r);
+  }
+  out.framesUsed = static_cast<int>(complete);
+  if (complete < 2)
+    throw InputError("actor '" + actor.name + "': only " + std::to_string(complete) +
+                     " frames are complete after gap filling; PCA needs at least 2");
+  const PcaResult pca = principalComponents(samples, parameters.variance);
+  out.q = pca.q;
+  out.explainedVariance = pca.explainedVariance;
+
+  // Features -> groups: three features per face marker, one group per pair or midline marker.
+  const std::vector<MarkerGroup> groups = layout.faceGroups();
+  std::vector<int> facePosition(layout.markers.size(), -1);
+  for (int i = 0; i < faceCount; ++i) facePosition[face[i]] = i;
+  FeatureGroups featureGroups;
+  featureGroups.groupCount = static_cast<int>(groups.size());
+  featureGroups.groupOfFeature.resize(3 * faceCount);
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (int m : groups[g].markers)
+      for (int a = 0; a < 3; ++a)
+        featureGroups.groupOfFeature[3 * facePosition[m] + a] = static_cast<int>(g);
+
+  out.timings.preparation = seconds(started);
+  const auto pfaStarted = Clock::now();
+  const PfaSweep sweep = runPfa(pca.components, featureGroups, parameters.pfa, progress,
+                                progressStart + progressSpan * 0.1, progressSpan * 0.7);
+  out.timings.pfa = seconds(pfaStarted);
+  out.timings.kMeansRuns = static_cast<long long>(sweep.steps.size()) * parameters.pfa.restarts;
+  out.sweepComplete = sweep.complete;
+  for (const PfaStep& step : sweep.steps) {
+    SweepPoint p;
+    p.k = step.k;
+    p.stableRestart = step.stableRestart;
+    p.kMeansNotConverged = step.kMeansNotConverged;
+    p.frequency.assign(faceCount, 0.0);
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (int m : groups[g].markers)
+        p.frequency[facePosition[m]] = static_cast<double>(step.groupCount[g]) / step.restarts;
+    for (int g : step.stableGroups)
+      for (int m : groups[g].markers) p.faceMarkers.push_back(facePosition[m]);
+    std::sort(p.faceMarkers.begin(), p.faceMarkers.end());
+    out.sweep.push_back(std::move(p));
+  }
+
+  // Evaluate each distinct set once (consecutive k often give the same stable set).
+  report("evaluating the sets", 0.8);
+  const auto evaluationStarted = Clock::now();
+  std::map<std::vector<int>, int> distinct;
+  std::vector<const std::vector<int>*> sets;
+  for (const auto& p : out.sweep)
+    if (distinct.emplace(p.faceMarkers, static_cast<int>(sets.size())).second)
+      sets.push_back(&p.faceMarkers);
+  std::vector<double> setError(sets.size());
+  std::vector<int> setNotConverged(sets.size(), 0);
+  const FrameMatrix completeFace = samples;  // for the reconstruction metric
+  parallelFor(0, static_cast<int>(sets.size()), parameters.pfa.threads, [&](int s) {
+    if (progress) progress->throwIfCancelled();
+    if (out.metric == ErrorMetric::ReconstructionMm) {
+      setError[s] = reconstructionErrorMm(completeFace, *sets[s]);
+      return;
+    }
+    double squared = 0.0;
+    long count = 0;
+    for (std::size_t t = 0; t < takes.size(); ++t) {
+      const Eigen::MatrixXd w = solveTakeWeights(
+          *solver, displacements[t], takes[t].stabilised.frameValid, *sets[s], &setNotConverged[s]);
+      const Eigen::MatrixXd diff = w - out.referenceWeights[t];
+      for (Eigen::Index i = 0; i < diff.size(); ++i)
+        if (std::isfinite(diff.data()[i])) squared += diff.data()[i] * diff.data()[i], ++count;
+    }
+    setError[s] = count ? squared / count : std::numeric_limits<double>::quiet_NaN();
+  });
+  for (auto& p : out.sweep) p.error = setError[distinct.at(p.faceMarkers)];
+
+  out.timings.evaluation = seconds(evaluationStarted);
+  for (int n : setNotConverged) out.solverNotConverged += n;
+  std::vector<CurvePoint> curve;
+  for (const auto& p : out.sweep)
+    curve.push_back({static_cast<int>(p.faceMarkers.size()), p.error});
+  out.best = chooseBestSet(curve, faceCount, parameters.bestRule, &out.bestThresholdMet);
+  out.bestRule = toString(parameters.bestRule.kind);
+  for (const auto& t : takes) out.takes.push_back(t.summary);
+  report("done", 1.0);
+  return out;
+}
+
+StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  StudyAnalysis out;
+  out.parameters = parameters;
+  const double span = study.actors.empty() ? 1.0 : 1.0 / study.actors.size();
+  for (std::size_t a = 0; a < study.actors.size(); ++a)
+    out.actors.push_back(analyzeActor(study.actors[a], parameters, progress, a * span, span));
+  return out;
+}
+
+}  // namespace markerlab

@@ -1,0 +1,326 @@
+#include "weight_solver.h"
+
+#include <cmath>
+#include <limits>
+
+#include "error.h"
+
+namespace markerlab {
+
+std::string toString(SolverMode mode) {
+  switch (mode) {
+    case SolverMode::Unconstrained:
+      return "none";
+    case SolverMode::NonNegative:
+      return "nonneg";
+    case SolverMode::Bounded:
+      return "bounded";
+  }
+  return "bounded";
+}
+
+SolverMode parseSolverMode(const std::string& text) {
+  if (text == "bounded") return SolverMode::Bounded;
+  if (text == "nonneg") return SolverMode::NonNegative;
+  if (text == "none") return SolverMode::Unconstrained;
+  throw InputError("unknown solver '" + text + "' (expected bounded, nonneg or none)");
+}
+
+// The factor is kept as U = L^T in the upper triangle: every inner product then runs down
+// two contiguous columns of the column-major storage.
+bool choleskyInPlace(Eigen::MatrixXd& a, int n) {
+  for (int j = 0; j < n; ++j) {
+    const double* uj = &a(0, j);
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k) d -= uj[k] * uj[k];
+    if (!(d > 0.0)) return false;
+    d = std::sqrt(d);
+    a(j, j) = d;
+    for (int i = j + 1; i < n; ++i) {
+      const double* ui = &a(0, i);
+      double s = a(j, i);
+      for (int k = 0; k < j; ++k) s -= uj[k] * ui[k];
+      a(j, i) = s / d;
+    }
+  }
+  return true;
+}
+
+void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b) {
+  // U^T y = b, then U x = y.
+  for (int i = 0; i < n; ++i) {
+    const double* ui = &factor(0, i);
+    double s = b[i];
+    for (int k = 0; k < i; ++k) s -= ui[k] * b[k];
+    b[i] = s / ui[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double s = b[i];
+    for (int k = i + 1; k < n; ++k) s -= factor(i, k) * b[k];
+    b[i] = s / factor(i, i);
+  }
+}
+
+BoxQpSolver::BoxQpSolver(int n) {
+  resize(n);
+}
+
+void BoxQpSolver::resize(int n) {
+  factor_.resize(n, n);
+  rhs_.resize(n);
+  z_.resize(n);
+  gradient_.resize(n);
+  free_.reserve(n);
+}
+
+// z = the minimiser over the free variables with the bound ones held at their values in w.
+bool BoxQpSolver::solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
+                            const Eigen::VectorXd& w, const std::vector<signed char>& state) {
+  const int n = static_cast<int>(c.size());
+  free_.clear();
+  for (int i = 0; i < n; ++i)
+    if (state[i] == 0) free_.push_back(i);
+  const int nf = static_cast<int>(free_.size());
+  z_ = w;
+  if (nf == 0) return true;
+  for (int a = 0; a < nf; ++a) {
+    const int i = free_[a];
+    double r = c[i];
+    for (int j = 0; j < n; ++j)
+      if (state[j] != 0) r -= H(i, j) * w[j];
+    rhs_[a] = r;
+    for (int b = 0; b <= a; ++b) factor_(b, a) = H(free_[b], i);
+  }
+  if (!choleskyInPlace(factor_, nf)) return false;
+  choleskySolveInPlace(factor_, nf, rhs_.data());
+  for (int a = 0; a < nf; ++a) z_[free_[a]] = rhs_[a];
+  return true;
+}
+
+int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower,
+                       double upper, Eigen::VectorXd& w, std::vector<signed char>& state) {
+  const int n = static_cast<int>(c.size());
+  if (factor_.rows() < n) resize(n);
+  // Block principal pivoting (Judice & Pires 1994; Kim & Park 2011 for NNLS): exchange every
+  // infeasible variable at once, which usually ends in two or three factorisations even when
+  // many near-zero weights change side between frames. After three rounds that do not reduce
+  // the number of infeasible variables (it cycles on the nearly flat problems of small
+  // marker sets) the primal active-set method below finishes from where it stands; its
+  // objective decreases monotonically, so it cannot cycle. Both end on the same exact
+  // KKT point, which is unique because H is positive definite.
+  const double tolerance = 1e-13 * (H.diagonal().cwiseAbs().maxCoeff() + c.cwiseAbs().maxCoeff());
+  const double slack = 1e-12 * (1.0 + (std::isfinite(upper) ? std::abs(upper) : 0.0) +
+                                (std::isfinite(lower) ? std::abs(lower) : 0.0));
+  int fewestInfeasible = n + 1;
+  int backup = 3;
+  const int maxPivots = 5 * n + 20;
+  int pivot = 1;
+  for (; pivot <= maxPivots; ++pivot) {
+    for (int i = 0; i < n; ++i)
+      if (state[i] != 0) w[i] = state[i] < 0 ? lower : upper;
+    if (!solveFree(H, c, w, state)) throw Error("weight solver: Gram matrix not positive definite");
+    gradient_.noalias() = H * z_;
+    gradient_ -= c;
+    int infeasible = 0;
+    auto isInfeasible = [&](int i) {
+      if (state[i] == 0) return z_[i] < lower - slack || z_[i] > upper + slack;
+      return state[i] < 0 ? gradient_[i] < -tolerance : gradient_[i] > tolerance;
+    };
+    for (int i = 0; i < n; ++i)
+      if (isInfeasible(i)) ++infeasible;
+    if (infeasible == 0) {
+      w = z_.cwiseMax(lower).cwiseMin(upper);
+      return pivot;
+    }
+    auto exchange = [&](int i) {
+      if (state[i] != 0)
+        state[i] = 0;
+      else
+        state[i] = z_[i] < lower ? -1 : 1;
+    };
+    if (infeasible < fewestInfeasible) {
+      fewestInfeasible = infeasible;
+      backup = 3;
+    } else if (backup > 0) {
+      --backup;
+    } else {
+      break;  // cycling: nearly flat problems (small sets) are the active-set method's
+    }
+    for (int i = 0; i < n; ++i)
+      if (isInfeasible(i)) exchange(i);
+  }
+  // Fallback: a feasible start for the active-set method from the last pivot.
+  for (int i = 0; i < n; ++i) {
+    if (state[i] != 0) {
+      w[i] = state[i] < 0 ? lower : upper;
+    } else if (z_[i] <= lower) {
+      w[i] = lower, state[i] = -1;
+    } else if (z_[i] >= upper) {
+      w[i] = upper, state[i] = 1;
+    } else {
+      w[i] = z_[i];
+    }
+  }
+  const int more = solveActiveSet(H, c, lower, upper, w, state);
+  return more < 0 ? -1 : pivot + more;
+}
+
+int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower,
+                                double upper, Eigen::VectorXd& w, std::vector<signed char>& state) {
+  const int n = static_cast<int>(c.size());
+  // Multipliers smaller than this are taken as zero: it keeps round-off from freeing and
+  // re-binding the same variable forever.
+  const double tolerance = 1e-13 * (H.diagonal().cwiseAbs().maxCoeff() + c.cwiseAbs().maxCoeff());
+  const int maxIterations = 20 * n + 100;
+  for (int iteration = 1; iteration <= maxIterations; ++iteration) {
+    if (!solveFree(H, c, w, state)) throw Error("weight solver: Gram matrix not positive definite");
+    double alpha = 1.0;
+    int blocking = -1;
+    for (int i : free_) {
+      if (z_[i] < lower) {
+        const double a = (w[i] - lower) / (w[i] - z_[i]);
+        if (a < alpha) alpha = a, blocking = i;
+      } else if (z_[i] > upper) {
+        const double a = (upper - w[i]) / (z_[i] - w[i]);
+        if (a < alpha) alpha = a, blocking = i;
+      }
+    }
+    if (blocking < 0) {
+      w = z_;
+      gradient_.noalias() = H * w;
+      gradient_ -= c;
+      // Release every bound variable whose multiplier has the wrong sign, not only the worst:
+      // with noisy data many near-zero weights change side from one frame to the next, and
+      // one release per iteration would cost a factorisation each. The minimiser over the
+      // larger free set is never worse, so the objective still decreases monotonically.
+      bool released = false;
+      for (int i = 0; i < n; ++i) {
+        // At the lower bound the objective must not fall when w_i grows (gradient >= 0); at the
+        // upper bound it must not fall when w_i shrinks (gradient <= 0).
+        const double violation = state[i] < 0 ? -gradient_[i] : state[i] > 0 ? gradient_[i] : 0.0;
+        if (violation > tolerance) state[i] = 0, released = true;
+      }
+      if (!released) return iteration;
+      continue;
+    }
+    alpha = std::max(0.0, alpha);
+    for (int i : free_) {
+      w[i] += alpha * (z_[i] - w[i]);
+      // Bind the blocking variable, and any other that reached its bound on the same step
+      // while heading out of the box.
+      if (z_[i] < lower && (i == blocking || w[i] <= lower)) {
+        w[i] = lower;
+        state[i] = -1;
+      } else if (z_[i] > upper && (i == blocking || w[i] >= upper)) {
+        w[i] = upper;
+        state[i] = 1;
+      }
+    }
+  }
+  return -1;
+}
+
+WeightSolver::WeightSolver(Eigen::MatrixXd basisMm, SolverMode mode, double relativeRidge)
+    : basis_(std::move(basisMm)), mode_(mode) {
+  const int n = shapeCount();
+  const int markers = markerCount();
+  markerGram_.resize(markers);
+  double trace = 0.0;
+  for (int m = 0; m < markers; ++m) {
+    const auto rows = basis_.middleRows(3 * m, 3);
+    markerGram_[m].noalias() = rows.transpose() * rows;
+    trace += markerGram_[m].trace();
+  }
+  ridge_ = relativeRidge * (n > 0 ? trace / n : 0.0);
+  if (!(ridge_ > 0.0)) ridge_ = relativeRidge;  // a basis of zeros still gets a unique answer
+}
+
+double WeightSolver::lowerBound() const {
+  return mode_ == SolverMode::Unconstrained ? -std::numeric_limits<double>::infinity() : 0.0;
+}
+double WeightSolver::upperBound() const {
+  return mode_ == SolverMode::Bounded ? 1.0 : std::numeric_limits<double>::infinity();
+}
+
+SetWeightSolver::SetWeightSolver(const WeightSolver& solver, std::vector<int> markers)
+    : solver_(solver), markers_(std::move(markers)), qp_(solver.shapeCount()) {
+  const int n = solver.shapeCount();
+  gramOfSet_ = Eigen::MatrixXd::Identity(n, n) * solver.ridge();
+  for (int m : markers_) gramOfSet_ += solver.markerGram(m);
+  unconstrainedFactor_ = gramOfSet_;
+  if (!choleskyInPlace(unconstrainedFactor_, n))
+    throw Error("weight solver: Gram matrix of the marker set not positive definite");
+  h_.resize(n, n);
+  c_.resize(n);
+  resetWarmStart();
+}
+
+void SetWeightSolver::resetWarmStart() {
+  const int n = solver_.shapeCount();
+  // Start with every weight at its lower bound: the answer of a face at rest.
+  w_ = Eigen::VectorXd::Zero(n);
+  state_.assign(n, solver_.mode() == SolverMode::Unconstrained ? 0 : -1);
+}
+
+void SetWeightSolver::solve(const double* displacementMm, double* weights) {
+  const int n = solver_.shapeCount();
+  const Eigen::MatrixXd& basis = solver_.basis();
+  c_.setZero();
+  bool allValid = true;
+  for (int m : markers_) {
+    const double* d = displacementMm + 3 * m;
+    if (!(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]))) {
+      allValid = false;
+      continue;
+    }
+    for (int a = 0; a < 3; ++a) c_.noalias() += basis.row(3 * m + a).transpose() * d[a];
+  }
+  if (solver_.mode() == SolverMode::Unconstrained && allValid) {
+    Eigen::Map<Eigen::VectorXd> out(weights, n);
+    out = c_;
+    choleskySolveInPlace(unconstrainedFactor_, n, weights);
+    return;
+  }
+  const Eigen::MatrixXd* h = &gramOfSet_;
+  if (!allValid) {
+    // Removing the few gap markers from the precomputed Gram costs 3 rank-one updates each,
+    // far less than rebuilding it from the markers present.
+    h_ = gramOfSet_;
+    for (int m : markers_) {
+      const double* d = displacementMm + 3 * m;
+      if (!(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2])))
+        h_ -= solver_.markerGram(m);
+    }
+    h = &h_;
+  }
+  if (solver_.mode() == SolverMode::Unconstrained) {
+    h_ = *h;
+    if (!choleskyInPlace(h_, n)) throw Error("weight solver: Gram matrix not positive definite");
+    Eigen::Map<Eigen::VectorXd> out(weights, n);
+    out = c_;
+    choleskySolveInPlace(h_, n, weights);
+    return;
+  }
+  const int iterations = qp_.solve(*h, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
+  if (iterations < 0) ++nonConverged_;
+  iterations_ += iterations < 0 ? 0 : iterations;
+  Eigen::Map<Eigen::VectorXd>(weights, n) = w_;
+}
+
+Eigen::MatrixXd WeightSolver::solveFrames(
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& displacements,
+    const std::vector<char>& frameValid, const std::vector<int>& markers) const {
+  SetWeightSolver set(*this, markers);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(displacements.rows(),
+                                                                             shapeCount());
+  for (int f = 0; f < displacements.rows(); ++f) {
+    if (!frameValid[f]) {
+      out.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    set.solve(displacements.row(f).data(), out.row(f).data());
+  }
+  return out;
+}
+
+}  // namespace markerlab

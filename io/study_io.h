@@ -1,0 +1,23 @@
+#pragma once
+// Study files (*.study.json, formats.md): an actor's layout, scans, basis and takes, with every
+// path relative to the study file.
+#include <filesystem>
+
+#include "core/progress.h"
+#include "core/study.h"
+
+namespace markerlab {
+
+// Loads everything the study names and validates it (layout, basis frames inside the basis
+// take, scans matching basis shapes and the neutral's vertex count, layout markers in every
+// take). Faults are FileErrors naming the file (the study or the file it points to) and the
+// culprit.
+Study readStudy(const std::filesystem::path& path, const Progress* progress = nullptr);
+
+// Writes a study that lives in memory (the built-in demo) as files under `folder`:
+// folder/<study name>.study.json, and per actor <actor>/layout.json, <actor>/scans/*.obj,
+// the takes as CSV and the truth as weights CSV. Returns the path of the study file.
+std::filesystem::path writeStudyFiles(const Study& study, const std::filesystem::path& folder,
+                                      const std::string& name = "demo");
+
+}  // namespace markerlab

@@ -1,0 +1,108 @@
+// The whole analysis on the virtual actors, whose ground-truth weights are known.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/analysis.h"
+#include "io/results_io.h"
+#include "io/study_io.h"
+#include "test_data.h"
+
+using namespace markerlab;
+
+namespace {
+
+const Study& virtualStudy(const std::filesystem::path& data) {
+  static const Study study = readStudy(data / "virtual-actors" / "virtual.study.json");
+  return study;
+}
+
+}  // namespace
+
+TEST(VirtualActors, CompleteSetRecoversTheGroundTruthWeights) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const Study& study = virtualStudy(data);
+  ASSERT_EQ(study.actors.size(), 3u);
+  AnalysisParameters p;
+  p.pfa.restarts = 2;
+  p.pfa.kMax = 2;  // the truth check needs the complete set only
+  for (const Actor& actor : study.actors) {
+    const ActorAnalysis a = analyzeActor(actor, p);
+    ASSERT_TRUE(a.truthRmse.has_value()) << actor.name;
+    // The data README's simple solver gets 0.19 with a +-2 window and 0.09 with +-25: the hold
+    // must do at least as well as the wide window.
+    EXPECT_LE(*a.truthRmse, 0.12) << actor.name;
+    std::printf("actor %s: truth RMSE %.4f (hold basis, bounded solver)\n", actor.name.c_str(),
+                *a.truthRmse);
+    EXPECT_EQ(a.takes.at(0).framesSkipped, 0);
+    EXPECT_EQ(a.solverNotConverged, 0);
+  }
+}
+
+TEST(VirtualActors, FixedWindowsReproduceTheIndependentReferenceFigures) {
+  // The data README lists an independent solver's truth RMSE for windows +-2 and +-25.
+  MARKERLAB_REQUIRE_DATA(data);
+  const Study& study = virtualStudy(data);
+  const double reference[2][3] = {{0.193, 0.179, 0.206}, {0.096, 0.085, 0.087}};
+  const int windows[2] = {2, 25};
+  for (int w = 0; w < 2; ++w)
+    for (int i = 0; i < 3; ++i) {
+      AnalysisParameters p;
+      p.pfa.restarts = 1;
+      p.pfa.kMax = 2;
+      p.basisWindow.fixed = true;
+      p.basisWindow.fixedHalfWidth = windows[w];
+      const ActorAnalysis a = analyzeActor(study.actors[i], p);
+      EXPECT_NEAR(*a.truthRmse, reference[w][i], 0.0015)
+          << "actor " << i << " window " << windows[w];
+    }
+}
+
+TEST(VirtualActors, AnalysisGivesThePostersCurveAndIsIndependentOfThreads) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const Study& study = virtualStudy(data);
+  AnalysisParameters p;
+  p.pfa.restarts = 40;
+  p.pfa.threads = 1;
+  const StudyAnalysis one = analyzeStudy(study, p);
+  p.pfa.threads = 2;
+  const StudyAnalysis two = analyzeStudy(study, p);
+  const std::string a = resultsToJson(one, "test"), b = resultsToJson(two, "test");
+  EXPECT_EQ(a, b);  // byte-identical
+  EXPECT_EQ(curveToCsv(one), curveToCsv(two));
+  ASSERT_EQ(one.actors.size(), 3u);
+  for (const ActorAnalysis& actor : one.actors) {
+    ASSERT_GE(actor.sweep.size(), 2u) << actor.name;
+    const int complete = static_cast<int>(actor.faceMarkerNames.size());
+    EXPECT_TRUE(actor.sweepComplete) << actor.name;
+    // The sweep ends with the complete set, whose weights are the reference: MSE exactly 0.
+    EXPECT_EQ(static_cast<int>(actor.sweep.back().faceMarkers.size()), complete);
+    EXPECT_EQ(actor.sweep.back().error, 0.0) << actor.name;
+    // The smallest set is worse than the largest incomplete one (the curve need not be
+    // monotone in between: the poster's is not).
+    const SweepPoint* smallest = &actor.sweep.front();
+    const SweepPoint* largestIncomplete = nullptr;
+    for (const auto& s : actor.sweep) {
+      if (s.faceMarkers.size() < smallest->faceMarkers.size()) smallest = &s;
+      if (static_cast<int>(s.faceMarkers.size()) < complete &&
+          (!largestIncomplete || s.faceMarkers.size() > largestIncomplete->faceMarkers.size()))
+        largestIncomplete = &s;
+    }
+    ASSERT_NE(largestIncomplete, nullptr);
+    EXPECT_GT(smallest->error, largestIncomplete->error) << actor.name;
+    // Frequencies are fractions of the restarts, and a pair shares one frequency.
+    for (const auto& s : actor.sweep)
+      for (double f : s.frequency) {
+        EXPECT_GE(f, 0.0);
+        EXPECT_LE(f, 1.0);
+      }
+    ASSERT_GE(actor.best, 0);
+    EXPECT_LT(static_cast<int>(actor.sweep[actor.best].faceMarkers.size()), complete);
+    std::printf("actor %s: q %d, %zu k values, best k %d with %zu markers, MSE %.5f\n",
+                actor.name.c_str(), actor.q, actor.sweep.size(), actor.sweep[actor.best].k,
+                actor.sweep[actor.best].faceMarkers.size(), actor.sweep[actor.best].error);
+  }
+}

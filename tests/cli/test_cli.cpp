@@ -1,0 +1,153 @@
+// The command line as a script sees it: exit status and the message on stderr.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run(const std::string& arguments) {
+  CliRun r;
+  const std::string command = std::string(MARKERLAB_CLI) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("markerlab_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+const char* kLayout = R"({"format": "markerlab-layout", "version": 1, "markers": [
+  {"name": "H1", "role": "head"}, {"name": "H2", "role": "head"}, {"name": "H3", "role": "head"},
+  {"name": "Brow_L", "role": "face", "mirror": "Brow_R"},
+  {"name": "Brow_R", "role": "face", "mirror": "Brow_L"},
+  {"name": "Chin", "role": "face"}]})";
+
+}  // namespace
+
+TEST_F(Cli, VersionAndHelp) {
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.output.find("markerlab-cli 0.1.0"), std::string::npos) << v.output;
+  const CliRun h = run("--help");
+  EXPECT_EQ(h.status, 0);
+  EXPECT_NE(h.output.find("analyze STUDY.json --out DIR"), std::string::npos);
+  EXPECT_EQ(run("frobnicate").status, 1);
+}
+
+TEST_F(Cli, MissingStudyFileIsBadInputNamingTheFile) {
+  const CliRun r = run("analyze " + (dir_ / "nowhere.study.json").string() + " --out " +
+                       (dir_ / "out").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("nowhere.study.json: no such file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
+}
+
+TEST_F(Cli, MalformedJsonNamesLineAndColumn) {
+  const fs::path study =
+      write("broken.study.json", "{\n  \"format\": \"markerlab-study\",\n  \"version\": 1,,\n}\n");
+  const CliRun r = run("analyze " + study.string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("broken.study.json: line 3 column"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("malformed JSON"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, LayoutMarkerMissingFromATakeNamesMarkerAndTake) {
+  write("a.layout.json", kLayout);
+  // The take lacks Chin.
+  std::string csv = "frame";
+  for (const char* m : {"H1", "H2", "H3", "Brow_L", "Brow_R"})
+    for (const char* a : {"_X", "_Y", "_Z"}) csv += std::string(",") + m + a;
+  csv += "\n";
+  for (int f = 0; f < 5; ++f) {
+    csv += std::to_string(f);
+    for (int c = 0; c < 15; ++c) csv += "," + std::to_string(c * 10 + f);
+    csv += "\n";
+  }
+  write("take.csv", csv);
+  const fs::path study = write("s.study.json", R"({"format": "markerlab-study", "version": 1,
+    "actors": [{"name": "A", "layout": "a.layout.json", "takes": ["take.csv"]}]})");
+  const CliRun r = run("analyze " + study.string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("layout marker 'Chin' is missing from take"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("take.csv"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, NonReciprocalMirrorNamesTheLayoutFileAndTheMarkers) {
+  std::string layout = kLayout;
+  layout.replace(layout.find("\"mirror\": \"Brow_L\""), 18, "\"mirror\": \"Chin\"  ");
+  const fs::path path = write("bad.layout.json", layout);
+  const CliRun r = run("info " + path.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("bad.layout.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("not reciprocal"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, BadOptionValueIsBadInput) {
+  const CliRun r = run("demo --out " + (dir_ / "o").string() + " --restarts many");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("--restarts expects a whole number, got 'many'"), std::string::npos)
+      << r.output;
+}
+
+TEST_F(Cli, DemoWritesStudyAndResultsAndKeepsThemUnlessForced) {
+  const fs::path out = dir_ / "demo";
+  const CliRun r = run("demo --out " + out.string() + " --restarts 5 --k-max 6 --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+  EXPECT_TRUE(fs::exists(out / "curve.csv"));
+  EXPECT_TRUE(fs::exists(out / "study" / "demo.study.json"));
+  // The written study is a real study: info reads it back.
+  const CliRun info = run("info " + (out / "study" / "demo.study.json").string());
+  EXPECT_EQ(info.status, 0) << info.output;
+  EXPECT_NE(info.output.find("3 actors"), std::string::npos) << info.output;
+  // A second run must not overwrite what the first wrote...
+  const auto before = fs::last_write_time(out / "results.json");
+  const CliRun again = run("demo --out " + out.string() + " --restarts 5 --k-max 6 --quiet");
+  EXPECT_EQ(again.status, 1);
+  EXPECT_NE(again.output.find("exists already"), std::string::npos) << again.output;
+  EXPECT_EQ(fs::last_write_time(out / "results.json"), before);
+  // ...unless asked to; and analysing the written study gives the same results file.
+  const CliRun analyzed =
+      run("analyze " + (out / "study" / "demo.study.json").string() + " --out " +
+          (dir_ / "again").string() + " --restarts 5 --k-max 6 --quiet");
+  ASSERT_EQ(analyzed.status, 0) << analyzed.output;
+  std::ifstream a(out / "curve.csv"), b(dir_ / "again" / "curve.csv");
+  const std::string ca((std::istreambuf_iterator<char>(a)), {}),
+      cb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(ca, cb);
+  EXPECT_FALSE(ca.empty());
+}

@@ -1,0 +1,159 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/kmeans.h"
+#include "core/pca.h"
+#include "core/pfa.h"
+#include "core/random.h"
+
+using namespace markerlab;
+
+TEST(Pca, ComponentsForAKnownSpectrum) {
+  Eigen::VectorXd spectrum(5);
+  spectrum << 50, 30, 15, 4, 1;  // cumulative 0.50 0.80 0.95 0.99 1.00
+  EXPECT_EQ(componentsForVariance(spectrum, 0.98), 4);
+  EXPECT_EQ(componentsForVariance(spectrum, 0.95), 3);  // exactly met: no extra component
+  EXPECT_EQ(componentsForVariance(spectrum, 0.50), 1);
+  EXPECT_EQ(componentsForVariance(spectrum, 1.0), 5);
+}
+
+TEST(Pca, FindsTheVarianceOfIndependentFeatures) {
+  // Three features with standard deviations 10, 3 and 1 along the axes: the eigenvalues are
+  // their variances, the eigenvectors the axes.
+  Random random(1);
+  const int frames = 20000;
+  Eigen::MatrixXd samples(frames, 3);
+  for (int f = 0; f < frames; ++f)
+    samples.row(f) << 10 * random.normal() + 5, 3 * random.normal(), random.normal() - 2;
+  const PcaResult pca = principalComponents(samples, 0.98);
+  EXPECT_NEAR(pca.eigenvalues[0], 100.0, 3.0);
+  EXPECT_NEAR(pca.eigenvalues[1], 9.0, 0.3);
+  EXPECT_NEAR(pca.eigenvalues[2], 1.0, 0.05);
+  EXPECT_EQ(pca.q, 2);  // (100 + 9) / 110 = 0.991
+  EXPECT_NEAR(std::abs(pca.components(0, 0)), 1.0, 1e-3);
+  EXPECT_NEAR(std::abs(pca.components(1, 1)), 1.0, 1e-3);
+  EXPECT_GT(pca.components(0, 0), 0.0);  // sign-normalised
+}
+
+TEST(KMeans, SeparatesWellSeparatedClusters) {
+  // Three tight blobs far apart. Started with one seed in each, Lloyd finds them; from random
+  // starts it may settle in a local optimum (two seeds in one blob), which is why the poster
+  // runs 1000 restarts, but every result is a fixed point: each point sits in the cluster of
+  // its nearest centroid and each centroid is its members' mean.
+  Random random(2);
+  PointMatrix points(30, 2);
+  const double centres[3][2] = {{0, 0}, {100, 0}, {0, 100}};
+  for (int i = 0; i < 30; ++i)
+    points.row(i) << centres[i % 3][0] + random.normal(), centres[i % 3][1] + random.normal();
+  const KMeansResult seeded = kMeansFrom(points, {4, 3, 5});  // blobs 1, 0, 2
+  EXPECT_TRUE(seeded.converged);
+  for (int i = 0; i < 30; ++i)
+    EXPECT_EQ(seeded.assignment[i], (i % 3 == 1) ? 0 : (i % 3 == 0) ? 1 : 2);
+  int found = 0;
+  for (int restart = 0; restart < 50; ++restart) {
+    Random r(9, 3, static_cast<std::uint64_t>(restart));
+    const KMeansResult km = kMeans(points, 3, r);
+    ASSERT_TRUE(km.converged);
+    for (int i = 0; i < 30; ++i) {
+      int nearest = 0;
+      for (int c = 1; c < 3; ++c)
+        if ((points.row(i) - km.centroids.row(c)).squaredNorm() <
+            (points.row(i) - km.centroids.row(nearest)).squaredNorm())
+          nearest = c;
+      EXPECT_EQ(km.assignment[i], nearest);
+    }
+    bool blobs = true;
+    for (int i = 0; i < 30; ++i) blobs = blobs && km.assignment[i] == km.assignment[i % 3];
+    found += blobs && std::set<int>(km.assignment.begin(), km.assignment.end()).size() == 3;
+  }
+  EXPECT_GE(found, 25);  // most random starts find the blobs
+}
+
+TEST(KMeans, RepresentativeIsTheMemberClosestToTheMean) {
+  // One cluster on a line: 0, 1, 2, 10 -> mean 3.25 -> closest member is 2 (index 2).
+  PointMatrix points(4, 1);
+  points << 0, 1, 2, 10;
+  const KMeansResult km = kMeansFrom(points, {3});
+  ASSERT_EQ(km.representatives.size(), 1u);
+  EXPECT_EQ(km.representatives[0], 2);
+  EXPECT_NEAR(km.centroids(0, 0), 3.25, 1e-15);
+  // Two clusters from starts 0 and 10: {0,1,2} and {10}; representatives 1 and 3.
+  const KMeansResult two = kMeansFrom(points, {0, 3});
+  EXPECT_EQ(two.representatives, (std::vector<int>{1, 3}));
+}
+
+TEST(KMeans, DrawDistinctGivesDistinctIndicesAndIsReproducible) {
+  Random a(5, 1, 2), b(5, 1, 2);
+  const auto x = drawDistinct(100, 40, a), y = drawDistinct(100, 40, b);
+  EXPECT_EQ(x, y);
+  EXPECT_EQ(std::set<int>(x.begin(), x.end()).size(), 40u);
+}
+
+TEST(Pfa, EitherMarkerOfAPairBringsInBoth) {
+  // Markers 0 and 1 are a pair (group 0), marker 2 and marker 3 are midline (groups 1, 2).
+  FeatureGroups groups;
+  groups.groupCount = 3;
+  groups.groupOfFeature = {0, 0, 0, 0, 0, 0, 1, 1, 1, 2, 2, 2};
+  // Representatives: the y feature of marker 1 only, and the z feature of marker 2.
+  EXPECT_EQ(selectedGroups({4, 8}, groups), (std::vector<int>{0, 1}));
+  // Two features of the same marker count once; -1 (a cluster without members) is skipped.
+  EXPECT_EQ(selectedGroups({9, 10, -1}, groups), (std::vector<int>{2}));
+}
+
+TEST(Pfa, RestartIsAFunctionOfSeedKAndRestartIndex) {
+  Random random(8);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(12, 3);
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 3; ++j) rows(i, j) = random.normal();
+  FeatureGroups groups;
+  groups.groupCount = 4;
+  for (int f = 0; f < 12; ++f) groups.groupOfFeature.push_back(f / 3);
+  // The same (seed, k, r) always gives the same selection, and it equals k-means started from
+  // the rows that generator draws.
+  const auto a = pfaRestart(rows, groups, 3, 17, 5, 300);
+  EXPECT_EQ(a, pfaRestart(rows, groups, 3, 17, 5, 300));
+  Random same(17, 3, 5);
+  const KMeansResult km = kMeansFrom(rows, drawDistinct(12, 3, same));
+  EXPECT_EQ(a, selectedGroups(km.representatives, groups));
+}
+
+TEST(Pfa, MostStableRestartHasTheHighestSumOfGroupFrequencies) {
+  const std::vector<std::vector<int>> selections = {{0, 1}, {0, 2}, {1, 2}, {0, 1}};
+  std::vector<int> count(3, 0);
+  for (const auto& s : selections)
+    for (int g : s) ++count[g];
+  // counts: g0 = 3, g1 = 3, g2 = 2 -> sums 6, 5, 5, 6 -> restart 0 (lowest index of the tie).
+  long long score = 0;
+  EXPECT_EQ(mostStableRestart(selections, count, &score), 0);
+  EXPECT_EQ(score, 6);
+  const std::vector<std::vector<int>> other = {{2}, {0, 1, 2}};
+  EXPECT_EQ(mostStableRestart(other, count), 1);
+}
+
+TEST(Pfa, SweepIsIdenticalForAnyThreadCount) {
+  Random random(4);
+  Eigen::MatrixXd components(30, 4);
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 4; ++j) components(i, j) = random.normal();
+  FeatureGroups groups;
+  groups.groupCount = 6;  // ten markers: 5 groups of pairs... simply 5 features per group
+  for (int f = 0; f < 30; ++f) groups.groupOfFeature.push_back(f / 5);
+  PfaOptions one;
+  one.restarts = 64;
+  one.threads = 1;
+  PfaOptions two = one;
+  two.threads = 2;
+  const PfaSweep a = runPfa(components, groups, one), b = runPfa(components, groups, two);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t s = 0; s < a.steps.size(); ++s) {
+    EXPECT_EQ(a.steps[s].groupCount, b.steps[s].groupCount);
+    EXPECT_EQ(a.steps[s].stableGroups, b.steps[s].stableGroups);
+    EXPECT_EQ(a.steps[s].stableRestart, b.steps[s].stableRestart);
+  }
+  // The sweep stops at the first k whose stable set holds every group.
+  EXPECT_TRUE(a.complete);
+  EXPECT_EQ(static_cast<int>(a.steps.back().stableGroups.size()), groups.groupCount);
+  for (std::size_t s = 0; s + 1 < a.steps.size(); ++s)
+    EXPECT_LT(static_cast<int>(a.steps[s].stableGroups.size()), groups.groupCount);
+}

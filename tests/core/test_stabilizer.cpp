@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "core/marker_data.h"
+#include "core/random.h"
+#include "core/stabilizer.h"
+
+using namespace markerlab;
+
+namespace {
+
+Eigen::Matrix3d rotationAbout(const Eigen::Vector3d& axis, double radians) {
+  return Eigen::AngleAxisd(radians, axis.normalized()).toRotationMatrix();
+}
+
+}  // namespace
+
+TEST(Stabilizer, FitRigidRecoversAKnownMotionExactly) {
+  Random random(7);
+  Eigen::Matrix3Xd points(3, 5);
+  for (int i = 0; i < points.cols(); ++i)
+    points.col(i) << 100 * random.uniform(), 100 * random.uniform(), 100 * random.uniform();
+  const Eigen::Matrix3d r = rotationAbout({0.3, -1.0, 0.2}, 0.7);
+  const Eigen::Vector3d t(12.5, -300.0, 1500.0);
+  const Eigen::Matrix3Xd moved = (r * points).colwise() + t;
+  const RigidTransform fit = fitRigid(moved, points);  // undo the motion
+  EXPECT_LT((fit.rotation - r.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((fit.translation - (-r.transpose() * t)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(fit.rotation.determinant(), 1.0, 1e-12);
+}
+
+TEST(Stabilizer, NeverReturnsAReflection) {
+  // Mirror-imaged points: the best proper rotation, not the reflection, must come back.
+  Eigen::Matrix3Xd a(3, 4), b(3, 4);
+  a << 0, 1, 0, 0,  //
+      0, 0, 1, 0,   //
+      0, 0, 0, 1;
+  b = a;
+  b.row(0) *= -1.0;
+  EXPECT_NEAR(fitRigid(a, b).rotation.determinant(), 1.0, 1e-12);
+}
+
+TEST(Stabilizer, RemovesRigidHeadMotionFromEveryMarker) {
+  // Four head markers and two face markers that move only by a known "expression".
+  const int frames = 50;
+  Eigen::Matrix3Xd rest(3, 6);
+  rest << 0, 80, -80, 0, 20, -20,  //
+      120, 60, 60, 0, -40, -40,    //
+      30, -20, -20, 100, 90, 90;
+  FrameMatrix positions(frames, 18);
+  FrameMatrix expected(frames, 18);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Matrix3d r = rotationAbout({std::sin(f), 1.0, 0.3 * f}, 0.02 * f);
+    const Eigen::Vector3d t(f * 1.5, 1500 - f, 200 + 0.3 * f * f);
+    for (int m = 0; m < 6; ++m) {
+      Eigen::Vector3d p = rest.col(m);
+      if (m >= 4) p.y() -= 0.2 * f;  // the jaw opens
+      expected.block<1, 3>(f, 3 * m) = p.transpose();
+      positions.block<1, 3>(f, 3 * m) = (r * p + t).transpose();
+    }
+  }
+  positions.block<1, 3>(10, 3 * 5).setConstant(std::nan(""));  // a gap stays a gap
+  const StabilisedTake s = stabilise(positions, {0, 1, 2, 3}, rest.leftCols(4));
+  EXPECT_EQ(s.framesSkipped, 0);
+  EXPECT_LT(s.headResidualRmsMm, 1e-9);
+  for (int f = 0; f < frames; ++f)
+    for (int m = 0; m < 6; ++m) {
+      if (f == 10 && m == 5) {
+        EXPECT_FALSE(sampleValid(s.positionsMm, f, m));
+        continue;
+      }
+      EXPECT_LT((s.positionsMm.block<1, 3>(f, 3 * m) - expected.block<1, 3>(f, 3 * m))
+                    .cwiseAbs()
+                    .maxCoeff(),
+                1e-9)
+          << "frame " << f << " marker " << m;
+    }
+}
+
+TEST(Stabilizer, FramesWithFewerThanThreeHeadMarkersAreSkippedAndCounted) {
+  Eigen::Matrix3Xd rest = Eigen::Matrix3Xd::Random(3, 4) * 100;
+  FrameMatrix positions(3, 12);
+  for (int f = 0; f < 3; ++f)
+    for (int m = 0; m < 4; ++m) positions.block<1, 3>(f, 3 * m) = rest.col(m).transpose();
+  positions.block<1, 6>(1, 0).setConstant(std::nan(""));  // two of four head markers lost
+  const StabilisedTake s = stabilise(positions, {0, 1, 2, 3}, rest);
+  EXPECT_EQ(s.framesSkipped, 1);  // two valid head markers cannot fix a rotation
+  EXPECT_EQ(s.frameValid, (std::vector<char>{1, 0, 1}));
+  EXPECT_FALSE(sampleValid(s.positionsMm, 1, 3));  // left out, not zero-filled
+  EXPECT_TRUE(sampleValid(s.positionsMm, 2, 3));
+}
