@@ -15,23 +15,55 @@ namespace markerlab {
 
 namespace {
 
-// The reference head pose: the basis neutral frame (Curio et al.: the neutral face defines the
-// head frame), else the take's first frame with every head marker valid. If the neutral frame
-// lacks a head marker, the nearest frame that has them all.
+// The reference head pose: the head markers at the basis take's neutral frame (the neutral
+// face defines the head frame), else at the take's first frame with 3 or more valid head
+// markers. A head marker missing there is brought in from the nearest frame that has it,
+// moved onto the reference by a rigid fit on the markers the two frames share, so that every
+// head marker can take part in stabilising the frames where it is seen.
 Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<int>& head,
                                int preferredFrame, const std::string& what) {
   const int frames = static_cast<int>(positions.rows());
-  auto complete = [&](int f) {
-    for (int m : head)
-      if (!sampleValid(positions, f, m)) return false;
-    return true;
+  auto validCount = [&](int f) {
+    int n = 0;
+    for (int m : head) n += sampleValid(positions, f, m);
+    return n;
   };
-  for (int offset = 0; offset < frames; ++offset)
-    for (int f : {preferredFrame - offset, preferredFrame + offset})
-      if (f >= 0 && f < frames && complete(f)) return markerColumns(positions, f, head);
-  throw InputError(what +
-                   ": no frame has every head marker valid, so there is no reference "
-                   "head pose for stabilisation");
+  int frame = -1;
+  if (preferredFrame >= 0 && preferredFrame < frames && validCount(preferredFrame) >= 3)
+    frame = preferredFrame;
+  for (int f = std::max(0, preferredFrame); frame < 0 && f < frames; ++f)
+    if (validCount(f) >= 3) frame = f;
+  if (frame < 0)
+    throw InputError(what +
+                     ": no frame has 3 valid head markers, so there is no reference "
+                     "head pose for stabilisation");
+  Eigen::Matrix3Xd reference = markerColumns(positions, frame, head);
+  for (std::size_t h = 0; h < head.size(); ++h) {
+    if (reference.col(static_cast<int>(h)).allFinite()) continue;
+    for (int offset = 1; offset < frames; ++offset) {
+      bool found = false;
+      for (int f : {frame - offset, frame + offset}) {
+        if (f < 0 || f >= frames || !sampleValid(positions, f, head[h])) continue;
+        std::vector<int> shared;
+        for (std::size_t o = 0; o < head.size(); ++o)
+          if (o != h && reference.col(static_cast<int>(o)).allFinite() &&
+              sampleValid(positions, f, head[o]))
+            shared.push_back(static_cast<int>(o));
+        if (shared.size() < 3) continue;
+        Eigen::Matrix3Xd from(3, shared.size()), to(3, shared.size());
+        for (std::size_t i = 0; i < shared.size(); ++i) {
+          from.col(static_cast<int>(i)) = positions.block<1, 3>(f, 3 * head[shared[i]]).transpose();
+          to.col(static_cast<int>(i)) = reference.col(shared[i]);
+        }
+        reference.col(static_cast<int>(h)) =
+            fitRigid(from, to).apply(positions.block<1, 3>(f, 3 * head[h]).transpose());
+        found = true;
+        break;
+      }
+      if (found) break;
+    }
+  }
+  return reference;
 }
 
 FrameMatrix faceColumns(const FrameMatrix& positions, const std::vector<int>& face) {
@@ -162,6 +194,11 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     std::vector<int> all(faceCount);
     std::iota(all.begin(), all.end(), 0);
     for (std::size_t t = 0; t < takes.size(); ++t) {
+      // A frame without a single valid face marker has no weights to compare: it is left out
+      // like a frame that could not be stabilised, not counted as a perfect match.
+      for (int f = 0; f < takes[t].face.rows(); ++f)
+        if (takes[t].stabilised.frameValid[f] && !takes[t].face.row(f).array().isFinite().any())
+          takes[t].stabilised.frameValid[f] = 0;
       FrameMatrix d = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
       out.referenceWeights.push_back(solveTakeWeights(*solver, d, takes[t].stabilised.frameValid,
                                                       all, &out.solverNotConverged));
@@ -267,7 +304,11 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   parallelFor(0, static_cast<int>(sets.size()), parameters.pfa.threads, [&](int s) {
     if (progress) progress->throwIfCancelled();
     if (out.metric == ErrorMetric::ReconstructionMm) {
-      setError[s] = reconstructionErrorMm(completeFace, *sets[s]);
+      // The complete set predicts itself: 0 by definition, even where too few frames would
+      // leave the affine map undetermined.
+      setError[s] = static_cast<int>(sets[s]->size()) == faceCount
+                        ? 0.0
+                        : reconstructionErrorMm(completeFace, *sets[s]);
       return;
     }
     double squared = 0.0;

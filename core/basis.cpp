@@ -38,12 +38,14 @@ bool withinTolerance(const FrameMatrix& face, int frame, const Eigen::VectorXd& 
   const Eigen::VectorXd smoothed = meanOverFrames(face, std::max(0, frame - kSmoothing),
                                                   std::min(frames - 1, frame + kSmoothing));
   const int markers = static_cast<int>(face.cols() / 3);
+  int compared = 0;
   for (int m = 0; m < markers; ++m) {
     if (!std::isfinite(smoothed[3 * m]) || !std::isfinite(reference[3 * m])) continue;
     const double d = (smoothed.segment<3>(3 * m) - reference.segment<3>(3 * m)).norm();
     if (d > toleranceMm) return false;
+    ++compared;
   }
-  return true;
+  return compared > 0;  // a frame with nothing to compare is no evidence of a hold
 }
 
 }  // namespace
@@ -56,6 +58,9 @@ BasisHold findHold(const FrameMatrix& face, double rateHz, int frame, const Basi
   const int cap = std::max(0, static_cast<int>(std::floor(window.holdMaxSeconds * rateHz)));
   const Eigen::VectorXd reference = meanOverFrames(face, std::max(0, frame - kSmoothing),
                                                    std::min(frames - 1, frame + kSmoothing));
+  if (!reference.array().isFinite().any())
+    throw InputError("no face marker is valid within 2 frames of basis frame " +
+                     std::to_string(frame) + " (frames without 3 head markers are gaps too)");
   BasisHold hold{frame, frame};
   while (hold.first > 0 && frame - (hold.first - 1) <= cap &&
          withinTolerance(face, hold.first - 1, reference, window.holdToleranceMm))

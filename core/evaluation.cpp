@@ -34,10 +34,8 @@ double reconstructionErrorMm(const FrameMatrix& face, const std::vector<int>& se
   const int trainFrames = frames / 2;
   const int testFrames = frames - trainFrames;
   const int inputs = 1 + 3 * static_cast<int>(selectedMarkers.size());
-  if (trainFrames < inputs)
-    throw InputError("reconstruction error: " + std::to_string(trainFrames) +
-                     " training frames are too few for " + std::to_string(inputs - 1) +
-                     " input coordinates");
+  // Fewer training frames than inputs: the map is not determined, so neither is the error.
+  if (trainFrames < inputs || testFrames < 1) return std::numeric_limits<double>::quiet_NaN();
   auto design = [&](int first, int count) {
     Eigen::MatrixXd x(count, inputs);
     x.col(0).setOnes();

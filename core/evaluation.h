@@ -1,7 +1,7 @@
 #pragma once
 // How good a marker set is: the MSE of the blendshape weights it yields against the weights of
 // the complete set (the poster's Figure 2), or, for a plain capture without scans, how well it
-// predicts the other markers (mm). And which set is best: low error with few markers.
+// predicts all face markers (mm). And which set is best: low error with few markers.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -20,8 +20,9 @@ double weightRmse(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& truth);
 
 // Marker reconstruction error (mm): predicts every face marker from `selectedMarkers` by an
 // affine least-squares map fitted on the first half of the frames and measured on the second
-// half, as the RMS 3D distance over frames and face markers. `face`: complete frames only,
-// frames x 3 * faceMarkers, in time order.
+// half, as the RMS 3D distance over frames and all face markers (the selected ones are
+// reproduced exactly, as in use). `face`: complete frames only, frames x 3 * faceMarkers, in
+// time order. NaN when the first half has fewer frames than the map has inputs.
 double reconstructionErrorMm(const FrameMatrix& face, const std::vector<int>& selectedMarkers);
 
 enum class BestSetRuleKind { Knee, Threshold };

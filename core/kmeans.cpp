@@ -57,27 +57,30 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
       r.centroids.row(r.assignment[i]) += points.row(i);
       ++counts[r.assignment[i]];
     }
+    for (int c = 0; c < k; ++c)
+      if (counts[c] > 0) r.centroids.row(c) /= counts[c];
+    // Empty clusters, after every mean is final: each takes over the point worst served by its
+    // cluster, from a cluster that keeps at least one other point, and that donor's mean
+    // loses the point. A point already on its centroid (distance 0: duplicate rows, k above
+    // the number of distinct rows) is served perfectly; moving it would only cycle, so the
+    // cluster stays empty.
     for (int c = 0; c < k; ++c) {
-      if (counts[c] > 0) {
-        r.centroids.row(c) /= counts[c];
-        continue;
-      }
-      // Empty cluster: take over the point worst served by its cluster, from a cluster that
-      // keeps at least one other point.
+      if (counts[c] > 0) continue;
       int farthest = -1;
       for (int i = 0; i < n; ++i)
         if (counts[r.assignment[i]] > 1 &&
             (farthest < 0 || distanceToOwn[i] > distanceToOwn[farthest]))
           farthest = i;
-      if (farthest < 0) continue;
-      --counts[r.assignment[farthest]];
+      if (farthest < 0 || !(distanceToOwn[farthest] > 0.0)) continue;
+      const int donor = r.assignment[farthest];
+      r.centroids.row(donor) =
+          (r.centroids.row(donor) * counts[donor] - points.row(farthest)) / (counts[donor] - 1);
+      --counts[donor];
       r.assignment[farthest] = c;
       counts[c] = 1;
       distanceToOwn[farthest] = 0.0;
       r.centroids.row(c) = points.row(farthest);
     }
-    // Means of clusters that gave up a point to an empty one are recomputed next iteration
-    // from the assignment, which is all that matters for convergence.
   }
   if (r.iterations > options.maxIterations) r.iterations = options.maxIterations;
   // The means of the final assignment (a re-seed or the iteration cap can leave the centroids

@@ -25,7 +25,9 @@ void parallelFor(int begin, int end, int threads, const std::function<void(int)>
   // writing results by index, not from the schedule.
   std::atomic<int> next{begin};
   std::atomic<bool> failed{false};
+  // The exception of the lowest index wins, so the message does not depend on the schedule.
   std::exception_ptr error;
+  int errorIndex = end;
   std::mutex errorMutex;
   auto work = [&] {
     for (;;) {
@@ -36,14 +38,18 @@ void parallelFor(int begin, int end, int threads, const std::function<void(int)>
         body(i);
       } catch (...) {
         std::lock_guard lock(errorMutex);
-        if (!error) error = std::current_exception();
+        if (i < errorIndex) error = std::current_exception(), errorIndex = i;
         failed.store(true, std::memory_order_relaxed);
       }
     }
   };
   std::vector<std::thread> pool;
   pool.reserve(workers - 1);
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  try {
+    for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  } catch (...) {
+    // No more threads to be had: the ones running and this one finish the work.
+  }
   work();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);

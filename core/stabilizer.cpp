@@ -1,5 +1,6 @@
 #include "stabilizer.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
@@ -25,6 +26,16 @@ RigidTransform fitRigid(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to
   t.rotation = svd.matrixU() * d * svd.matrixV().transpose();
   t.translation = toMean - t.rotation * fromMean;
   return t;
+}
+
+bool collinear(const Eigen::Matrix3Xd& points) {
+  const Eigen::Matrix3Xd centred = points.colwise() - points.rowwise().mean();
+  const Eigen::Vector3d spread =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(centred * centred.transpose())
+          .eigenvalues();  // ascending
+  // Within about 1 % of their extent of a line (or a point), the markers leave the rotation
+  // about that line to the noise.
+  return !(spread[1] > 1e-4 * spread[2]);
 }
 
 Eigen::Matrix3Xd markerColumns(const FrameMatrix& positions, int frame,
@@ -55,7 +66,7 @@ StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& h
       to.col(used) = reference.col(static_cast<int>(h));
       ++used;
     }
-    if (used < 3) {
+    if (used < 3 || collinear(from.leftCols(used))) {
       out.positionsMm.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
       ++out.framesSkipped;
       continue;

@@ -20,10 +20,14 @@ struct RigidTransform {
 // corresponding points; at least 3 are needed.
 RigidTransform fitRigid(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to);
 
+// True when the points lie on a line (or coincide) to within about 1 % of their extent: no
+// rotation can be fitted to them.
+bool collinear(const Eigen::Matrix3Xd& points);
+
 struct StabilisedTake {
   FrameMatrix positionsMm;         // every marker of the input, in the reference frame
   std::vector<char> frameValid;    // 0 where the frame could not be stabilised (all NaN)
-  int framesSkipped = 0;           // frames with fewer than 3 valid head markers
+  int framesSkipped = 0;           // fewer than 3 valid head markers, or all of them on a line
   double headResidualRmsMm = 0.0;  // RMS distance of aligned head markers from the reference
   double headResidualMaxMm = 0.0;
 };

@@ -51,6 +51,8 @@ void validateActor(const Actor& actor) {
                          std::to_string(*m.vertex) + ", but the neutral scan has " +
                          std::to_string(scans->vertexCount()) + " vertices");
   }
+  if (actor.basis && actor.basis->shapeFrames.empty())
+    throw InputError("actor '" + actor.name + "': the basis lists no shapes");
   if (actor.scans && actor.basis) {
     std::set<std::string> basisShapes;
     for (const auto& [shape, frame] : actor.basis->shapeFrames) {

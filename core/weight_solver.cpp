@@ -70,7 +70,19 @@ void BoxQpSolver::resize(int n) {
   rhs_.resize(n);
   z_.resize(n);
   gradient_.resize(n);
+  gradientError_.resize(n);
   free_.reserve(n);
+}
+
+// A multiplier is taken as zero when it is within the rounding error of computing it,
+// 4 n eps (sum_j |H_ij w_j| + |c_i|): a looser tolerance would let the nearly flat directions
+// of a small marker set (curvature = the ridge alone) stop short by tolerance / ridge, and
+// the answer would depend on the warm start.
+void BoxQpSolver::gradientError(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
+                                const Eigen::VectorXd& w) {
+  const double scale = 4.0 * static_cast<double>(c.size()) * std::numeric_limits<double>::epsilon();
+  gradientError_.noalias() = H.cwiseAbs() * w.cwiseAbs();
+  gradientError_ = scale * (gradientError_ + c.cwiseAbs());
 }
 
 // z = the minimiser over the free variables with the bound ones held at their values in w.
@@ -100,6 +112,7 @@ bool BoxQpSolver::solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
 int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower,
                        double upper, Eigen::VectorXd& w, std::vector<signed char>& state) {
   const int n = static_cast<int>(c.size());
+  if (n == 0) return 1;
   if (factor_.rows() < n) resize(n);
   // Block principal pivoting (Judice & Pires 1994; Kim & Park 2011 for NNLS): exchange every
   // infeasible variable at once, which usually ends in two or three factorisations even when
@@ -108,7 +121,6 @@ int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, doubl
   // marker sets) the primal active-set method below finishes from where it stands; its
   // objective decreases monotonically, so it cannot cycle. Both end on the same exact
   // KKT point, which is unique because H is positive definite.
-  const double tolerance = 1e-13 * (H.diagonal().cwiseAbs().maxCoeff() + c.cwiseAbs().maxCoeff());
   const double slack = 1e-12 * (1.0 + (std::isfinite(upper) ? std::abs(upper) : 0.0) +
                                 (std::isfinite(lower) ? std::abs(lower) : 0.0));
   int fewestInfeasible = n + 1;
@@ -121,10 +133,11 @@ int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, doubl
     if (!solveFree(H, c, w, state)) throw Error("weight solver: Gram matrix not positive definite");
     gradient_.noalias() = H * z_;
     gradient_ -= c;
+    gradientError(H, c, z_);
     int infeasible = 0;
     auto isInfeasible = [&](int i) {
       if (state[i] == 0) return z_[i] < lower - slack || z_[i] > upper + slack;
-      return state[i] < 0 ? gradient_[i] < -tolerance : gradient_[i] > tolerance;
+      return state[i] < 0 ? gradient_[i] < -gradientError_[i] : gradient_[i] > gradientError_[i];
     };
     for (int i = 0; i < n; ++i)
       if (isInfeasible(i)) ++infeasible;
@@ -170,7 +183,6 @@ int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd&
   const int n = static_cast<int>(c.size());
   // Multipliers smaller than this are taken as zero: it keeps round-off from freeing and
   // re-binding the same variable forever.
-  const double tolerance = 1e-13 * (H.diagonal().cwiseAbs().maxCoeff() + c.cwiseAbs().maxCoeff());
   const int maxIterations = 20 * n + 100;
   for (int iteration = 1; iteration <= maxIterations; ++iteration) {
     if (!solveFree(H, c, w, state)) throw Error("weight solver: Gram matrix not positive definite");
@@ -189,6 +201,7 @@ int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd&
       w = z_;
       gradient_.noalias() = H * w;
       gradient_ -= c;
+      gradientError(H, c, w);
       // Release every bound variable whose multiplier has the wrong sign, not only the worst:
       // with noisy data many near-zero weights change side from one frame to the next, and
       // one release per iteration would cost a factorisation each. The minimiser over the
@@ -198,7 +211,7 @@ int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd&
         // At the lower bound the objective must not fall when w_i grows (gradient >= 0); at the
         // upper bound it must not fall when w_i shrinks (gradient <= 0).
         const double violation = state[i] < 0 ? -gradient_[i] : state[i] > 0 ? gradient_[i] : 0.0;
-        if (violation > tolerance) state[i] = 0, released = true;
+        if (violation > gradientError_[i]) state[i] = 0, released = true;
       }
       if (!released) return iteration;
       continue;

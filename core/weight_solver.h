@@ -42,7 +42,8 @@ class BoxQpSolver {
   bool solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w,
                  const std::vector<signed char>& state);
   Eigen::MatrixXd factor_;
-  Eigen::VectorXd rhs_, z_, gradient_;
+  void gradientError(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w);
+  Eigen::VectorXd rhs_, z_, gradient_, gradientError_;
   std::vector<int> free_;
 };
 

@@ -83,6 +83,27 @@ TEST(FacialSing, PlainCaptureIsJudgedByReconstructionError) {
   EXPECT_LT(a.sweep.back().error, 1e-6);
   EXPECT_GT(a.sweep.front().error, 2.0);
   EXPECT_LT(a.sweep[a.best].error, a.sweep.front().error);
-  std::printf("Facial-Sing: q %d, %zu k values, best %zu markers at %.3f mm\n", a.q,
-              a.sweep.size(), a.sweep[a.best].faceMarkers.size(), a.sweep[a.best].error);
+  std::printf("Facial-Sing: q %d, %zu k values, best %zu markers at %.3f mm\n", a.q, a.sweep.size(),
+              a.sweep[a.best].faceMarkers.size(), a.sweep[a.best].error);
+}
+
+TEST(FacialSing, AShortPlainCaptureLeavesLargeSetsUndeterminedInsteadOfFailing) {
+  MARKERLAB_REQUIRE_DATA(data);
+  Study study = readStudy(data / "facial-sing" / "facial-sing.study.json");
+  Take& take = study.actors[0].takes[0];
+  take.positionsMm = FrameMatrix(take.positionsMm.topRows(80));  // 40 training frames
+  AnalysisParameters p;
+  p.pfa.restarts = 10;
+  const ActorAnalysis a = analyzeActor(study.actors[0], p);
+  ASSERT_TRUE(a.sweepComplete);
+  EXPECT_EQ(a.sweep.back().error, 0.0);  // the complete set predicts itself
+  bool undetermined = false;
+  for (const auto& s : a.sweep)
+    if (s.faceMarkers.size() * 3 + 1 > 40 && s.faceMarkers.size() < 31) {
+      EXPECT_TRUE(std::isnan(s.error)) << s.faceMarkers.size() << " markers";
+      undetermined = true;
+    }
+  EXPECT_TRUE(undetermined);
+  ASSERT_GE(a.best, 0);
+  EXPECT_TRUE(std::isfinite(a.sweep[a.best].error));
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/basis.h"
+#include "core/error.h"
 #include "core/evaluation.h"
 #include "core/random.h"
 
@@ -104,4 +105,19 @@ TEST(Basis, ShapesAreHoldMeansMinusTheNeutral) {
             1e-12);
   EXPECT_EQ(b.neutralHold.first, 0);
   EXPECT_EQ(b.shapeHolds[0].last, 59);
+}
+
+TEST(Basis, ABasisFrameWithoutAnyValidFaceMarkerIsAnError) {
+  FrameMatrix face = FrameMatrix::Zero(100, 3);
+  for (int f = 48; f <= 52; ++f) face.row(f).setConstant(std::nan(""));
+  EXPECT_THROW(findHold(face, 100.0, 50, {}), InputError);
+  // One valid frame nearby is enough to define the reference.
+  face.row(52).setZero();
+  EXPECT_NO_THROW(findHold(face, 100.0, 50, {}));
+}
+
+TEST(Evaluation, ReconstructionErrorIsUndefinedWithTooFewFrames) {
+  FrameMatrix face = FrameMatrix::Random(10, 12);  // 5 training frames, 1 + 9 inputs
+  EXPECT_TRUE(std::isnan(reconstructionErrorMm(face, {0, 1, 2})));
+  EXPECT_TRUE(std::isfinite(reconstructionErrorMm(face, {0})));
 }

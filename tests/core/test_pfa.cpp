@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "core/kmeans.h"
@@ -81,6 +82,40 @@ TEST(KMeans, RepresentativeIsTheMemberClosestToTheMean) {
   // Two clusters from starts 0 and 10: {0,1,2} and {10}; representatives 1 and 3.
   const KMeansResult two = kMeansFrom(points, {0, 3});
   EXPECT_EQ(two.representatives, (std::vector<int>{1, 3}));
+}
+
+TEST(KMeans, AnEmptyClusterTakesTheWorstServedPointAndTheDonorMeanLosesIt) {
+  // Points 0, 1, 2 and 10 on a line; starts at 0, 1 and 2 (centroids 0, 1, 2). Iteration 1:
+  // {0}, {1}, {2, 10} -> means 0, 1, 6. Iteration 2: 2 goes to 1's cluster (|2-1| < |2-6|)
+  // -> {0}, {1, 2}, {10} -> means 0, 1.5, 10, then stable.
+  PointMatrix line(4, 1);
+  line << 0, 1, 2, 10;
+  const KMeansResult km = kMeansFrom(line, {0, 1, 2});
+  EXPECT_EQ(km.assignment, (std::vector<int>{0, 1, 1, 2}));
+  EXPECT_DOUBLE_EQ(km.centroids(1, 0), 1.5);
+  // Now a start that empties a cluster: two seeds on the same value (rows 0 and 1 are both 0).
+  PointMatrix twins(4, 1);
+  twins << 0, 0, 5, 9;
+  // Seeds rows 0, 1 (both 0) and 2: row 1 ties to cluster 0, cluster 1 is empty. The point
+  // worst served is 9 (cluster 2, mean (5+9)/2 = 7, distance 2 from... its own centroid 5 at
+  // assignment time: distance 16). It moves to cluster 1 and cluster 2 keeps 5: the means must
+  // be 0, 9, 5 and not the donor's stale (5 + 9) / 1.
+  const KMeansResult r = kMeansFrom(twins, {0, 1, 2});
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.assignment, (std::vector<int>{0, 0, 2, 1}));
+  EXPECT_DOUBLE_EQ(r.centroids(1, 0), 9.0);
+  EXPECT_DOUBLE_EQ(r.centroids(2, 0), 5.0);
+}
+
+TEST(KMeans, DuplicateRowsAndKAboveTheDistinctRowsStillConverge) {
+  PointMatrix rows(6, 2);
+  rows << 0, 0, 0, 0, 1, 0, 0, 1, 1, 1, 2, 2;
+  const KMeansResult km = kMeansFrom(rows, {0, 1, 2, 3, 4, 5});
+  EXPECT_TRUE(km.converged);
+  EXPECT_LT(km.iterations, 5);
+  // The two identical rows share a cluster; the sixth cluster stays empty: no representative.
+  EXPECT_EQ(km.assignment[0], km.assignment[1]);
+  EXPECT_EQ(std::count(km.representatives.begin(), km.representatives.end(), -1), 1);
 }
 
 TEST(KMeans, DrawDistinctGivesDistinctIndicesAndIsReproducible) {

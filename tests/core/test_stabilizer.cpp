@@ -91,3 +91,19 @@ TEST(Stabilizer, FramesWithFewerThanThreeHeadMarkersAreSkippedAndCounted) {
   EXPECT_FALSE(sampleValid(s.positionsMm, 1, 3));  // left out, not zero-filled
   EXPECT_TRUE(sampleValid(s.positionsMm, 2, 3));
 }
+
+TEST(Stabilizer, CollinearHeadMarkersCannotFixARotation) {
+  Eigen::Matrix3Xd line(3, 3), triangle(3, 3);
+  line << 0, 50, 100, 0, 0.1, 0.2, 0, 0, 0;
+  triangle << 0, 50, 100, 0, 40, 0, 0, 0, 0;
+  EXPECT_TRUE(collinear(line));
+  EXPECT_FALSE(collinear(triangle));
+  FrameMatrix positions(2, 9);
+  for (int m = 0; m < 3; ++m) {
+    positions.block<1, 3>(0, 3 * m) = triangle.col(m).transpose();
+    positions.block<1, 3>(1, 3 * m) = line.col(m).transpose();
+  }
+  const StabilisedTake s = stabilise(positions, {0, 1, 2}, triangle);
+  EXPECT_EQ(s.frameValid, (std::vector<char>{1, 0}));
+  EXPECT_EQ(s.framesSkipped, 1);
+}

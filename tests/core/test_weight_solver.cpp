@@ -179,7 +179,9 @@ TEST(WeightSolver, UnderdeterminedSetsGiveAUniqueDeterministicAnswer) {
   const Eigen::VectorXd elsewhere = basis * Eigen::VectorXd::Constant(shapes, 0.9);
   b.solve(elsewhere.data(), other.data());  // b starts from a different active set
   b.solve(d.data(), wb.data());
-  EXPECT_LT((wa - wb).cwiseAbs().maxCoeff(), 1e-6);
+  // Multipliers are accepted as zero only within their rounding error, so both ends on the
+  // same active set and the same arithmetic.
+  EXPECT_LT((wa - wb).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_TRUE((wa.array() >= 0.0).all() && (wa.array() <= 1.0).all());
   double residual = 0;
   for (int m : set)
