@@ -1,0 +1,220 @@
+// Study and layout files: every inconsistency is an error naming the file and the culprit.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/analysis.h"
+#include "core/demo_study.h"
+#include "io/file_error.h"
+#include "io/layout_io.h"
+#include "io/results_io.h"
+#include "io/study_io.h"
+
+using namespace markerlab;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A tiny but complete study on disk: 3 head + 3 face markers, a 4-vertex scan with two
+// shapes, a 10-frame basis take and a 10-frame performance, all as plain text files.
+class StudyFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("markerlab_study_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write("a.layout.json", R"({"format": "markerlab-layout", "version": 1, "markers": [
+      {"name": "H1", "role": "head"}, {"name": "H2", "role": "head"}, {"name": "H3", "role": "head"},
+      {"name": "F_L", "role": "face", "mirror": "F_R", "vertex": 0},
+      {"name": "F_R", "role": "face", "mirror": "F_L", "vertex": 1},
+      {"name": "Chin", "role": "face", "vertex": 2}]})");
+    const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n";
+    write("neutral.obj", obj);
+    write("open.obj", obj);
+    write("smile.obj", obj);
+    std::string csv = "frame";
+    for (const char* m : {"H1", "H2", "H3", "F_L", "F_R", "Chin"})
+      for (const char* a : {"_X", "_Y", "_Z"}) csv += std::string(",") + m + a;
+    csv += "\n";
+    const double head[3][3] = {{0, 100, 0}, {80, 50, 0}, {-80, 50, 0}};
+    for (int f = 0; f < 10; ++f) {
+      csv += std::to_string(f);
+      for (const auto& h : head)
+        for (double v : h) csv += "," + std::to_string(v);
+      for (int m = 0; m < 3; ++m)
+        for (int a = 0; a < 3; ++a) csv += "," + std::to_string(10.0 * m + a + 0.5 * f * (m == a));
+      csv += "\n";
+    }
+    write("calibration.csv", csv);
+    write("performance.csv", csv);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path study(const std::string& basisFrames = R"("open": 3, "smile": 7)",
+                 const std::string& shapes = R"("open": "open.obj", "smile": "smile.obj")") {
+    return write("s.study.json", R"({"format": "markerlab-study", "version": 1, "actors": [
+      {"name": "A", "layout": "a.layout.json",
+       "scans": {"neutral": "neutral.obj", "shapes": {)" +
+                                     shapes + R"(}},
+       "basis": {"take": "calibration.csv", "neutral_frame": 0, "frames": {)" +
+                                     basisFrames + R"(}},
+       "takes": ["performance.csv"]}]})");
+  }
+  // The message of the FileError the study throws (empty if none).
+  std::string errorOf(const fs::path& path) {
+    try {
+      readStudy(path);
+    } catch (const FileError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST_F(StudyFiles, AValidStudyLoadsWithShapesInTheBasisOrder) {
+  const Study s = readStudy(study(R"("smile": 7, "open": 3)"));
+  ASSERT_EQ(s.actors.size(), 1u);
+  const Actor& a = s.actors[0];
+  ASSERT_TRUE(a.scans && a.basis && a.basisTake);
+  EXPECT_EQ(a.scans->shapeNames, (std::vector<std::string>{"smile", "open"}));
+  EXPECT_EQ(a.scans->vertexCount(), 4);
+  EXPECT_EQ(a.scans->triangles.rows(), 2);
+  EXPECT_EQ(a.basis->shapeFrames.at(0), (std::pair<std::string, int>{"smile", 7}));
+  EXPECT_EQ(a.takes.at(0).frameCount(), 10);
+}
+
+TEST_F(StudyFiles, BasisFrameOutsideItsTake) {
+  const std::string e = errorOf(study(R"("open": 3, "smile": 12)"));
+  EXPECT_TRUE(contains(e, "s.study.json")) << e;
+  EXPECT_TRUE(contains(e, "basis frame 12 of 'smile' is outside basis take")) << e;
+  EXPECT_TRUE(contains(e, "frames 0..9")) << e;
+}
+
+TEST_F(StudyFiles, BasisShapeWithoutScanAndScanWithoutBasisFrame) {
+  std::string e = errorOf(study(R"("open": 3, "smile": 7, "frown": 5)"));
+  EXPECT_TRUE(contains(e, "basis shape 'frown' has no scan")) << e;
+  e = errorOf(study(R"("open": 3)"));
+  EXPECT_TRUE(contains(e, "scan 'smile' has no basis frame")) << e;
+}
+
+TEST_F(StudyFiles, ScanWithAnotherVertexCount) {
+  write("smile.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string e = errorOf(study());
+  EXPECT_TRUE(contains(e, "scan of 'smile' has 3 vertices, the neutral 4")) << e;
+}
+
+TEST_F(StudyFiles, LayoutVertexOutsideTheScan) {
+  write("a.layout.json", R"({"format": "markerlab-layout", "version": 1, "markers": [
+      {"name": "H1", "role": "head"}, {"name": "H2", "role": "head"}, {"name": "H3", "role": "head"},
+      {"name": "F_L", "role": "face", "mirror": "F_R", "vertex": 0},
+      {"name": "F_R", "role": "face", "mirror": "F_L", "vertex": 9},
+      {"name": "Chin", "role": "face", "vertex": 2}]})");
+  const std::string e = errorOf(study());
+  EXPECT_TRUE(contains(e, "marker 'F_R' sits on vertex 9, but the neutral scan has 4 vertices"))
+      << e;
+}
+
+TEST_F(StudyFiles, MissingReferencedFileNamesTheStudyFieldAndTheFile) {
+  fs::remove(dir_ / "smile.obj");
+  const std::string e = errorOf(study());
+  EXPECT_TRUE(contains(e, "s.study.json")) << e;
+  EXPECT_TRUE(contains(e, "scans.shapes.smile")) << e;
+  EXPECT_TRUE(contains(e, "smile.obj, which does not exist")) << e;
+}
+
+TEST_F(StudyFiles, WrongFieldTypesAndFormat) {
+  std::string e = errorOf(write("t.study.json", R"({"format": "markerlab-study", "version": 1,
+    "actors": [{"name": "A", "layout": 7, "takes": []}]})"));
+  EXPECT_TRUE(contains(e, "actors[0].layout: expected a string, found an integer")) << e;
+  e = errorOf(write("u.study.json", R"({"format": "markerlab-layout", "version": 1})"));
+  EXPECT_TRUE(contains(e, "format: expected \"markerlab-study\"")) << e;
+  e = errorOf(
+      write("v.study.json", R"({"format": "markerlab-study", "version": 2, "actors": []})"));
+  EXPECT_TRUE(contains(e, "version 2 is not supported")) << e;
+}
+
+TEST_F(StudyFiles, LayoutFaultsNameTheLayoutFileAndTheMarker) {
+  const fs::path bad = write("b.layout.json", R"({"format": "markerlab-layout", "version": 1,
+    "markers": [{"name": "X", "role": "eye"}]})");
+  try {
+    readLayout(bad);
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_TRUE(contains(e.what(),
+                         "b.layout.json: markers[0] ('X').role: expected \"head\" or "
+                         "\"face\", found \"eye\""))
+        << e.what();
+  }
+}
+
+TEST(StudyRoundTrip, TheDemoStudyWrittenAndReadBackIsTheSameStudy) {
+  const Study demo = makeDemoStudy();
+  const fs::path dir = fs::temp_directory_path() / ("markerlab_demo_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Study back = readStudy(writeStudyFiles(demo, dir));
+  ASSERT_EQ(back.actors.size(), demo.actors.size());
+  for (std::size_t a = 0; a < demo.actors.size(); ++a) {
+    const Actor &x = demo.actors[a], &y = back.actors[a];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.layout.markers.size(), y.layout.markers.size());
+    EXPECT_EQ(x.scans->shapeNames, y.scans->shapeNames);
+    // OBJ keeps 6 decimals: 1e-6 mm.
+    EXPECT_LT((x.scans->neutral - y.scans->neutral).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_EQ(x.basis->shapeFrames, y.basis->shapeFrames);
+    ASSERT_EQ(y.takes.size(), 1u);
+    // CSV takes are exact, gaps included (NaN != NaN, so compare the gap pattern and values).
+    const auto& p = x.takes[0].positionsMm;
+    const auto& q = y.takes[0].positionsMm;
+    ASSERT_EQ(p.rows(), q.rows());
+    EXPECT_TRUE((p.array().isNaN() == q.array().isNaN()).all());
+    EXPECT_TRUE((p.array().isNaN() || p.array() == q.array()).all());
+    ASSERT_TRUE(y.truth.at(0).has_value());
+    EXPECT_EQ(x.truth[0]->values, y.truth[0]->values);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Results, JsonHasTheFieldsOfTheFormatSpecAndNoNaN) {
+  const Study demo = makeDemoStudy();
+  AnalysisParameters p;
+  p.pfa.restarts = 4;
+  p.pfa.kMax = 4;
+  StudyAnalysis analysis;
+  analysis.parameters = p;
+  analysis.actors.push_back(analyzeActor(demo.actors[0], p));
+  const auto j = nlohmann::json::parse(resultsToJson(analysis, "markerlab test"));
+  EXPECT_EQ(j["format"], "markerlab-results");
+  EXPECT_EQ(j["version"], 1);
+  for (const char* key : {"restarts", "variance", "seed", "solver", "k_min", "k_max"})
+    EXPECT_TRUE(j["parameters"].contains(key)) << key;
+  const auto& a = j["actors"][0];
+  for (const char* key : {"name", "face_markers", "head_markers", "frames_used", "q",
+                          "explained_variance", "truth_rmse", "sweep", "best"})
+    EXPECT_TRUE(a.contains(key)) << key;
+  EXPECT_EQ(a["face_markers"], demo.actors[0].layout.faceMarkers().size());
+  ASSERT_EQ(a["sweep"].size(), 3u);  // k = 2, 3, 4
+  const auto& entry = a["sweep"][0];
+  EXPECT_EQ(entry["k"], 2);
+  EXPECT_TRUE(entry["mse"].is_number());
+  EXPECT_EQ(entry["frequencies"].size(), a["face_markers"].get<std::size_t>());
+  for (const auto& name : entry["markers"]) EXPECT_TRUE(entry["frequencies"].contains(name));
+  EXPECT_EQ(a["best"]["rule"], "knee");
+  const std::string csv = curveToCsv(analysis);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "actor,k,markers,mse,reconstruction_mm");
+}
