@@ -344,9 +344,11 @@ class ParameterValues {
 
 // One pass over the frames, instantiated per processor and storage so that the inner loop
 // has no branches on either; writes straight into the take's row-major storage.
+// Returns the number of samples marked valid whose coordinates are not finite.
 template <Processor P, bool Float>
-void decodePoints(const unsigned char* data, std::size_t frameBytes, [[maybe_unused]] float scale,
+long decodePoints(const unsigned char* data, std::size_t frameBytes, [[maybe_unused]] float scale,
                   double factor, Take& take, Eigen::MatrixXf* residualWords) {
+  long nonFinite = 0;
   constexpr std::size_t kValue = Float ? 4 : 2;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Eigen::Index frames = take.positionsMm.rows();
@@ -373,22 +375,23 @@ void decodePoints(const unsigned char* data, std::size_t frameBytes, [[maybe_unu
       }
       // An invalid sample's coordinates are meaningless (usually 0): a gap is NaN, never 0.
       // `!(word >= 0)` also catches a NaN word.
-      const bool valid = word >= 0.0f && std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+      const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+      const bool valid = word >= 0.0f && finite;
+      if (word >= 0.0f && !finite) ++nonFinite;
       row[3 * m] = valid ? x * factor : nan;
       row[3 * m + 1] = valid ? y * factor : nan;
       row[3 * m + 2] = valid ? z * factor : nan;
       if (residualWords) (*residualWords)(f, m) = word;
     }
   }
+  return nonFinite;
 }
 
 template <Processor P>
-void decodePoints(bool floatStorage, const unsigned char* data, std::size_t frameBytes, float scale,
+long decodePoints(bool floatStorage, const unsigned char* data, std::size_t frameBytes, float scale,
                   double factor, Take& take, Eigen::MatrixXf* residualWords) {
-  if (floatStorage)
-    decodePoints<P, true>(data, frameBytes, scale, factor, take, residualWords);
-  else
-    decodePoints<P, false>(data, frameBytes, scale, factor, take, residualWords);
+  if (floatStorage) return decodePoints<P, true>(data, frameBytes, scale, factor, take, residualWords);
+  return decodePoints<P, false>(data, frameBytes, scale, factor, take, residualWords);
 }
 
 // Parameter values can be any float; clamped before conversion so that a corrupt one cannot
@@ -613,17 +616,18 @@ Take readC3d(const fs::path& path, C3dInfo* info, Eigen::MatrixXf* residualWords
   if (residualWords) residualWords->resize(frameCount, points);
   const auto absScale = static_cast<float>(std::abs(scale));
   const unsigned char* data = file.data() + dataOffset;
+  long nonFinite = 0;
   switch (dec.processor) {
     case Processor::Intel:
-      decodePoints<Processor::Intel>(floatStorage, data, frameBytes, absScale, unitFactor, take,
+      nonFinite = decodePoints<Processor::Intel>(floatStorage, data, frameBytes, absScale, unitFactor, take,
                                      residualWords);
       break;
     case Processor::Dec:
-      decodePoints<Processor::Dec>(floatStorage, data, frameBytes, absScale, unitFactor, take,
+      nonFinite = decodePoints<Processor::Dec>(floatStorage, data, frameBytes, absScale, unitFactor, take,
                                    residualWords);
       break;
     case Processor::Mips:
-      decodePoints<Processor::Mips>(floatStorage, data, frameBytes, absScale, unitFactor, take,
+      nonFinite = decodePoints<Processor::Mips>(floatStorage, data, frameBytes, absScale, unitFactor, take,
                                     residualWords);
       break;
   }
@@ -644,6 +648,7 @@ Take readC3d(const fs::path& path, C3dInfo* info, Eigen::MatrixXf* residualWords
     info->parameterBlock = parameterBlock;
     info->dataStartBlock = dataStart;
     info->units = units;
+    info->nonFiniteSamples = nonFinite;
   }
   return take;
 }

@@ -24,6 +24,9 @@ struct C3dInfo {
   int parameterBlock = 0;         // 1-based block numbers, as the file counts them
   int dataStartBlock = 0;
   std::string units;  // POINT:UNITS as written (trimmed); the Take is in mm regardless
+  // Samples whose residual word says valid but whose coordinates are NaN or infinite (float
+  // storage only): they become gaps, and are counted here.
+  long nonFiniteSamples = 0;
 };
 
 // Throws FileError (naming the place: header word, parameter block and byte, frame) when the

@@ -16,89 +16,34 @@
 
 #include "atomic_file.h"
 #include "file_error.h"
+#include "text_util.h"
 
 namespace markerlab {
 namespace {
 
 namespace fs = std::filesystem;
+using text_util::appendNumber;
+using text_util::isNanText;
+using text_util::parseDouble;
+using text_util::trim;
 
 constexpr std::string_view kRateKey = "rate_hz=";
 constexpr const char* kAxes = "XYZ";
-
-std::string readWholeFile(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw FileError(path, "", "no such file");
-  if (fs::is_directory(path, ec)) throw FileError(path, "", "is a folder, not a CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw FileError(path, "", "read failed");
-  return text;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> splitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    if (comma == std::string_view::npos) {
-      cells.push_back(line.substr(start));
-      return cells;
-    }
-    cells.push_back(line.substr(start, comma - start));
-    start = comma + 1;
-  }
-}
-
-bool isNanText(std::string_view s) {
-  return s.size() == 3 && (s[0] == 'n' || s[0] == 'N') && (s[1] == 'a' || s[1] == 'A') &&
-         (s[2] == 'n' || s[2] == 'N');
-}
-
-// from_chars, not strtod: locale-independent, and it reports how much it consumed so that
-// "1.5x" is an error rather than 1.5.
-bool parseDouble(std::string_view s, double& value) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(value);
-}
 
 std::string place(std::size_t line, std::size_t column) {
   return "line " + std::to_string(line) + " column " + std::to_string(column);
 }
 
-void appendNumber(std::string& out, double v) {
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  out.append(buffer, ec == std::errc() ? end : buffer);
-}
-
 }  // namespace
 
 Take readCsvTake(const fs::path& path, double rateHz) {
-  const std::string text = readWholeFile(path);
+  const std::string text = text_util::readTextFile(path, "CSV");
   if (text.empty())
     throw FileError(path, "", "the file is empty (expected a header 'frame,<name>_X,...')");
 
   // Lines as views; line numbers from 1, as an editor shows them. Spreadsheets put a UTF-8
   // byte order mark in front of the header: skipped.
-  std::vector<std::string_view> lines;
-  const std::size_t bom = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
-  for (std::size_t start = bom; start < text.size();) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    start = end + 1;
-  }
+  const std::vector<std::string_view> lines = text_util::splitLines(text);
 
   double rate = rateHz;
   std::size_t i = 0;
@@ -118,7 +63,7 @@ Take readCsvTake(const fs::path& path, double rateHz) {
     throw FileError(path, "", "no header line (expected 'frame,<name>_X,<name>_Y,<name>_Z,...')");
 
   const std::size_t headerLine = i + 1;
-  const std::vector<std::string_view> header = splitCells(lines[i]);
+  const std::vector<std::string_view> header = text_util::splitCells(lines[i], ',');
   if (trim(header[0]) != "frame")
     throw FileError(
         path, place(headerLine, 1),
@@ -163,7 +108,7 @@ Take readCsvTake(const fs::path& path, double rateHz) {
   for (++i; i < lines.size(); ++i) {
     if (trim(lines[i]).empty()) continue;  // e.g. the empty "line" after the final newline
     const std::size_t lineNumber = i + 1;
-    const std::vector<std::string_view> cells = splitCells(lines[i]);
+    const std::vector<std::string_view> cells = text_util::splitCells(lines[i], ',');
     if (cells.size() != header.size())
       throw FileError(path, place(lineNumber, std::min(cells.size(), header.size()) + 1),
                       "the row has " + std::to_string(cells.size()) + " cells, the header has " +

@@ -1,14 +1,40 @@
 #pragma once
-// One entry point for reading a take, whatever its format: the CLI and the GUI open takes by
-// path and should not need to know the formats.
+// One entry point for reading and writing a take, whatever its format: the CLI and the GUI open
+// takes by path and should not need to know the formats.
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/take.h"
 
 namespace markerlab {
 
-// By extension, case-insensitive: .c3d (readC3d), .csv (readCsvTake, 100 Hz unless the file
-// says otherwise). Throws FileError for a missing file or an unsupported extension.
+struct TakeReadInfo {
+  // "Matt:" when the file's prefixed labels all carry that one subject prefix (Vicon writes
+  // "Subject:Marker") and they are more than half of the labels; the take's names are then
+  // without it. Empty otherwise: no prefix, several subjects, few prefixed labels, or a name
+  // that would then appear twice.
+  std::string subjectPrefix;
+  std::vector<std::string> originalNames;  // the labels as the file has them
+  // C3D float storage: samples marked valid whose coordinates are NaN or infinite (read as
+  // gaps).
+  long nonFiniteSamples = 0;
+};
+
+// By extension, case-insensitive: .c3d (readC3d), .trc (readTrcTake), .csv (readCsvTake,
+// 100 Hz unless the file says otherwise). A subject prefix common to every label is removed
+// (see TakeReadInfo), so that layouts name markers without it. Throws FileError for a missing
+// file or an unsupported extension.
 Take readTake(const std::filesystem::path& path);
+Take readTakeWithInfo(const std::filesystem::path& path, TakeReadInfo& info);
+
+// Removes the subject prefix ("Name:") of the marker names when all prefixed names share it,
+// they are more than half of the names and no name would then appear twice; returns it
+// (empty when nothing was removed).
+std::string stripSubjectPrefix(Take& take);
+
+// By extension: .c3d (writeC3d), .trc (writeTrcTake), .csv (writeCsvTake); atomic. Throws
+// FileError for another extension.
+void writeTake(const std::filesystem::path& path, const Take& take);
 
 }  // namespace markerlab

@@ -218,7 +218,7 @@ TEST_F(CsvTake, ReadTakeRejectsOtherFormatsAndMissingFiles) {
     readTake(xyz);
     FAIL();
   } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("unsupported take format '.xyz' (expected .c3d or .csv)"),
+    EXPECT_NE(std::string(e.what()).find("unsupported take format '.xyz' (expected .c3d, .trc or .csv)"),
               std::string::npos)
         << e.what();
   }
