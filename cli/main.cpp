@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "take_commands.h"
 #include "core/error.h"
 
 namespace {
@@ -25,6 +26,8 @@ Usage:
   markerlab-cli analyze STUDY.json --out DIR [options]
   markerlab-cli demo --out DIR [options]
   markerlab-cli info FILE
+  markerlab-cli export-take TAKE [--layout LAYOUT.json] -o OUT.c3d|.trc|.csv [--force]
+  markerlab-cli layout-from TAKE [--head NAME]... [-o LAYOUT.json] [--force]
   markerlab-cli bench [STUDY.json] [--restarts N] [--threads T]
   markerlab-cli --help | --version
 
@@ -34,6 +37,13 @@ demo     Writes the built-in demo study (three synthetic actors) under DIR/study
          it into DIR. Needs no files.
 info     Tells what a take (.c3d, .csv), scan (.obj, .ply, .off, .stl), layout (.layout.json)
          or study (.study.json) holds.
+export-take  Writes a take (.c3d, .trc, .csv) as C3D, TRC or CSV (by OUT's extension),
+         reduced to the markers of LAYOUT in its order when given. Keeps an existing OUT
+         unless --force.
+layout-from  Proposes a layout for a take: the --head markers (at least 3) remove head
+         motion; left/right pairs come from the names and are confirmed by mirror symmetry
+         (or from symmetry alone when the names carry no side). The layout goes to stdout
+         (or -o); unpaired and left-out markers, with the reason, to stderr.
 bench    Times the full default analysis (of STUDY.json, else the demo study).
 
 Options of analyze and demo:
@@ -76,6 +86,8 @@ int main(int argc, char** argv) {
     if (command == "analyze") return markerlab::cli::analyzeCommand(args, false);
     if (command == "demo") return markerlab::cli::analyzeCommand(args, true);
     if (command == "info") return markerlab::cli::infoCommand(args);
+    if (command == "export-take") return markerlab::cli::exportTakeCommand(args);
+    if (command == "layout-from") return markerlab::cli::layoutFromCommand(args);
     if (command == "bench") return markerlab::cli::benchCommand(args);
     std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";
     return 1;

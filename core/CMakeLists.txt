@@ -1,6 +1,6 @@
 # markerlab_core: the science on plain data. Eigen and the standard library only.
 add_library(markerlab_core
-  take.cpp layout.cpp scans.cpp study.cpp random.cpp parallel.cpp
+  take.cpp layout.cpp layout_from_take.cpp scans.cpp study.cpp random.cpp parallel.cpp
   demo_study.cpp marker_data.cpp stabilizer.cpp basis.cpp weight_solver.cpp pca.cpp
   kmeans.cpp pfa.cpp evaluation.cpp analysis.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

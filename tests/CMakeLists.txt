@@ -17,13 +17,15 @@ markerlab_test(markerlab_core_tests LIBS markerlab_core LABELS core SOURCES
   core/test_weight_solver.cpp core/test_pfa.cpp core/test_evaluation.cpp)
 markerlab_test(markerlab_io_tests LIBS markerlab_io LABELS io SOURCES
   io/test_atomic_file.cpp io/test_c3d.cpp io/test_csv_take.cpp io/test_scan_io.cpp
-  io/test_weights_csv.cpp io/test_study_io.cpp io/test_take_formats.cpp)
+  io/test_weights_csv.cpp io/test_study_io.cpp io/test_take_formats.cpp
+  io/test_layout_from_take.cpp)
 
 # The pipeline on the shared real and virtual data (skips without it).
 markerlab_test(markerlab_analysis_tests LIBS markerlab_io LABELS analysis SOURCES
   analysis/test_facial_sing.cpp analysis/test_virtual_actors.cpp)
 
 # The command line: exit status and messages.
-markerlab_test(markerlab_cli_tests LIBS markerlab_core LABELS cli SOURCES cli/test_cli.cpp)
+markerlab_test(markerlab_cli_tests LIBS markerlab_core LABELS cli SOURCES cli/test_cli.cpp
+  cli/test_take_commands.cpp)
 add_dependencies(markerlab_cli_tests markerlab-cli)
 target_compile_definitions(markerlab_cli_tests PRIVATE MARKERLAB_CLI="$<TARGET_FILE:markerlab-cli>")

@@ -1,0 +1,151 @@
+#include "take_commands.h"
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+
+#include "core/error.h"
+#include "core/layout_from_take.h"
+#include "core/marker_data.h"
+#include "io/atomic_file.h"
+#include "io/file_error.h"
+#include "io/layout_io.h"
+#include "io/take_io.h"
+
+namespace markerlab::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void usageError(const std::string& what) {
+  throw InputError(what + " (see markerlab-cli --help)");
+}
+
+// Removes every "--name value" from args and returns the values in order.
+std::vector<std::string> takeOptions(std::vector<std::string>& args, const std::string& name) {
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < args.size();) {
+    if (args[i] != name) {
+      ++i;
+      continue;
+    }
+    if (i + 1 >= args.size() || args[i + 1].starts_with("--")) usageError(name + " needs a value");
+    values.push_back(args[i + 1]);
+    args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+  }
+  return values;
+}
+
+std::optional<std::string> takeOption(std::vector<std::string>& args, const std::string& name,
+                                      const std::string& alias = "") {
+  std::vector<std::string> values = takeOptions(args, name);
+  if (!alias.empty())
+    for (std::string& v : takeOptions(args, alias)) values.push_back(std::move(v));
+  if (values.size() > 1) usageError(name + " is given more than once");
+  if (values.empty()) return std::nullopt;
+  return values.front();
+}
+
+bool takeFlag(std::vector<std::string>& args, const std::string& name) {
+  bool found = false;
+  for (auto it = args.begin(); it != args.end();)
+    if (*it == name) {
+      found = true;
+      it = args.erase(it);
+    } else {
+      ++it;
+    }
+  return found;
+}
+
+// The one positional argument left, after the options.
+std::string onlyArgument(const std::vector<std::string>& args, const std::string& command) {
+  for (const std::string& a : args)
+    if (a.starts_with("--")) usageError("unknown option '" + a + "' for " + command);
+  if (args.empty()) usageError(command + " needs a TAKE");
+  if (args.size() > 1) usageError("unexpected argument '" + args[1] + "'");
+  return args.front();
+}
+
+void refuseToOverwrite(const fs::path& out, bool force) {
+  if (!force && fs::exists(out))
+    throw FileError(out, "", "exists already; choose another name or pass --force");
+}
+
+}  // namespace
+
+int exportTakeCommand(std::vector<std::string> args) {
+  const auto out = takeOption(args, "-o", "--out");
+  const auto layoutPath = takeOption(args, "--layout");
+  const bool force = takeFlag(args, "--force");
+  const fs::path takePath = onlyArgument(args, "export-take");
+  if (!out) usageError("export-take needs -o OUT.c3d|.trc|.csv");
+  const fs::path outPath = *out;
+  refuseToOverwrite(outPath, force);
+  TakeReadInfo info;
+  Take take = readTakeWithInfo(takePath, info);
+  if (!info.subjectPrefix.empty())
+    std::cerr << "note: subject prefix '" << info.subjectPrefix << "' removed from the labels\n";
+  if (layoutPath) {
+    const Layout layout = readLayout(*layoutPath);
+    std::vector<std::string> ignored;
+    FrameMatrix reduced;
+    try {
+      reduced = inLayoutOrder(take, layout, &ignored);
+    } catch (const InputError& e) {
+      throw FileError(*layoutPath, "", e.what());
+    }
+    take.positionsMm = std::move(reduced);
+    take.markerNames.clear();
+    for (const LayoutMarker& m : layout.markers) take.markerNames.push_back(m.name);
+    if (!ignored.empty()) {
+      std::cerr << "left out " << ignored.size() << " markers the layout does not name:";
+      for (const std::string& n : ignored) std::cerr << " " << n;
+      std::cerr << "\n";
+    }
+  }
+  writeTake(outPath, take);
+  std::cout << "wrote " << outPath.string() << ": " << take.markerCount() << " markers, "
+            << take.frameCount() << " frames at " << take.rateHz << " Hz\n";
+  return 0;
+}
+
+int layoutFromCommand(std::vector<std::string> args) {
+  LayoutProposalOptions options;
+  options.headMarkers = takeOptions(args, "--head");
+  const auto out = takeOption(args, "-o", "--out");
+  const bool force = takeFlag(args, "--force");
+  const fs::path takePath = onlyArgument(args, "layout-from");
+  if (out) refuseToOverwrite(*out, force);
+  const Take take = readTake(takePath);
+  LayoutProposal proposal;
+  try {
+    proposal = proposeLayout(take, options);
+  } catch (const FileError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw FileError(takePath, "", e.what());
+  }
+  const Eigen::Vector3d& n = proposal.planeNormal;
+  std::cerr << std::fixed << std::setprecision(3) << "mirror plane: normal (" << n.x() << ", "
+            << n.y() << ", " << n.z() << "), offset " << std::setprecision(1)
+            << proposal.planeOffset << " mm; " << proposal.pairsFromNames
+            << " pairs from names, " << proposal.pairsFromGeometry << " from geometry (mean mirror error "
+            << proposal.meanMirrorErrorMm << " mm), " << proposal.midline.size() << " on the midline\n";
+  for (const ProposedMarker& m : proposal.unpaired)
+    std::cerr << "unpaired: " << m.name << ": " << m.note << "\n";
+  for (const ProposedMarker& m : proposal.leftOut)
+    std::cerr << "left out: " << m.name << ": " << m.note << "\n";
+  const std::string json = layoutToJson(proposal.layout);
+  if (out) {
+    writeFileAtomically(*out, json);
+    std::cerr << "wrote " << *out << "\n";
+  } else {
+    std::cout << json;
+  }
+  return 0;
+}
+
+}  // namespace markerlab::cli
