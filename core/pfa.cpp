@@ -14,7 +14,11 @@ std::vector<int> pfaRestart(const PointMatrix& points, const FeatureGroups& grou
                             std::uint64_t seed, int restart, int maxIterations, bool* converged) {
   // Each (seed, k, restart) has its own generator: any thread may run any restart.
   Random random(seed, static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(restart));
-  const KMeansResult km = kMeans(points, k, random, {maxIterations});
+  // The same draw and the same result as kMeans(points, k, random), from reused buffers.
+  thread_local KMeansWorkspace workspace;
+  thread_local KMeansResult km;
+  drawDistinctInto(static_cast<int>(points.rows()), k, random, workspace.pool);
+  kMeansFastFrom(points, workspace.pool.data(), k, {maxIterations}, workspace, km);
   if (converged) *converged = km.converged;
   return selectedGroups(km.representatives, groups);
 }

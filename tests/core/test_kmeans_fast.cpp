@@ -1,0 +1,111 @@
+// The fast paths against the straightforward implementations they replace: the same results,
+// bit for bit, for many seeds, sizes and k, including data made of exact ties.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/kmeans.h"
+#include "core/random.h"
+
+using namespace markerlab;
+
+namespace {
+
+PointMatrix gaussianRows(int n, int q, std::uint64_t seed) {
+  Random random(seed);
+  PointMatrix rows(n, q);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < q; ++j) rows(i, j) = random.normal() / std::sqrt(n);
+  return rows;
+}
+
+// Orthonormal columns, as PFA sees them: the rows of a PCA eigenvector matrix.
+PointMatrix eigenvectorRows(int n, int q, std::uint64_t seed) {
+  Eigen::MatrixXd g = gaussianRows(n, q, seed);
+  Eigen::MatrixXd u = Eigen::MatrixXd::Identity(n, q);
+  for (int j = 0; j < q; ++j) {  // Gram-Schmidt
+    Eigen::VectorXd v = g.col(j);
+    for (int i = 0; i < j; ++i) v -= u.col(i).dot(v) * u.col(i);
+    u.col(j) = v.normalized();
+  }
+  return u;
+}
+
+// Small integers: distances are exact, so ties are real and every tie rule is exercised.
+PointMatrix latticeRows(int n, int q, int values, std::uint64_t seed) {
+  Random random(seed);
+  PointMatrix rows(n, q);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < q; ++j) rows(i, j) = static_cast<double>(random.below(values));
+  return rows;
+}
+
+void expectSame(const KMeansResult& a, const KMeansResult& b, const std::string& what) {
+  ASSERT_EQ(a.assignment, b.assignment) << what;
+  ASSERT_EQ(a.representatives, b.representatives) << what;
+  ASSERT_EQ(a.iterations, b.iterations) << what;
+  ASSERT_EQ(a.converged, b.converged) << what;
+  ASSERT_EQ(a.centroids.rows(), b.centroids.rows()) << what;
+  for (Eigen::Index i = 0; i < a.centroids.size(); ++i)
+    ASSERT_EQ(a.centroids.data()[i], b.centroids.data()[i]) << what;  // bit for bit
+}
+
+void compareMany(const PointMatrix& points, const std::vector<int>& ks, int seeds,
+                 const std::string& what, KMeansOptions options = {}) {
+  KMeansWorkspace workspace;  // reused across runs, as in PFA
+  KMeansResult fast;
+  for (int k : ks) {
+    if (k > points.rows()) continue;
+    for (int s = 0; s < seeds; ++s) {
+      Random random(99, static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(s));
+      const std::vector<int> start = drawDistinct(static_cast<int>(points.rows()), k, random);
+      const KMeansResult slow = kMeansFrom(points, start, options);
+      kMeansFastFrom(points, start.data(), k, options, workspace, fast);
+      expectSame(fast, slow, what + " k=" + std::to_string(k) + " seed=" + std::to_string(s));
+    }
+  }
+}
+
+}  // namespace
+
+TEST(KMeansFast, SameAsLloydOnEigenvectorRows) {
+  for (int n : {30, 120, 210})
+    for (int q : {3, 10, 30})
+      if (q < n)
+        compareMany(eigenvectorRows(n, q, n * 100 + q), {1, 2, 5, 10, 40, 100}, 12,
+                    "eigenvectors n=" + std::to_string(n) + " q=" + std::to_string(q));
+}
+
+TEST(KMeansFast, SameAsLloydOnGaussianRows) {
+  for (int n : {7, 19, 64})
+    for (int q : {1, 2, 9})
+      compareMany(gaussianRows(n, q, n + 7 * q), {1, 2, 3, 6, 18, 60}, 25,
+                  "gaussian n=" + std::to_string(n) + " q=" + std::to_string(q));
+}
+
+TEST(KMeansFast, SameAsLloydOnExactTiesAndDuplicates) {
+  // Few distinct values: many duplicate rows, equidistant centroids and empty clusters.
+  for (int values : {2, 3, 5})
+    for (int q : {1, 2, 4})
+      compareMany(latticeRows(40, q, values, 10 * values + q), {2, 3, 4, 8, 16, 40}, 25,
+                  "lattice values=" + std::to_string(values) + " q=" + std::to_string(q));
+}
+
+TEST(KMeansFast, SameAsLloydAtTheIterationCap) {
+  for (int cap : {1, 2, 3})
+    compareMany(eigenvectorRows(120, 10, 5), {10, 40}, 10, "cap=" + std::to_string(cap),
+                KMeansOptions{cap});
+}
+
+TEST(KMeansFast, ReseedsAnEmptyClusterLikeLloyd) {
+  // Two far groups and a start with two centroids in one point's neighbourhood: a cluster
+  // empties and is re-seeded.
+  PointMatrix rows(6, 1);
+  rows << 0.0, 0.1, 0.2, 10.0, 10.1, 10.2;
+  for (const std::vector<int>& start :
+       std::vector<std::vector<int>>{{0, 1, 2}, {3, 4, 5}, {2, 1, 0}, {0, 3, 4}}) {
+    const KMeansResult slow = kMeansFrom(rows, start);
+    const KMeansResult fast = kMeansFastFrom(rows, start);
+    expectSame(fast, slow, "reseed");
+  }
+}
