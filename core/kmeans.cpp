@@ -130,6 +130,10 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
   return r;
 }
 
+// An iteration is run as kMeansFrom's (all distances by one matrix product) when more than
+// 1 / kLloydShare of the points are not settled by their bounds.
+constexpr int kLloydShare = 2;
+
 void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
                     const KMeansOptions& options, KMeansWorkspace& ws, KMeansResult& r) {
   const int n = static_cast<int>(points.rows());
@@ -147,6 +151,9 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   ws.distance.resize(k);
   ws.moved.resize(k);
   ws.distanceToOwn.resize(n);
+  ws.first.resize(n);
+  ws.second.resize(n);
+  ws.best.resize(n);
 
   // Rounding margin. Every centroid is a mean of points, so its squared norm is at most the
   // largest point's, P. Both kMeansFrom's |x|^2 + |c|^2 - 2 x.c and this code's
@@ -172,14 +179,27 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   // coordinate d of all centroids is contiguous and the loop over c vectorises.
   auto allDistances = [&](int i) {
     const double* x = points.row(i).data();
-    const double* cd = r.centroids.data();
-    std::fill(distance, distance + k, 0.0);
-    for (int d = 0; d < dims; ++d, cd += k) {
-      const double xd = x[d];
-      for (int c = 0; c < k; ++c) {
-        const double t = xd - cd[c];
-        distance[c] += t * t;
+    const double* centroids = r.centroids.data();
+    // Four centroids at a time in registers: four independent sums, no store per term.
+    int c = 0;
+    for (; c + 4 <= k; c += 4) {
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+      const double* cd = centroids + c;
+      for (int d = 0; d < dims; ++d, cd += k) {
+        const double xd = x[d];
+        const double t0 = xd - cd[0], t1 = xd - cd[1], t2 = xd - cd[2], t3 = xd - cd[3];
+        s0 += t0 * t0, s1 += t1 * t1, s2 += t2 * t2, s3 += t3 * t3;
       }
+      distance[c] = s0, distance[c + 1] = s1, distance[c + 2] = s2, distance[c + 3] = s3;
+    }
+    for (; c < k; ++c) {
+      double s0 = 0.0;
+      const double* cd = centroids + c;
+      for (int d = 0; d < dims; ++d, cd += k) {
+        const double t0 = x[d] - *cd;
+        s0 += t0 * t0;
+      }
+      distance[c] = s0;
     }
   };
   auto oneDistance = [&](int i, int c) {
@@ -215,12 +235,50 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
     haveCross = false;
     bool changed = false;
-    ws.uncertain.clear();
-    for (int i = 0; i < n; ++i) {
+    auto settled = [&](int i) {
+      const double u = ws.upper[i], l = ws.lower[i];
+      return r.assignment[i] >= 0 && l > u && (l - u) * (l + u) > certain;
+    };
+    int open = 0;
+    for (int i = 0; i < n; ++i) open += !settled(i);
+    const bool lloyd = open * kLloydShare > n;
+    if (lloyd) {
+      // Most points are open (the first iterations): one matrix product for all is cheaper
+      // than point by point, and it is kMeansFrom's own iteration, so nothing is in doubt.
+      referenceDistances();
+      // Column by column (contiguous in the product), keeping per point the smallest and the
+      // second smallest distance: the same numbers and the same strict comparisons in the
+      // same cluster order as kMeansFrom's loop, so the same choice on ties.
+      double* first = ws.first.data();
+      double* second = ws.second.data();
+      int* best = ws.best.data();
+      std::fill(first, first + n, std::numeric_limits<double>::infinity());
+      std::fill(second, second + n, std::numeric_limits<double>::infinity());
+      std::fill(best, best + n, 0);
+      const double* pointNorms = ws.pointNorms.data();
+      for (int c = 0; c < k; ++c) {
+        const double cn = ws.centroidNorms[c];
+        const double* column = &ws.cross(0, c);
+        for (int i = 0; i < n; ++i) {
+          const double d = pointNorms[i] + cn - 2.0 * column[i];
+          const bool better = d < first[i];
+          second[i] = better ? first[i] : (d < second[i] ? d : second[i]);
+          best[i] = better ? c : best[i];
+          first[i] = better ? d : first[i];
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        ws.upper[i] = upperFrom(first[i]);
+        ws.lower[i] = k > 1 ? lowerFrom(second[i]) : std::numeric_limits<double>::infinity();
+        if (r.assignment[i] != best[i]) r.assignment[i] = best[i], changed = true;
+      }
+    }
+    for (int i = 0; i < n && !lloyd; ++i) {
       const int own = r.assignment[i];
-      double u = ws.upper[i], l = ws.lower[i];
-      if (own >= 0 && l > u && (l - u) * (l + u) > certain) continue;
+      if (settled(i)) continue;
+      const double l = ws.lower[i];
       if (own >= 0) {
+        double u;
         u = ws.upper[i] = upperFrom(oneDistance(i, own));
         if (l > u && (l - u) * (l + u) > certain) continue;
       }

@@ -40,8 +40,9 @@ struct KMeansWorkspace {
   Eigen::VectorXd pointNorms, upper, lower, moved, distance;
   Eigen::MatrixXd previous, cross;
   Eigen::VectorXd centroidNorms;
-  std::vector<int> counts, uncertain;
-  std::vector<double> distanceToOwn;
+  std::vector<int> counts;
+  std::vector<double> distanceToOwn, first, second;
+  std::vector<int> best;
   std::vector<int> pool;
 };
 
