@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "io/temp_folder.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
@@ -38,19 +39,7 @@ bool has(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-class TakeCommands : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_takecli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string at(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
-};
+class TakeCommands : public markerlab::test::TempFolderTest {};
 
 const char* kHeads =
     "--head root-1 --head root-2 --head root-3 --head root-4 --head root-5 --head root-6";

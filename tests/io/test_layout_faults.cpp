@@ -11,26 +11,15 @@
 #include "io/file_error.h"
 #include "io/layout_io.h"
 #include "io/study_io.h"
+#include "io/temp_folder.h"
 
 using namespace markerlab;
 namespace fs = std::filesystem;
 
 namespace {
 
-class Faults : public ::testing::Test {
+class Faults : public test::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_faults_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
   template <typename Read>
   std::string errorOf(const fs::path& path, Read read) {
     try {
@@ -42,7 +31,6 @@ class Faults : public ::testing::Test {
     }
     return "no error";
   }
-  fs::path dir_;
 };
 
 struct Case {

@@ -19,6 +19,7 @@
 #include "io/file_error.h"
 #include "io/take_io.h"
 #include "io/trc_take.h"
+#include "io/temp_folder.h"
 #include "test_data.h"
 
 using namespace markerlab;
@@ -28,21 +29,8 @@ namespace {
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
-class TakeFormats : public ::testing::Test {
+class TakeFormats : public test::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_formats_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
   static std::string read(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -62,7 +50,6 @@ class TakeFormats : public ::testing::Test {
     ADD_FAILURE() << "expected FileError for " << path;
     return {};
   }
-  fs::path dir_;
 };
 
 // Same names, rate and samples; NaN where the other has NaN. `floatRounded`: compare with the
