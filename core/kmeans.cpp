@@ -130,10 +130,6 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
   return r;
 }
 
-// An iteration is run as kMeansFrom's (all distances by one matrix product) when more than
-// 1 / kLloydShare of the points are not settled by their bounds.
-constexpr int kLloydShare = 2;
-
 void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
                     const KMeansOptions& options, KMeansWorkspace& ws, KMeansResult& r) {
   const int n = static_cast<int>(points.rows());
@@ -144,212 +140,40 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   r.assignment.assign(n, -1);
   r.converged = false;
   ws.counts.assign(k, 0);
-  std::vector<int>& counts = ws.counts;
   ws.pointNorms = points.rowwise().squaredNorm();  // as kMeansFrom computes them
-  ws.upper.setConstant(n, std::numeric_limits<double>::infinity());
-  ws.lower.setZero(n);
-  ws.distance.resize(k);
-  ws.moved.resize(k);
+  ws.cross.resize(n, k);
   ws.distanceToOwn.resize(n);
-  ws.first.resize(n);
-  ws.second.resize(n);
   ws.best.resize(n);
-
-  // Rounding margin. Every centroid is a mean of points, so its squared norm is at most the
-  // largest point's, P. Both kMeansFrom's |x|^2 + |c|^2 - 2 x.c and this code's
-  // sum (x_d - c_d)^2 are then within (dims + 4) u 4 P of the exact squared distance to the
-  // stored centroid (u = eps / 2; Higham's gamma bounds); `margin` is that with a factor of
-  // 8 to spare. A decision is taken here only when the exact distances differ by more than
-  // 4 margins, so that kMeansFrom's rounded comparison provably makes the same choice.
-  const double largest = n > 0 ? ws.pointNorms.maxCoeff() : 0.0;
-  const double margin = 16.0 * (dims + 8) * std::numeric_limits<double>::epsilon() * largest +
-                        std::numeric_limits<double>::min();
-  const double certain = 4.0 * margin;
-  const double up = 1.0 + 16.0 * std::numeric_limits<double>::epsilon();
-  const double down = 1.0 - 16.0 * std::numeric_limits<double>::epsilon();
-  // A computed norm of a difference is within (dims + 2) u of the exact one.
-  const double movedUp = 1.0 + 4.0 * (dims + 4) * std::numeric_limits<double>::epsilon();
-  // Euclidean bounds from a squared distance computed here (within `margin` of the exact one).
-  auto upperFrom = [&](double squared) { return std::sqrt(squared + margin) * up; };
-  auto lowerFrom = [&](double squared) {
-    return squared > margin ? std::sqrt(squared - margin) * down : 0.0;
-  };
-  double* distance = ws.distance.data();
-  // Squared distances of point i to every centroid; centroids are column-major k x dims, so
-  // coordinate d of all centroids is contiguous and the loop over c vectorises.
-  auto allDistances = [&](int i) {
-    const double* x = points.row(i).data();
-    const double* centroids = r.centroids.data();
-    // Four centroids at a time in registers: four independent sums, no store per term.
-    int c = 0;
-    for (; c + 4 <= k; c += 4) {
-      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-      const double* cd = centroids + c;
-      for (int d = 0; d < dims; ++d, cd += k) {
-        const double xd = x[d];
-        const double t0 = xd - cd[0], t1 = xd - cd[1], t2 = xd - cd[2], t3 = xd - cd[3];
-        s0 += t0 * t0, s1 += t1 * t1, s2 += t2 * t2, s3 += t3 * t3;
-      }
-      distance[c] = s0, distance[c + 1] = s1, distance[c + 2] = s2, distance[c + 3] = s3;
-    }
-    for (; c < k; ++c) {
-      double s0 = 0.0;
-      const double* cd = centroids + c;
-      for (int d = 0; d < dims; ++d, cd += k) {
-        const double t0 = x[d] - *cd;
-        s0 += t0 * t0;
-      }
-      distance[c] = s0;
-    }
-  };
-  auto oneDistance = [&](int i, int c) {
-    const double* x = points.row(i).data();
-    const double* cd = r.centroids.data() + c;
-    double s = 0.0;
-    for (int d = 0; d < dims; ++d, cd += k) {
-      const double t = x[d] - *cd;
-      s += t * t;
-    }
-    return s;
-  };
-  // kMeansFrom's own distances for this iteration's centroids, computed on demand.
-  bool haveCross = false;
-  auto referenceDistances = [&] {
-    if (haveCross) return;
-    ws.cross.resize(n, k);
+  double* first = ws.distanceToOwn.data();
+  int* best = ws.best.data();
+  const double* pointNorms = ws.pointNorms.data();
+  for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
+    // kMeansFrom's product and norms, into reused buffers.
     ws.cross.noalias() = points * r.centroids.transpose();
     ws.centroidNorms = r.centroids.rowwise().squaredNorm();
-    haveCross = true;
-  };
-  auto referenceBest = [&](int i, double* bestDistanceOut) {
-    int best = 0;
-    double bestDistance = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < k; ++c) {
-      const double d = ws.pointNorms[i] + ws.centroidNorms[c] - 2.0 * ws.cross(i, c);
-      if (d < bestDistance) bestDistance = d, best = c;
-    }
-    *bestDistanceOut = bestDistance;
-    return best;
-  };
-
-  for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
-    haveCross = false;
-    bool changed = false;
-    auto settled = [&](int i) {
-      const double u = ws.upper[i], l = ws.lower[i];
-      return r.assignment[i] >= 0 && l > u && (l - u) * (l + u) > certain;
-    };
-    int open = 0;
-    for (int i = 0; i < n; ++i) open += !settled(i);
-    const bool lloyd = open * kLloydShare > n;
-    if (lloyd) {
-      // Most points are open (the first iterations): one matrix product for all is cheaper
-      // than point by point, and it is kMeansFrom's own iteration, so nothing is in doubt.
-      referenceDistances();
-      // Column by column (contiguous in the product), keeping per point the smallest and the
-      // second smallest distance: the same numbers and the same strict comparisons in the
-      // same cluster order as kMeansFrom's loop, so the same choice on ties.
-      double* first = ws.first.data();
-      double* second = ws.second.data();
-      int* best = ws.best.data();
-      std::fill(first, first + n, std::numeric_limits<double>::infinity());
-      std::fill(second, second + n, std::numeric_limits<double>::infinity());
-      std::fill(best, best + n, 0);
-      const double* pointNorms = ws.pointNorms.data();
+    // Its argmin loop (ties to the lowest cluster index).
+    for (int i = 0; i < n; ++i) {
+      int b = 0;
+      double bestDistance = std::numeric_limits<double>::infinity();
       for (int c = 0; c < k; ++c) {
-        const double cn = ws.centroidNorms[c];
-        const double* column = &ws.cross(0, c);
-        for (int i = 0; i < n; ++i) {
-          const double d = pointNorms[i] + cn - 2.0 * column[i];
-          const bool better = d < first[i];
-          second[i] = better ? first[i] : (d < second[i] ? d : second[i]);
-          best[i] = better ? c : best[i];
-          first[i] = better ? d : first[i];
-        }
+        const double d = pointNorms[i] + ws.centroidNorms[c] - 2.0 * ws.cross(i, c);
+        if (d < bestDistance) bestDistance = d, b = c;
       }
-      for (int i = 0; i < n; ++i) {
-        ws.upper[i] = upperFrom(first[i]);
-        ws.lower[i] = k > 1 ? lowerFrom(second[i]) : std::numeric_limits<double>::infinity();
-        if (r.assignment[i] != best[i]) r.assignment[i] = best[i], changed = true;
-      }
+      first[i] = bestDistance;
+      best[i] = b;
     }
-    for (int i = 0; i < n && !lloyd; ++i) {
-      const int own = r.assignment[i];
-      if (settled(i)) continue;
-      const double l = ws.lower[i];
-      if (own >= 0) {
-        double u;
-        u = ws.upper[i] = upperFrom(oneDistance(i, own));
-        if (l > u && (l - u) * (l + u) > certain) continue;
-      }
-      allDistances(i);
-      int best = 0;
-      double first = distance[0], second = std::numeric_limits<double>::infinity();
-      for (int c = 1; c < k; ++c) {
-        const double d = distance[c];
-        if (d < first)
-          second = first, first = d, best = c;
-        else if (d < second)
-          second = d;
-      }
-      if (k > 1 && !(second - first > certain)) {
-        // A near-tie: kMeansFrom's rounding decides. Bounds from this code's distances.
-        referenceDistances();
-        double ignored;
-        best = referenceBest(i, &ignored);
-        second = std::numeric_limits<double>::infinity();
-        for (int c = 0; c < k; ++c)
-          if (c != best) second = std::min(second, distance[c]);
-        first = distance[best];
-      }
-      ws.upper[i] = upperFrom(first);
-      ws.lower[i] = k > 1 ? lowerFrom(second) : std::numeric_limits<double>::infinity();
-      if (own != best) r.assignment[i] = best, changed = true;
-    }
+    bool changed = false;
+    for (int i = 0; i < n; ++i)
+      if (r.assignment[i] != best[i]) r.assignment[i] = best[i], changed = true;
     if (!changed) {
       r.converged = true;
       break;
     }
-    ws.previous = r.centroids;
-    meansOf(points, r.assignment, k, r.centroids, counts);
-    if (std::find(counts.begin(), counts.end(), 0) != counts.end()) {
-      // Empty clusters: kMeansFrom's procedure on kMeansFrom's distances of this iteration
-      // (to the centroids before the update).
-      Eigen::MatrixXd updated = r.centroids;
-      r.centroids = ws.previous;
-      haveCross = false;
-      referenceDistances();
-      for (int i = 0; i < n; ++i) {
-        const int c = r.assignment[i];
-        ws.distanceToOwn[i] = ws.pointNorms[i] + ws.centroidNorms[c] - 2.0 * ws.cross(i, c);
-      }
-      r.centroids = updated;
-      reseedEmpty(points, k, r, counts, ws.distanceToOwn.data(), [&](int moved) {
-        ws.upper[moved] = std::numeric_limits<double>::infinity();  // decided afresh
-        ws.lower[moved] = 0.0;
-      });
-    }
-    // Hamerly's update: a point's own centroid moved by at most moved[own], every other by at
-    // most the largest move among the others.
-    int fastest = 0;
-    double most = -1.0, secondMost = 0.0;
-    for (int c = 0; c < k; ++c) {
-      const double m = (r.centroids.row(c) - ws.previous.row(c)).norm() * movedUp +
-                       std::numeric_limits<double>::min();
-      ws.moved[c] = m;
-      if (m > most)
-        secondMost = std::max(secondMost, most), most = m, fastest = c;
-      else if (m > secondMost)
-        secondMost = m;
-    }
-    for (int i = 0; i < n; ++i) {
-      const int own = r.assignment[i];
-      ws.upper[i] = (ws.upper[i] + ws.moved[own]) * up;
-      ws.lower[i] = std::max(0.0, (ws.lower[i] - (own == fastest ? secondMost : most)) * down);
-    }
+    meansOf(points, r.assignment, k, r.centroids, ws.counts);
+    reseedEmpty(points, k, r, ws.counts, first, [](int) {});
   }
   if (r.iterations > options.maxIterations) r.iterations = options.maxIterations;
-  finish(points, k, r, counts, ws.distance);
+  finish(points, k, r, ws.counts, ws.distance);
 }
 
 KMeansResult kMeansFastFrom(const PointMatrix& points, const std::vector<int>& initialRows,

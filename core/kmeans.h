@@ -37,23 +37,18 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
 
 // Buffers of kMeansFastFrom, reused from one run to the next (one per thread).
 struct KMeansWorkspace {
-  Eigen::VectorXd pointNorms, upper, lower, moved, distance;
-  Eigen::MatrixXd previous, cross;
-  Eigen::VectorXd centroidNorms;
-  std::vector<int> counts;
-  std::vector<double> distanceToOwn, first, second;
-  std::vector<int> best;
-  std::vector<int> pool;
+  Eigen::VectorXd pointNorms, centroidNorms, distance;
+  Eigen::MatrixXd cross;
+  std::vector<int> counts, best, pool;
+  std::vector<double> distanceToOwn;
 };
 
-// Exactly the result of kMeansFrom (assignment, centroids, representatives, iterations,
-// convergence, bit for bit), in far fewer distance computations: Hamerly's bounds (2010) skip
-// the points whose cluster provably cannot change. The bounds carry a margin for the rounding
-// of both this code's and kMeansFrom's distances, so a skip is taken only where kMeansFrom's
-// own floating-point comparison would keep the point where it is. Near-ties (within that
-// margin) and iterations with an empty cluster are decided with kMeansFrom's very
-// arithmetic (the same matrix product on the same centroids), so ties still go to the lowest
-// cluster index exactly as there.
+// Exactly kMeansFrom (assignment, centroids, representatives, iterations, convergence, bit
+// for bit: the same product, norms, comparisons and means), without allocating: the buffers
+// live in `workspace`. Hamerly's bounds were tried here and measured slower at PFA's sizes
+// (n ~ 200 rows, q ~ 10, about 10 iterations): keeping the bounds, with the square roots and
+// rounding margins that make them safe, cost as much as the whole product, and more than
+// half of the points stayed unsettled (docs/performance.md).
 void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
                     const KMeansOptions& options, KMeansWorkspace& workspace, KMeansResult& out);
 KMeansResult kMeansFastFrom(const PointMatrix& points, const std::vector<int>& initialRows,
