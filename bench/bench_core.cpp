@@ -1,29 +1,101 @@
-// Micro-benchmarks of the inner loops: one k-means restart of PFA and one frame's weights.
-// The full analysis is timed by `markerlab-cli bench`.
+// Micro-benchmarks of the inner loops: k-means restarts of PFA (fast path against the
+// straightforward Lloyd kept as the baseline, ratio measured in the same run), one frame's
+// weights per solver mode, C3D reading, and the head morph. The full analysis is timed by
+// `markerlab-cli bench`. Figures are never asserted anywhere.
 #include <benchmark/benchmark.h>
+
+#include <Eigen/QR>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
 
 #include "core/kmeans.h"
 #include "core/pfa.h"
 #include "core/random.h"
 #include "core/weight_solver.h"
+#include "io/c3d_reader.h"
+#if __has_include("core/head_model.h")
+#include "core/head_model.h"
+#define MARKERLAB_HAVE_HEAD_MORPH 1
+#endif
 
 using namespace markerlab;
 
 namespace {
 
-PointMatrix randomRows(int n, int q, std::uint64_t seed) {
+// Orthonormal columns: the rows of a PCA eigenvector matrix, as PFA clusters them.
+PointMatrix eigenvectorRows(int n, int q, std::uint64_t seed) {
   Random random(seed);
-  PointMatrix rows(n, q);
+  Eigen::MatrixXd g(n, q);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < q; ++j) rows(i, j) = random.normal();
-  return rows;
+    for (int j = 0; j < q; ++j) g(i, j) = random.normal();
+  const Eigen::MatrixXd u = Eigen::HouseholderQR<Eigen::MatrixXd>(g).householderQ() *
+                            Eigen::MatrixXd::Identity(n, q);
+  return u;
 }
 
-// Features n (3 per face marker), PCA dimensions q, clusters k.
-void kMeansRestart(benchmark::State& state) {
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::vector<int> startOf(int n, int k, int restart) {
+  Random random(1, static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(restart));
+  return drawDistinct(n, k, random);
+}
+
+// Features n (3 per face marker), PCA dimensions q, clusters k; one restart per iteration.
+void kMeansLloyd(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), q = static_cast<int>(state.range(1)),
             k = static_cast<int>(state.range(2));
-  const PointMatrix rows = randomRows(n, q, 1);
+  const PointMatrix rows = eigenvectorRows(n, q, 1);
+  int restart = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(kMeansFrom(rows, startOf(n, k, restart++)));
+  state.SetItemsProcessed(state.iterations());
+}
+
+void kMeansFast(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), q = static_cast<int>(state.range(1)),
+            k = static_cast<int>(state.range(2));
+  const PointMatrix rows = eigenvectorRows(n, q, 1);
+  KMeansWorkspace workspace;
+  KMeansResult result;
+  int restart = 0;
+  for (auto _ : state) {
+    const std::vector<int> start = startOf(n, k, restart++);
+    kMeansFastFrom(rows, start.data(), k, {}, workspace, result);
+    benchmark::DoNotOptimize(result.representatives.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  // The ratio, measured here on the same restarts for both, so that it is one run's figure;
+  // thread CPU time, so that other processes on the machine do not enter it.
+  const int runs = 30;
+  const double t0 = threadSeconds();
+  for (int r = 0; r < runs; ++r) benchmark::DoNotOptimize(kMeansFrom(rows, startOf(n, k, r)));
+  const double t1 = threadSeconds();
+  for (int r = 0; r < runs; ++r) {
+    const std::vector<int> start = startOf(n, k, r);
+    kMeansFastFrom(rows, start.data(), k, {}, workspace, result);
+    benchmark::DoNotOptimize(result.representatives.data());
+  }
+  const double t2 = threadSeconds();
+  state.counters["x_vs_lloyd"] = (t1 - t0) / (t2 - t1);
+}
+
+void kMeansArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"n", "q", "k"})
+      ->ArgsProduct({{120, 210, 600}, {10, 30, 60}, {10, 40, 100}})
+      ->Unit(benchmark::kMicrosecond)
+      ->MinTime(0.05);
+}
+BENCHMARK(kMeansLloyd)->Apply(kMeansArgs);
+BENCHMARK(kMeansFast)->Apply(kMeansArgs);
+
+// A whole PFA restart as the analysis runs it (draw, fast k-means, features -> groups).
+void pfaRestartBench(benchmark::State& state) {
+  const int n = 198, q = static_cast<int>(state.range(0)), k = static_cast<int>(state.range(1));
+  const PointMatrix rows = eigenvectorRows(n, q, 1);
   FeatureGroups groups;
   groups.groupCount = n / 3;
   for (int f = 0; f < n; ++f) groups.groupOfFeature.push_back(f / 3);
@@ -31,14 +103,14 @@ void kMeansRestart(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pfaRestart(rows, groups, k, 1, restart++, 300));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(kMeansRestart)
-    ->ArgsProduct({{120, 210, 600}, {10, 30, 60}, {10, 40, 100}})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(pfaRestartBench)->ArgNames({"q", "k"})->ArgsProduct({{10}, {5, 20, 60}})->Unit(
+    benchmark::kMicrosecond);
 
-// One frame of 70 markers x 50 shapes, per solver mode, solved in sequence as in a take.
+// One frame of `markers` markers x 50 shapes, per solver mode, solved in sequence as in a
+// take (warm start from the previous frame). Items = frames.
 void weightSolve(benchmark::State& state) {
   const auto mode = static_cast<SolverMode>(state.range(0));
-  const int markers = 70, shapes = 50;
+  const int markers = static_cast<int>(state.range(1)), shapes = 50;
   Random random(2);
   Eigen::MatrixXd basis(3 * markers, shapes);
   for (int i = 0; i < basis.rows(); ++i)
@@ -68,9 +140,85 @@ void weightSolve(benchmark::State& state) {
   state.SetLabel(toString(mode));
 }
 BENCHMARK(weightSolve)
-    ->Arg(static_cast<int>(SolverMode::Unconstrained))
-    ->Arg(static_cast<int>(SolverMode::NonNegative))
-    ->Arg(static_cast<int>(SolverMode::Bounded));
+    ->ArgNames({"mode", "markers"})
+    ->ArgsProduct({{static_cast<int>(SolverMode::Unconstrained),
+                    static_cast<int>(SolverMode::NonNegative),
+                    static_cast<int>(SolverMode::Bounded)},
+                   {70, 150, 300}});
+
+// C3D reading: the virtual actor A's calibration take (skipped without the shared data).
+void c3dRead(benchmark::State& state) {
+  const char* env = std::getenv("MARKERLAB_DATA");
+  const std::filesystem::path data =
+      env ? std::filesystem::path(env)
+          : std::filesystem::path(MARKERLAB_SOURCE_DIR) / ".." / "shared" / "data";
+  const auto file = data / "virtual-actors" / "A" / "calibration.c3d";
+  if (!std::filesystem::exists(file)) {
+    state.SkipWithError(("no " + file.string()).c_str());
+    return;
+  }
+  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(file));
+  for (auto _ : state) benchmark::DoNotOptimize(readC3d(file));
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+BENCHMARK(c3dRead)->Unit(benchmark::kMillisecond);
+
+// The head morph, 11k vertices x 50 shapes: out = neutral + sum_s w_s (shape_s - neutral).
+Scans syntheticHead(int vertices, int shapes) {
+  Random random(3);
+  Scans scans;
+  scans.neutral.resize(vertices, 3);
+  for (int v = 0; v < vertices; ++v)
+    for (int a = 0; a < 3; ++a) scans.neutral(v, a) = 100.0 * random.uniform();
+  for (int s = 0; s < shapes; ++s) {
+    scans.shapeNames.push_back("shape" + std::to_string(s));
+    VertexMatrix shape = scans.neutral;
+    for (int v = 0; v < vertices; ++v)
+      for (int a = 0; a < 3; ++a) shape(v, a) += random.normal();
+    scans.shapes.push_back(std::move(shape));
+  }
+  return scans;
+}
+
+Eigen::VectorXd morphWeights(int shapes, int frame) {
+  Eigen::VectorXd w(shapes);
+  for (int s = 0; s < shapes; ++s) w[s] = 0.5 + 0.5 * std::sin(0.1 * frame + s);
+  return w;
+}
+
+// The straightforward loop over shapes and vertices: the baseline.
+void morphNaive(benchmark::State& state) {
+  const Scans scans = syntheticHead(11000, 50);
+  VertexMatrix out(scans.vertexCount(), 3);
+  int frame = 0;
+  for (auto _ : state) {
+    const Eigen::VectorXd w = morphWeights(50, frame++);
+    out = scans.neutral;
+    for (int s = 0; s < 50; ++s)
+      for (int v = 0; v < scans.vertexCount(); ++v)
+        for (int a = 0; a < 3; ++a)
+          out(v, a) += w[s] * (scans.shapes[s](v, a) - scans.neutral(v, a));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(morphNaive)->Unit(benchmark::kMillisecond);
+
+#ifdef MARKERLAB_HAVE_HEAD_MORPH
+// The GUI's HeadMorph: one matrix-vector product over precomputed deltas.
+void morphDeltaMatrix(benchmark::State& state) {
+  const Scans scans = syntheticHead(11000, 50);
+  const HeadMorph morph(scans);
+  VertexMatrix out(scans.vertexCount(), 3);
+  int frame = 0;
+  for (auto _ : state) {
+    morph.apply(morphWeights(50, frame++), out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(morphDeltaMatrix)->Unit(benchmark::kMillisecond);
+#endif
 
 }  // namespace
 
