@@ -18,6 +18,7 @@ void roundTrip(const markerlab::Take& take) {
   try {  // a take readC3d gave must be writable and readable: an error here is a bug
     markerlab::writeC3d(copy, take);
     back = markerlab::readC3d(copy);
+    std::filesystem::remove(copy);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "round trip failed: %s\n", e.what());
     std::abort();

@@ -34,6 +34,8 @@ int readFromBytes(const std::uint8_t* data, std::size_t size, const char* extens
     std::fprintf(stderr, "reader threw a non-InputError exception: %s\n", e.what());
     std::abort();
   }
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);  // leave nothing in the temporary folder
   return 0;
 }
 
