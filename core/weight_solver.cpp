@@ -1,6 +1,5 @@
 #include "weight_solver.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -68,8 +67,6 @@ BoxQpSolver::BoxQpSolver(int n) {
 
 void BoxQpSolver::resize(int n) {
   factor_.resize(n, n);
-  factored_.clear();
-  factorVersion_ = 0;
   rhs_.resize(n);
   z_.resize(n);
   gradient_.resize(n);
@@ -104,45 +101,19 @@ bool BoxQpSolver::solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
     for (int j = 0; j < n; ++j)
       if (state[j] != 0) r -= H(i, j) * w[j];
     rhs_[a] = r;
+    for (int b = 0; b <= a; ++b) factor_(b, a) = H(free_[b], i);
   }
-  // Column a of the factor depends only on the leading (a + 1) x (a + 1) block of the free
-  // part of H, so the columns of a common prefix of the free list are the same numbers as a
-  // fresh factorisation would give: only the columns from the first change on are computed,
-  // each entry by choleskyInPlace's own formula and summation order (bit for bit the same).
-  int keep = 0;
-  if (matrixVersion_ != 0 && matrixVersion_ == factorVersion_) {
-    const int shared = std::min(nf, static_cast<int>(factored_.size()));
-    while (keep < shared && factored_[keep] == free_[keep]) ++keep;
-  }
-  factored_.assign(free_.begin(), free_.begin() + keep);
-  factorVersion_ = matrixVersion_;
-  for (int a = keep; a < nf; ++a) {
-    const int i = free_[a];
-    double* ua = &factor_(0, a);
-    for (int b = 0; b < a; ++b) {
-      const double* ub = &factor_(0, b);
-      double s = H(free_[b], i);
-      for (int k = 0; k < b; ++k) s -= ub[k] * ua[k];
-      ua[b] = s / ub[b];
-    }
-    double d = H(i, i);
-    for (int k = 0; k < a; ++k) d -= ua[k] * ua[k];
-    if (!(d > 0.0)) return false;
-    ua[a] = std::sqrt(d);
-    factored_.push_back(i);
-  }
+  if (!choleskyInPlace(factor_, nf)) return false;
   choleskySolveInPlace(factor_, nf, rhs_.data());
   for (int a = 0; a < nf; ++a) z_[free_[a]] = rhs_[a];
   return true;
 }
 
 int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower,
-                       double upper, Eigen::VectorXd& w, std::vector<signed char>& state,
-                       unsigned long long matrixVersion) {
+                       double upper, Eigen::VectorXd& w, std::vector<signed char>& state) {
   const int n = static_cast<int>(c.size());
   if (n == 0) return 1;
-  if (factor_.rows() < n) resize(n), factorVersion_ = 0;
-  matrixVersion_ = matrixVersion;
+  if (factor_.rows() < n) resize(n);
   // Block principal pivoting (Judice & Pires 1994; Kim & Park 2011 for NNLS): exchange every
   // infeasible variable at once, which usually ends in two or three factorisations even when
   // many near-zero weights change side between frames. After three rounds that do not reduce
@@ -263,7 +234,7 @@ int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd&
 }
 
 WeightSolver::WeightSolver(Eigen::MatrixXd basisMm, SolverMode mode, double relativeRidge)
-    : basis_(std::move(basisMm)), basisRows_(basis_), mode_(mode) {
+    : basis_(std::move(basisMm)), mode_(mode) {
   const int n = shapeCount();
   const int markers = markerCount();
   markerGram_.resize(markers);
@@ -306,7 +277,7 @@ void SetWeightSolver::resetWarmStart() {
 
 void SetWeightSolver::solve(const double* displacementMm, double* weights) {
   const int n = solver_.shapeCount();
-  const double* basisRows = solver_.basisRows().data();
+  const Eigen::MatrixXd& basis = solver_.basis();
   c_.setZero();
   bool allValid = true;
   for (int m : markers_) {
@@ -315,14 +286,7 @@ void SetWeightSolver::solve(const double* displacementMm, double* weights) {
       allValid = false;
       continue;
     }
-    // c += B_r^T d_r, with the rows of B contiguous (the same products and sums, in the
-    // same order, as adding basis.row(r).transpose() * d[a]).
-    for (int a = 0; a < 3; ++a) {
-      const double* row = basisRows + (3 * m + a) * static_cast<std::ptrdiff_t>(n);
-      const double da = d[a];
-      double* out = c_.data();
-      for (int j = 0; j < n; ++j) out[j] += row[j] * da;
-    }
+    for (int a = 0; a < 3; ++a) c_.noalias() += basis.row(3 * m + a).transpose() * d[a];
   }
   if (solver_.mode() == SolverMode::Unconstrained && allValid) {
     Eigen::Map<Eigen::VectorXd> out(weights, n);
@@ -350,9 +314,7 @@ void SetWeightSolver::solve(const double* displacementMm, double* weights) {
     choleskySolveInPlace(h_, n, weights);
     return;
   }
-  // The set's Gram matrix never changes: its factor columns are reused across frames.
-  const int iterations = qp_.solve(*h, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_,
-                                   h == &gramOfSet_ ? 1 : 0);
+  const int iterations = qp_.solve(*h, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
   if (iterations < 0) ++nonConverged_;
   iterations_ += iterations < 0 ? 0 : iterations;
   Eigen::Map<Eigen::VectorXd>(weights, n) = w_;

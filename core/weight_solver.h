@@ -33,13 +33,8 @@ class BoxQpSolver {
   void resize(int n);
   // Returns the number of active-set iterations, or -1 when the iteration cap was reached (w is
   // then feasible but not optimal).
-  // matrixVersion: 0, or a number that the caller promises stands for the same H contents
-  // whenever it is passed again; the Cholesky factor is then reused from one call to the next
-  // (the columns of the free variables up to the first one that changed are kept; the result
-  // is bit for bit that of factoring afresh, see solveFree).
   int solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower, double upper,
-            Eigen::VectorXd& w, std::vector<signed char>& state,
-            unsigned long long matrixVersion = 0);
+            Eigen::VectorXd& w, std::vector<signed char>& state);
 
  private:
   int solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower, double upper,
@@ -47,9 +42,6 @@ class BoxQpSolver {
   bool solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w,
                  const std::vector<signed char>& state);
   Eigen::MatrixXd factor_;
-  // The free variables whose factor columns factor_ holds, for H of version factorVersion_.
-  std::vector<int> factored_;
-  unsigned long long factorVersion_ = 0, matrixVersion_ = 0;
   void gradientError(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w);
   Eigen::VectorXd rhs_, z_, gradient_, gradientError_;
   std::vector<int> free_;
@@ -93,10 +85,6 @@ class WeightSolver {
   SolverMode mode() const { return mode_; }
   double ridge() const { return ridge_; }
   const Eigen::MatrixXd& basis() const { return basis_; }
-  // The same basis stored by rows (a marker coordinate's row contiguous), for the solves.
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& basisRows() const {
-    return basisRows_;
-  }
   const Eigen::MatrixXd& markerGram(int marker) const { return markerGram_[marker]; }
   double lowerBound() const;
   double upperBound() const;
@@ -109,7 +97,6 @@ class WeightSolver {
 
  private:
   Eigen::MatrixXd basis_;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basisRows_;
   SolverMode mode_;
   double ridge_;
   std::vector<Eigen::MatrixXd> markerGram_;  // B_m^T B_m per marker

@@ -1,5 +1,5 @@
-// The weight solver's reused Cholesky columns against factoring afresh: the same weights, bit
-// for bit, over sequences of frames of large and small marker sets, with and without gaps.
+// The set solver (precomputed Gram of the set, gap markers subtracted, warm start) against the
+// straightforward solve of each frame: the same weights, bit for bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,41 +20,6 @@ Eigen::MatrixXd randomBasis(int markers, int shapes, Random& random) {
 }
 
 }  // namespace
-
-TEST(SolverFast, ReusedFactorGivesTheSameWeightsAsAFreshOne) {
-  Random random(11);
-  for (SolverMode mode : {SolverMode::Bounded, SolverMode::NonNegative}) {
-    for (int markers : {4, 12, 40}) {
-      const int shapes = 30;
-      const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
-      const Eigen::MatrixXd h = basis.transpose() * basis +
-                                1e-10 * (basis.squaredNorm() / shapes) *
-                                    Eigen::MatrixXd::Identity(shapes, shapes);
-      const double lower = 0.0;
-      const double upper = mode == SolverMode::Bounded ? 1.0 : std::numeric_limits<double>::infinity();
-      BoxQpSolver reused(shapes);
-      Eigen::VectorXd w = Eigen::VectorXd::Zero(shapes);
-      std::vector<signed char> state(shapes, -1);
-      for (int f = 0; f < 300; ++f) {
-        Eigen::VectorXd truth(shapes);
-        for (int s = 0; s < shapes; ++s)
-          truth[s] = 0.6 * std::sin(0.07 * f + s) + 0.3 * random.normal();
-        Eigen::VectorXd d = basis * truth;
-        for (int i = 0; i < d.size(); ++i) d[i] += 0.3 * random.normal();
-        const Eigen::VectorXd c = basis.transpose() * d;
-        // The fresh solver starts from the same warm start.
-        Eigen::VectorXd wFresh = w;
-        std::vector<signed char> stateFresh = state;
-        BoxQpSolver fresh(shapes);
-        const int a = reused.solve(h, c, lower, upper, w, state, 1);
-        const int b = fresh.solve(h, c, lower, upper, wFresh, stateFresh);
-        ASSERT_EQ(a, b) << markers << " markers, frame " << f;
-        ASSERT_EQ(state, stateFresh);
-        for (int s = 0; s < shapes; ++s) ASSERT_EQ(w[s], wFresh[s]) << "frame " << f;
-      }
-    }
-  }
-}
 
 TEST(SolverFast, SetSolverMatchesTheStraightforwardSolvePerFrameWithGaps) {
   Random random(12);
