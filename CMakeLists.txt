@@ -14,6 +14,7 @@ option(MARKERLAB_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(MARKERLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(MARKERLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MARKERLAB_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(MARKERLAB_BUILD_GUI "Build the Qt 6 + VTK desktop front end" ON)
 
 set(MARKERLAB_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wconversion -Wsign-conversion -Wno-sign-conversion
@@ -27,7 +28,7 @@ if(MARKERLAB_SANITIZE)
 endif()
 
 message(STATUS "MarkerLab ${PROJECT_VERSION}: WERROR=${MARKERLAB_WERROR} SANITIZE=${MARKERLAB_SANITIZE} "
-               "TESTS=${MARKERLAB_BUILD_TESTS} BENCH=${MARKERLAB_BUILD_BENCH}")
+               "TESTS=${MARKERLAB_BUILD_TESTS} BENCH=${MARKERLAB_BUILD_BENCH} GUI=${MARKERLAB_BUILD_GUI}")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -37,10 +38,22 @@ find_package(Threads REQUIRED)
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(cli)
+if(MARKERLAB_BUILD_GUI)
+  # Debian's VTK Qt module is built for Qt 5: VTK is embedded in Qt 6 by our own adapter
+  # (gui/vtk_view), so only VTK's rendering modules are asked for.
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGLWidgets Charts Svg Test)
+  find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore FiltersSources
+               RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType
+               InteractionStyle IOImage)
+  add_subdirectory(gui)
+endif()
 
 if(MARKERLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(MARKERLAB_BUILD_GUI)
+    add_subdirectory(tests/gui)
+  endif()
 endif()
 if(MARKERLAB_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -202,6 +202,8 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
       FrameMatrix d = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
       out.referenceWeights.push_back(solveTakeWeights(*solver, d, takes[t].stabilised.frameValid,
                                                       all, &out.solverNotConverged));
+      out.displacementsMm.push_back(d);
+      out.frameUsed.push_back(takes[t].stabilised.frameValid);
       displacements.push_back(std::move(d));
     }
     // Ground truth, where the study has it (test data): how well the complete set does.

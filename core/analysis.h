@@ -79,6 +79,10 @@ struct ActorAnalysis {
   // For views and exports: the basis, and the weights of every take with all face markers.
   std::optional<MocapBasis> basis;
   std::vector<Eigen::MatrixXd> referenceWeights;  // per take: frames x shapes, NaN if skipped
+  // Per take: stabilised face-marker displacements from the basis neutral (frames x 3 * face
+  // markers, NaN gaps) and which frames were used, so that a view can solve any other set.
+  std::vector<FrameMatrix> displacementsMm;
+  std::vector<std::vector<char>> frameUsed;
 };
 
 struct StudyAnalysis {

@@ -22,7 +22,9 @@ class Progress {
   void report(const std::string& stage, double fraction) const {
     if (callback_) callback_({stage, fraction});
   }
+  // cancel() may be called from any thread (the GUI's Cancel button) while the work runs.
   void cancel() { cancelled_.store(true, std::memory_order_relaxed); }
+  void resetCancel() { cancelled_.store(false, std::memory_order_relaxed); }
   bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
   // Called by algorithms at points where stopping is cheap.
   void throwIfCancelled() const {

@@ -2,7 +2,10 @@
 # Installs the Debian 12 packages MarkerLab builds with, only those that are missing.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libopenmesh-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev
+          # the desktop front end (Qt 6 + VTK) and its tests under a virtual X server
+          qt6-base-dev libqt6opengl6-dev qt6-charts-dev qt6-svg-dev libvtk9-dev
+          xvfb xauth libgl1-mesa-dri poppler-utils)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,331 @@
+#include "head_scene.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDoubleArray.h>
+#include <vtkGlyph3DMapper.h>
+#include <vtkLookupTable.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSphereSource.h>
+#include <vtkTextProperty.h>
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+namespace markerlab::gui {
+
+namespace {
+
+// Viridis (van der Walt & Smith, matplotlib): perceptually uniform and colour-blind safe,
+// sampled at nine stops and interpolated in RGB.
+const double kViridis[9][3] = {
+    {0.267004, 0.004874, 0.329415}, {0.275191, 0.194905, 0.496005}, {0.229739, 0.322361, 0.545706},
+    {0.172719, 0.448791, 0.557885}, {0.127568, 0.566949, 0.550556}, {0.157851, 0.683765, 0.501686},
+    {0.369214, 0.788888, 0.382914}, {0.678489, 0.863742, 0.189503}, {0.993248, 0.906157, 0.143936}};
+
+vtkSmartPointer<vtkActor> glyphActor(vtkPolyData* points, double radius, bool scaled,
+                                     int resolution = 20) {
+  auto sphere = vtkSmartPointer<vtkSphereSource>::New();
+  sphere->SetRadius(radius);
+  sphere->SetThetaResolution(resolution);
+  sphere->SetPhiResolution(std::max(4, resolution * 2 / 3));
+  auto mapper = vtkSmartPointer<vtkGlyph3DMapper>::New();
+  mapper->SetInputData(points);
+  mapper->SetSourceConnection(sphere->GetOutputPort());
+  if (scaled) {
+    mapper->SetScaleArray("scale");
+    mapper->SetScaleModeToScaleByMagnitude();
+  } else {
+    mapper->SetScaleModeToNoDataScaling();
+  }
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  return actor;
+}
+
+}  // namespace
+
+HeadScene::HeadScene(vtkRenderer* renderer) : renderer_(renderer) {
+  colours_ = vtkSmartPointer<vtkLookupTable>::New();
+  colours_->SetNumberOfTableValues(256);
+  colours_->SetRange(0.0, 1.0);
+  for (int i = 0; i < 256; ++i) {
+    const double t = i / 255.0 * 8.0;
+    const int a = std::min(7, static_cast<int>(t));
+    const double u = t - a;
+    colours_->SetTableValue(i, kViridis[a][0] * (1 - u) + kViridis[a + 1][0] * u,
+                            kViridis[a][1] * (1 - u) + kViridis[a + 1][1] * u,
+                            kViridis[a][2] * (1 - u) + kViridis[a + 1][2] * u, 1.0);
+  }
+  colours_->Build();
+  scalarBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
+  scalarBar_->SetLookupTable(colours_);
+  scalarBar_->SetTitle("Selection frequency");
+  scalarBar_->SetNumberOfLabels(6);
+  scalarBar_->SetLabelFormat("%.1f");
+  scalarBar_->SetMaximumWidthInPixels(90);
+  scalarBar_->SetPosition(0.86, 0.1);
+  scalarBar_->SetWidth(0.12);
+  scalarBar_->SetHeight(0.8);
+  for (vtkTextProperty* t :
+       {scalarBar_->GetTitleTextProperty(), scalarBar_->GetLabelTextProperty()}) {
+    t->SetColor(0.1, 0.1, 0.1);
+    t->SetFontSize(12);
+    t->ShadowOff();
+    t->BoldOff();
+    t->ItalicOff();
+  }
+  scalarBar_->SetVisibility(false);
+  renderer_->AddActor2D(scalarBar_);
+}
+
+HeadScene::~HeadScene() {
+  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get()})
+    if (a) renderer_->RemoveActor(a);
+  renderer_->RemoveActor2D(scalarBar_);
+}
+
+Eigen::Vector3d HeadScene::colourOf(double frequency) const {
+  double rgb[3];
+  colours_->GetColor(std::clamp(frequency, 0.0, 1.0), rgb);
+  return {rgb[0], rgb[1], rgb[2]};
+}
+
+void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
+  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get()})
+    if (a) renderer_->RemoveActor(a);
+  model_ = model;
+  layout_ = layout;
+  hasModel_ = true;
+  markerPositions_ = model.markers;
+  frequency_.assign(layout.markers.size(), 0.0);
+  selected_.assign(layout.markers.size(), 0);
+
+  // Orientation from the data (formats.md: captures come in their own axes). Left-right from
+  // the mirror pairs, up from the face's long axis (head markers above the face), front
+  // toward the face; left = up x front in a right-handed frame.
+  Eigen::Vector3d faceMean = Eigen::Vector3d::Zero(), headMean = Eigen::Vector3d::Zero();
+  int nf = 0, nh = 0;
+  for (std::size_t m = 0; m < layout.markers.size(); ++m) {
+    if (!model.placed[m]) continue;
+    if (layout.markers[m].role == MarkerRole::Face)
+      faceMean += model.markers.row(m).transpose(), ++nf;
+    else
+      headMean += model.markers.row(m).transpose(), ++nh;
+  }
+  if (nf) faceMean /= nf;
+  if (nh) headMean /= nh;
+  Eigen::Vector3d lateral = Eigen::Vector3d::Zero();
+  for (const auto& g : layout.faceGroups()) {
+    if (g.markers.size() != 2 || !model.placed[g.markers[0]] || !model.placed[g.markers[1]])
+      continue;
+    Eigen::Vector3d d =
+        (model.markers.row(g.markers[0]) - model.markers.row(g.markers[1])).transpose();
+    if (lateral.squaredNorm() > 0 && d.dot(lateral) < 0) d = -d;
+    lateral += d;
+  }
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (std::size_t m = 0; m < layout.markers.size(); ++m)
+    if (model.placed[m] && layout.markers[m].role == MarkerRole::Face) {
+      const Eigen::Vector3d d = model.markers.row(m).transpose() - faceMean;
+      covariance += d * d.transpose();
+    }
+  if (lateral.norm() < 1e-9) lateral = Eigen::Vector3d::UnitX();
+  lateral.normalize();
+  const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - lateral * lateral.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(project * covariance * project);
+  Eigen::Vector3d up = eigen.eigenvectors().col(2);
+  if (nh && up.dot(headMean - faceMean) < 0) up = -up;
+  Eigen::Vector3d front = lateral.cross(up).normalized();
+  if (nh && front.dot(faceMean - headMean) < 0) front = -front;
+  up_ = up;
+  front_ = front;
+  left_ = up.cross(front).normalized();
+
+  // Extent and glyph size from the marker spacing, so any unit scale or head size works.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  std::vector<double> nearest;
+  for (int m = 0; m < markerPositions_.rows(); ++m) {
+    if (!model.placed[m]) continue;
+    lo = lo.cwiseMin(markerPositions_.row(m).transpose());
+    hi = hi.cwiseMax(markerPositions_.row(m).transpose());
+    double best = 1e300;
+    for (int o = 0; o < markerPositions_.rows(); ++o)
+      if (o != m && model.placed[o])
+        best = std::min(best, (markerPositions_.row(m) - markerPositions_.row(o)).norm());
+    if (best < 1e300) nearest.push_back(best);
+  }
+  if (model.hasScan) {
+    lo = lo.cwiseMin(model.neutral.colwise().minCoeff().transpose());
+    hi = hi.cwiseMax(model.neutral.colwise().maxCoeff().transpose());
+  }
+  centre_ = model.hasScan ? Eigen::Vector3d(0.5 * (lo + hi)) : faceMean;
+  extent_ = std::max(1.0, (hi - lo).maxCoeff());
+  std::sort(nearest.begin(), nearest.end());
+  markerRadius_ = nearest.empty() ? 2.0 : 0.22 * nearest[nearest.size() / 2];
+
+  if (model.hasScan) {
+    mesh_ = vtkSmartPointer<vtkPolyData>::New();
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    points->SetDataTypeToDouble();
+    points->SetNumberOfPoints(model.neutral.rows());
+    for (int v = 0; v < model.neutral.rows(); ++v)
+      points->SetPoint(v, model.neutral(v, 0), model.neutral(v, 1), model.neutral(v, 2));
+    auto cells = vtkSmartPointer<vtkCellArray>::New();
+    for (int t = 0; t < model.triangles.rows(); ++t) {
+      const vtkIdType ids[3] = {model.triangles(t, 0), model.triangles(t, 1),
+                                model.triangles(t, 2)};
+      cells->InsertNextCell(3, ids);
+    }
+    mesh_->SetPoints(points);
+    mesh_->SetPolys(cells);
+    auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
+    normals->SetInputData(mesh_);
+    normals->SplittingOff();
+    normals->ConsistencyOn();
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputConnection(normals->GetOutputPort());
+    meshActor_ = vtkSmartPointer<vtkActor>::New();
+    meshActor_->SetMapper(mapper);
+    meshActor_->GetProperty()->SetColor(0.93, 0.86, 0.80);
+    meshActor_->GetProperty()->SetSpecular(0.15);
+    meshActor_->GetProperty()->SetSpecularPower(20);
+    renderer_->AddActor(meshActor_);
+  }
+  faceGlyphs_ = vtkSmartPointer<vtkPolyData>::New();
+  headGlyphs_ = vtkSmartPointer<vtkPolyData>::New();
+  ringGlyphs_ = vtkSmartPointer<vtkPolyData>::New();
+  faceActor_ = glyphActor(faceGlyphs_, markerRadius_, true);
+  auto* faceMapper = static_cast<vtkGlyph3DMapper*>(faceActor_->GetMapper());
+  faceMapper->SetLookupTable(colours_);
+  faceMapper->SetScalarModeToUsePointFieldData();
+  faceMapper->SelectColorArray("frequency");
+  faceMapper->SetScalarRange(0.0, 1.0);
+  faceMapper->ScalarVisibilityOn();
+  headActor_ = glyphActor(headGlyphs_, markerRadius_, false);
+  headActor_->GetProperty()->SetColor(0.55, 0.55, 0.55);
+  // The most stable set: a dark wire cage around the glyph, readable on any colour.
+  ringActor_ = glyphActor(ringGlyphs_, markerRadius_ * 1.9, false, 8);  // a sparse cage
+  ringActor_->GetProperty()->SetRepresentationToWireframe();
+  ringActor_->GetProperty()->SetColor(0.05, 0.05, 0.05);
+  ringActor_->GetProperty()->SetLineWidth(1.0);
+  ringActor_->GetProperty()->LightingOff();
+  renderer_->AddActor(faceActor_);
+  renderer_->AddActor(headActor_);
+  renderer_->AddActor(ringActor_);
+  rebuildMarkers();
+  setCamera(CameraPreset::Front);
+}
+
+void HeadScene::rebuildMarkers() {
+  auto facePoints = vtkSmartPointer<vtkPoints>::New(),
+       headPoints = vtkSmartPointer<vtkPoints>::New(),
+       ringPoints = vtkSmartPointer<vtkPoints>::New();
+  auto frequency = vtkSmartPointer<vtkDoubleArray>::New();
+  frequency->SetName("frequency");
+  auto scale = vtkSmartPointer<vtkDoubleArray>::New();
+  scale->SetName("scale");
+  for (std::size_t m = 0; m < layout_.markers.size(); ++m) {
+    if (!model_.placed[m]) continue;
+    const double* p = &markerPositions_(static_cast<int>(m), 0);
+    if (layout_.markers[m].role == MarkerRole::Head) {
+      headPoints->InsertNextPoint(p);
+      continue;
+    }
+    facePoints->InsertNextPoint(p);
+    const double f = std::clamp(frequency_[m], 0.0, 1.0);
+    frequency->InsertNextValue(f);
+    scale->InsertNextValue(0.6 + 0.9 * f);  // size grows with frequency
+    if (selected_[m]) ringPoints->InsertNextPoint(p);
+  }
+  faceGlyphs_->SetPoints(facePoints);
+  faceGlyphs_->GetPointData()->Initialize();
+  faceGlyphs_->GetPointData()->AddArray(frequency);
+  faceGlyphs_->GetPointData()->AddArray(scale);
+  headGlyphs_->SetPoints(headPoints);
+  ringGlyphs_->SetPoints(ringPoints);
+  for (vtkPolyData* d : {faceGlyphs_.Get(), headGlyphs_.Get(), ringGlyphs_.Get()}) d->Modified();
+}
+
+void HeadScene::setSelection(const std::vector<double>& frequency,
+                             const std::vector<char>& selected) {
+  if (!hasModel_) return;
+  frequency_ = frequency;
+  selected_ = selected;
+  frequency_.resize(layout_.markers.size(), 0.0);
+  selected_.resize(layout_.markers.size(), 0);
+  rebuildMarkers();
+}
+
+void HeadScene::clearSelection() {
+  setSelection(std::vector<double>(layout_.markers.size(), 0.0),
+               std::vector<char>(layout_.markers.size(), 0));
+}
+
+void HeadScene::setMeshPoints(const VertexMatrix& vertices) {
+  if (!hasModel_ || !mesh_ || vertices.rows() != mesh_->GetNumberOfPoints()) return;
+  vtkPoints* points = mesh_->GetPoints();
+  for (int v = 0; v < vertices.rows(); ++v)
+    points->SetPoint(v, vertices(v, 0), vertices(v, 1), vertices(v, 2));
+  points->Modified();
+  mesh_->Modified();
+  for (std::size_t m = 0; m < layout_.markers.size(); ++m) {
+    const auto& vertex = layout_.markers[m].vertex;
+    if (vertex && *vertex < vertices.rows())
+      markerPositions_.row(static_cast<int>(m)) = vertices.row(*vertex);
+  }
+  rebuildMarkers();
+}
+
+void HeadScene::setScalarBarVisible(bool visible) {
+  scalarBar_->SetVisibility(visible);
+}
+
+void HeadScene::setCamera(CameraPreset preset) {
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  Eigen::Vector3d direction = front_;
+  if (preset == CameraPreset::Left) direction = left_;
+  if (preset == CameraPreset::Right) direction = -left_;
+  const Eigen::Vector3d position = centre_ + direction * extent_ * 2.6;
+  camera->SetFocalPoint(centre_.data());
+  camera->SetPosition(position.data());
+  camera->SetViewUp(up_.data());
+  camera->SetViewAngle(30.0);
+  renderer_->ResetCameraClippingRange();
+}
+
+void HeadScene::resetCamera() {
+  setCamera(CameraPreset::Front);
+}
+
+Eigen::Vector2d HeadScene::project(int marker) const {
+  const double* p = &markerPositions_(marker, 0);
+  renderer_->SetWorldPoint(p[0], p[1], p[2], 1.0);
+  renderer_->WorldToDisplay();
+  double d[3];
+  renderer_->GetDisplayPoint(d);
+  return {d[0], d[1]};
+}
+
+int HeadScene::pick(double x, double y, double maxPixels) const {
+  int best = -1;
+  double bestDistance = maxPixels;
+  for (std::size_t m = 0; m < layout_.markers.size(); ++m) {
+    if (!model_.placed[m]) continue;
+    const Eigen::Vector2d d = project(static_cast<int>(m)) - Eigen::Vector2d(x, y);
+    if (d.norm() <= bestDistance) bestDistance = d.norm(), best = static_cast<int>(m);
+  }
+  return best;
+}
+
+}  // namespace markerlab::gui

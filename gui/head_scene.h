@@ -1,0 +1,72 @@
+#pragma once
+// The VTK scene of one head: the scan shaded with normals, every face marker a sphere glyph
+// coloured by its selection frequency (a perceptual colour map, with a titled scalar bar) and
+// sized by it, the most stable set's markers ringed, head markers in neutral grey. Lives on
+// the GUI thread; knows nothing of Qt widgets, so it also renders offscreen for figures.
+#include <vtkSmartPointer.h>
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/head_model.h"
+#include "core/layout.h"
+
+class vtkActor;
+class vtkGlyph3DMapper;
+class vtkLookupTable;
+class vtkPoints;
+class vtkPolyData;
+class vtkRenderer;
+class vtkScalarBarActor;
+
+namespace markerlab::gui {
+
+enum class CameraPreset { Front, Left, Right };
+
+class HeadScene {
+ public:
+  explicit HeadScene(vtkRenderer* renderer);
+  ~HeadScene();
+
+  void setModel(const HeadModel& model, const Layout& layout);
+  // Per layout marker: frequency in [0, 1] for face markers (ignored for head markers);
+  // `selected`: the most stable set at the chosen k.
+  void setSelection(const std::vector<double>& frequency, const std::vector<char>& selected);
+  void clearSelection();
+  // Morphed vertex positions (same count as the neutral); marker glyphs on vertices follow.
+  void setMeshPoints(const VertexMatrix& vertices);
+  void setScalarBarVisible(bool visible);
+  void setCamera(CameraPreset preset);  // oriented from the data: symmetry, head markers
+  void resetCamera();
+
+  // The marker nearest to a display position (pixels, origin bottom left) within maxPixels,
+  // or -1. Projects the markers with the renderer's current camera.
+  int pick(double displayX, double displayY, double maxPixels) const;
+  Eigen::Vector2d project(int marker) const;  // display coordinates of a marker
+  const Layout& layout() const { return layout_; }
+  bool hasModel() const { return hasModel_; }
+  // The colour the map gives a frequency (for tests and legends), RGB in 0..1.
+  Eigen::Vector3d colourOf(double frequency) const;
+
+ private:
+  void rebuildMarkers();
+  vtkRenderer* renderer_;
+  Layout layout_;
+  HeadModel model_;
+  bool hasModel_ = false;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> markerPositions_;
+  std::vector<double> frequency_;
+  std::vector<char> selected_;
+  double markerRadius_ = 2.0;
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero(), front_{0, 0, 1}, up_{0, 1, 0}, left_{1, 0, 0};
+  double extent_ = 200.0;
+
+  vtkSmartPointer<vtkPolyData> mesh_;
+  vtkSmartPointer<vtkActor> meshActor_;
+  vtkSmartPointer<vtkPolyData> faceGlyphs_, headGlyphs_, ringGlyphs_;
+  vtkSmartPointer<vtkActor> faceActor_, headActor_, ringActor_;
+  vtkSmartPointer<vtkLookupTable> colours_;
+  vtkSmartPointer<vtkScalarBarActor> scalarBar_;
+};
+
+}  // namespace markerlab::gui

@@ -1,0 +1,109 @@
+#pragma once
+// The researcher's daily view: the study tree, the actor's head with the selection frequency
+// of every marker, the MSE curves of all actors, the side-by-side animation, a log, and a
+// status bar with progress and Cancel. All science runs on the job runner's thread.
+#include <QMainWindow>
+#include <QPoint>
+#include <map>
+#include <memory>
+
+#include "analysis_job.h"
+
+class QLabel;
+class QPlainTextEdit;
+class QProgressBar;
+class QPushButton;
+class QSlider;
+class QTreeWidget;
+class QMenu;
+
+namespace markerlab::gui {
+
+class AnimationView;
+class CurveChart;
+class HeadScene;
+class VtkView;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  // Loads on the worker thread; studyLoaded() or loadFailed() follows.
+  void openStudy(const QString& path);
+  void openDemoStudy();
+  void runAnalysis(const AnalysisParameters& parameters);
+  void cancel();
+  void selectActor(const QString& actor);
+  void selectK(int k);  // of the current actor
+
+  // State, for tests and exports.
+  bool busy() const { return runner_->busy(); }
+  const LoadedStudy* study() const { return loaded_.get(); }
+  std::shared_ptr<const ActorAnalysis> result(const QString& actor) const;
+  QString currentActor() const { return currentActor_; }
+  int currentK() const { return currentK_; }
+  CurveChart* chart() const { return chart_; }
+  VtkView* headView() const { return headView_; }
+  HeadScene* headScene() const { return headScene_.get(); }
+  AnimationView* animation() const { return animation_; }
+  double lastProgress() const { return lastProgress_; }
+  QString pickedMarker() const { return picked_; }
+  // Picks at a widget position of the head view; returns and shows the marker's name.
+  QString pickAt(QPoint widgetPosition);
+
+  // Exports (each to a temporary file renamed into place; errors as std::runtime_error).
+  void exportSelectionLayout(const QString& path) const;
+  void exportSelectionCsv(const QString& path) const;
+  void exportCurveCsv(const QString& path) const;
+  void exportHeadPng(const QString& path, int width, int height, bool scalarBar);
+
+ signals:
+  void studyLoaded();
+  void loadFailed(const QString& message);
+  void actorAnalysed(const QString& actor);
+  void analysisFinished(bool cancelled);
+  void progressChanged(double fraction);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+
+ private:
+  void buildMenus();
+  void log(const QString& line);
+  void showError(const QString& title, const QString& message);
+  void refreshTree();
+  void refreshHead();
+  void addRecent(const QString& path);
+  void rebuildRecentMenu();
+  const Actor* actorNamed(const QString& name) const;
+  int actorIndex(const QString& name) const;
+  const SweepPoint* currentPoint() const;
+
+  JobRunner* runner_;
+  std::shared_ptr<const LoadedStudy> loaded_;
+  std::map<QString, std::shared_ptr<const ActorAnalysis>> results_;
+  std::map<QString, std::shared_ptr<const ActorAnalysis>> pending_;  // of the running job
+  AnalysisParameters parameters_;
+  QString currentActor_;
+  int currentK_ = -1;
+  double lastProgress_ = 0.0;
+  QString picked_;
+
+  QTreeWidget* tree_;
+  VtkView* headView_;
+  std::unique_ptr<HeadScene> headScene_;
+  QSlider* kSlider_;
+  QLabel *kLabel_, *markerInfo_, *statusText_;
+  CurveChart* chart_;
+  AnimationView* animation_;
+  QPlainTextEdit* log_;
+  QProgressBar* progress_;
+  QPushButton* cancel_;
+  QMenu* recentMenu_;
+};
+
+}  // namespace markerlab::gui

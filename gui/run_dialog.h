@@ -1,0 +1,27 @@
+#pragma once
+// Analysis > Run: the engine's parameters, with the poster's defaults.
+#include <QDialog>
+
+#include "core/analysis.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QSpinBox;
+
+namespace markerlab::gui {
+
+class RunDialog : public QDialog {
+  Q_OBJECT
+ public:
+  explicit RunDialog(const AnalysisParameters& initial, QWidget* parent = nullptr);
+  AnalysisParameters parameters() const;
+
+ private:
+  QSpinBox *restarts_, *seed_, *kMin_, *kMax_, *threads_, *maxGap_, *window_;
+  QDoubleSpinBox *variance_, *holdTolerance_, *threshold_, *kneeWeight_;
+  QComboBox *solver_, *rule_, *basis_;
+  QCheckBox* absolute_;
+};
+
+}  // namespace markerlab::gui
