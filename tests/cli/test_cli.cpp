@@ -9,26 +9,15 @@
 #include <fstream>
 #include <string>
 
+#include "cli/cli_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
+using markerlab::test::CliRun;
 CliRun run(const std::string& arguments) {
-  CliRun r;
-  const std::string command = std::string(MARKERLAB_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return markerlab::test::runCli(arguments);
 }
 
 class Cli : public ::testing::Test {

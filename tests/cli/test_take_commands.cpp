@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "cli/cli_run.h"
 #include "io/temp_folder.h"
 #include "test_data.h"
 
@@ -17,22 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliResult {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
+using CliResult = markerlab::test::CliRun;
 CliResult cli(const std::string& arguments) {
-  CliResult r;
-  const std::string command = std::string(MARKERLAB_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return markerlab::test::runCli(arguments);
 }
 
 bool has(const std::string& text, const std::string& part) {
@@ -86,7 +74,8 @@ TEST_F(TakeCommands, ExportFaultsNameTheFile) {
   std::ofstream(at("other.layout.json"))
       << R"({"format": "markerlab-layout", "version": 1, "markers": [
     {"name": "root-1", "role": "head"}, {"name": "Brow_L", "role": "face"}]})";
-  CliResult r = cli("export-take " + take + " --layout " + at("other.layout.json") + " -o " + at("x.c3d"));
+  CliResult r =
+      cli("export-take " + take + " --layout " + at("other.layout.json") + " -o " + at("x.c3d"));
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.output, "other.layout.json: ")) << r.output;
   EXPECT_TRUE(has(r.output, "Brow_L")) << r.output;
@@ -126,8 +115,9 @@ TEST_F(TakeCommands, LayoutFromFacialSingFindsTheReadmePairs) {
 TEST_F(TakeCommands, LayoutFromWritesToStdoutAndNamesBadHeads) {
   MARKERLAB_REQUIRE_DATA(data);
   const std::string take = (data / "virtual-actors" / "A" / "performance.c3d").string();
-  CliResult r = cli("layout-from " + take + " --head HeadFront --head HeadTop --head Temple_L "
-              "--head Temple_R --head BehindEar_L --head BehindEar_R");
+  CliResult r = cli("layout-from " + take +
+                    " --head HeadFront --head HeadTop --head Temple_L "
+                    "--head Temple_R --head BehindEar_L --head BehindEar_R");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(has(r.output, "\"format\": \"markerlab-layout\"")) << r.output;
   EXPECT_TRUE(has(r.output, "30 pairs from names, 0 from geometry")) << r.output;
