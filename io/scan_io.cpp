@@ -17,6 +17,7 @@
 
 #include "atomic_file.h"
 #include "file_error.h"
+#include "text_util.h"
 
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/IO/reader/OFFReader.hh>
@@ -46,15 +47,6 @@ void requireReadableFile(const fs::path& path) {
   if (fs::is_directory(status)) throw FileError(path, "", "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
-}
-
-std::string readWholeFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw FileError(path, "", "read failed");
-  return std::move(contents).str();
 }
 
 std::string lineName(std::size_t line) {
@@ -435,7 +427,7 @@ ScanMesh readScan(const std::filesystem::path& path) {
                     "unsupported scan format '" + path.extension().string() +
                         "' (expected .obj, .ply, .off or .stl)");
   requireReadableFile(path);
-  if (ext == ".obj") return parseObj(path, readWholeFile(path));
+  if (ext == ".obj") return parseObj(path, text_util::readTextFile(path, "OBJ"));
   if (ext == ".ply") return readWithOpenMesh(path, OpenMesh::IO::PLYReader(), "PLY", Feed::Stream);
   if (ext == ".off") return readWithOpenMesh(path, OpenMesh::IO::OFFReader(), "OFF", Feed::Stream);
   return readWithOpenMesh(path, OpenMesh::IO::STLReader(), "STL", Feed::FileName);

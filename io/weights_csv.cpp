@@ -13,24 +13,12 @@
 
 #include "atomic_file.h"
 #include "file_error.h"
+#include "text_util.h"
 
 namespace markerlab {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string readWholeFile(const fs::path& path) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (status.type() == fs::file_type::not_found) throw FileError(path, "", "no such file");
-  if (fs::is_directory(status)) throw FileError(path, "", "is a folder, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw FileError(path, "", "read failed");
-  return std::move(contents).str();
-}
 
 std::string_view trimmed(std::string_view s) {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
@@ -77,7 +65,7 @@ bool parseFrame(std::string_view cell, int& frame) {
 }  // namespace
 
 WeightTable readWeightsCsv(const std::filesystem::path& path) {
-  const std::string text = readWholeFile(path);
+  const std::string text = text_util::readTextFile(path, "weights CSV");
   std::string_view rest = text;
   if (rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);
 
