@@ -179,7 +179,6 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
 
   // The basis and the complete set's weights (the reference the MSE is measured against).
   std::optional<WeightSolver> solver;
-  std::vector<FrameMatrix> displacements;
   if (!actor.isPlainCapture()) {
     report("building the basis", 0.04);
     PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference);
@@ -202,9 +201,8 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
       FrameMatrix d = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
       out.referenceWeights.push_back(solveTakeWeights(*solver, d, takes[t].stabilised.frameValid,
                                                       all, &out.solverNotConverged));
-      out.displacementsMm.push_back(d);
       out.frameUsed.push_back(takes[t].stabilised.frameValid);
-      displacements.push_back(std::move(d));
+      out.displacementsMm.push_back(std::move(d));
     }
     // Ground truth, where the study has it (test data): how well the complete set does.
     double squared = 0.0;
@@ -317,7 +315,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     long count = 0;
     for (std::size_t t = 0; t < takes.size(); ++t) {
       const Eigen::MatrixXd w = solveTakeWeights(
-          *solver, displacements[t], takes[t].stabilised.frameValid, *sets[s], &setNotConverged[s]);
+          *solver, out.displacementsMm[t], takes[t].stabilised.frameValid, *sets[s], &setNotConverged[s]);
       const Eigen::MatrixXd diff = w - out.referenceWeights[t];
       for (Eigen::Index i = 0; i < diff.size(); ++i)
         if (std::isfinite(diff.data()[i])) squared += diff.data()[i] * diff.data()[i], ++count;
