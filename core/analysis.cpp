@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -136,26 +137,29 @@ Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& 
   return out;
 }
 
-ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
-                           const Progress* progress, double progressStart, double progressSpan) {
+namespace {
+
+struct PreparedActor {
+  ActorAnalysis out;
+  std::vector<PreparedTake> takes;
+  std::optional<WeightSolver> solver;  // of actors with scans
+};
+
+// Everything before PCA: stabilise every take, build the basis, solve the complete set's
+// weights. Shared by the analysis and by views of results read back from results.json.
+PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parameters,
+                            const std::function<void(const std::string&, double)>& report) {
   validateActor(actor);
-  auto report = [&](const std::string& stage, double within) {
-    if (!progress) return;
-    progress->throwIfCancelled();
-    progress->report("actor " + actor.name + ": " + stage, progressStart + progressSpan * within);
-  };
-  using Clock = std::chrono::steady_clock;
-  auto seconds = [](Clock::time_point since) {
-    return std::chrono::duration<double>(Clock::now() - since).count();
-  };
-  const auto started = Clock::now();
+  PreparedActor prepared;
+  ActorAnalysis& out = prepared.out;
+  std::vector<PreparedTake>& takes = prepared.takes;
+  std::optional<WeightSolver>& solver = prepared.solver;
   report("stabilising", 0.0);
   const Layout& layout = actor.layout;
   const std::vector<int> head = layout.headMarkers();
   const std::vector<int> face = layout.faceMarkers();
   const int faceCount = static_cast<int>(face.size());
 
-  ActorAnalysis out;
   out.name = actor.name;
   out.faceMarkerLayoutIndex = face;
   for (int m : face) out.faceMarkerNames.push_back(layout.markers[m].name);
@@ -173,12 +177,10 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
                               "take " + actor.takes.front().source);
   }
 
-  std::vector<PreparedTake> takes;
   for (const Take& take : actor.takes)
     takes.push_back(prepareTake(take, layout, head, face, reference));
 
   // The basis and the complete set's weights (the reference the MSE is measured against).
-  std::optional<WeightSolver> solver;
   if (!actor.isPlainCapture()) {
     report("building the basis", 0.04);
     PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference);
@@ -223,6 +225,42 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     }
     if (count) out.truthRmse = std::sqrt(squared / count);
   }
+
+  return prepared;
+}
+
+}  // namespace
+
+ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  PreparedActor prepared = prepareStages(actor, parameters, [&](const std::string& stage, double) {
+    if (!progress) return;
+    progress->throwIfCancelled();
+    progress->report("actor " + actor.name + ": " + stage, 0.0);
+  });
+  for (const auto& t : prepared.takes) prepared.out.takes.push_back(t.summary);
+  return std::move(prepared.out);
+}
+
+ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress, double progressStart, double progressSpan) {
+  auto report = [&](const std::string& stage, double within) {
+    if (!progress) return;
+    progress->throwIfCancelled();
+    progress->report("actor " + actor.name + ": " + stage, progressStart + progressSpan * within);
+  };
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  };
+  const auto started = Clock::now();
+  PreparedActor prepared = prepareStages(actor, parameters, report);
+  ActorAnalysis& out = prepared.out;
+  std::vector<PreparedTake>& takes = prepared.takes;
+  const std::optional<WeightSolver>& solver = prepared.solver;
+  const Layout& layout = actor.layout;
+  const std::vector<int> face = layout.faceMarkers();
+  const int faceCount = static_cast<int>(face.size());
 
   // PFA input: stabilised face markers, short gaps filled, complete frames only.
   report("PCA", 0.08);
@@ -314,8 +352,9 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     double squared = 0.0;
     long count = 0;
     for (std::size_t t = 0; t < takes.size(); ++t) {
-      const Eigen::MatrixXd w = solveTakeWeights(
-          *solver, out.displacementsMm[t], takes[t].stabilised.frameValid, *sets[s], &setNotConverged[s]);
+      const Eigen::MatrixXd w =
+          solveTakeWeights(*solver, out.displacementsMm[t], takes[t].stabilised.frameValid,
+                           *sets[s], &setNotConverged[s]);
       const Eigen::MatrixXd diff = w - out.referenceWeights[t];
       for (Eigen::Index i = 0; i < diff.size(); ++i)
         if (std::isfinite(diff.data()[i])) squared += diff.data()[i] * diff.data()[i], ++count;

@@ -95,6 +95,11 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
                            const Progress* progress = nullptr, double progressStart = 0.0,
                            double progressSpan = 1.0);
 
+// The stages before PFA only: stabilisation, the basis, the complete set's weights, the take
+// summaries (no PCA, no sweep). What a view needs to show results read back from a file.
+ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress = nullptr);
+
 StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
                            const Progress* progress = nullptr);
 

@@ -1,0 +1,181 @@
+// results.json read back: every value the analysis wrote comes back, joined to its study the
+// file gives exactly the bytes it was read from, and a damaged or foreign file is refused with
+// the field that is wrong.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/demo_study.h"
+#include "io/file_error.h"
+#include "io/results_io.h"
+#include "io/study_io.h"
+#include "temp_folder.h"
+
+namespace markerlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+AnalysisParameters fewRestarts() {
+  AnalysisParameters p;
+  p.pfa.restarts = 25;
+  p.pfa.seed = 7;
+  p.pfa.threads = 2;
+  return p;
+}
+
+// One analysis of the demo study for the whole suite: it is the expensive part.
+const StudyAnalysis& demoAnalysis() {
+  static const StudyAnalysis analysis = analyzeStudy(makeDemoStudy(), fewRestarts());
+  return analysis;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class ResultsIo : public test::TempFolderTest {
+ protected:
+  // Writes the demo results, lets `damage` edit the JSON, writes it back; returns the path.
+  fs::path damaged(const std::function<void(nlohmann::ordered_json&)>& damage) {
+    auto j =
+        nlohmann::ordered_json::parse(resultsToJson(demoAnalysis(), "test", kBuiltinDemoStudy));
+    damage(j);
+    return write("results.json", j.dump(2));
+  }
+  std::string readError(const fs::path& p) {
+    try {
+      readResults(p);
+    } catch (const FileError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+};
+
+TEST_F(ResultsIo, ReadsBackEveryValueWritten) {
+  const StudyAnalysis& a = demoAnalysis();
+  writeResults(dir_, a, "markerlab test", false, kBuiltinDemoStudy);
+  const ResultsFile r = readResults(dir_ / "results.json");
+  EXPECT_EQ(r.tool, "markerlab test");
+  EXPECT_EQ(r.study, kBuiltinDemoStudy);
+  EXPECT_EQ(r.analysis.parameters.pfa.restarts, 25);
+  EXPECT_EQ(r.analysis.parameters.pfa.seed, 7u);
+  EXPECT_EQ(r.analysis.parameters.variance, 0.98);
+  EXPECT_EQ(r.analysis.parameters.solver, SolverMode::Bounded);
+  ASSERT_EQ(r.analysis.actors.size(), a.actors.size());
+  for (std::size_t i = 0; i < a.actors.size(); ++i) {
+    const ActorAnalysis &want = a.actors[i], &got = r.analysis.actors[i];
+    SCOPED_TRACE(want.name);
+    EXPECT_EQ(got.name, want.name);
+    EXPECT_EQ(got.faceMarkerNames, want.faceMarkerNames);
+    EXPECT_EQ(got.headMarkerNames, want.headMarkerNames);
+    EXPECT_EQ(got.q, want.q);
+    EXPECT_EQ(got.explainedVariance, want.explainedVariance);
+    EXPECT_EQ(got.best, want.best);
+    ASSERT_EQ(got.sweep.size(), want.sweep.size());
+    for (std::size_t s = 0; s < want.sweep.size(); ++s) {
+      EXPECT_EQ(got.sweep[s].k, want.sweep[s].k);
+      EXPECT_EQ(got.sweep[s].faceMarkers, want.sweep[s].faceMarkers);
+      EXPECT_EQ(got.sweep[s].frequency, want.sweep[s].frequency);  // exact: shortest round trip
+      EXPECT_EQ(got.sweep[s].error, want.sweep[s].error);
+      EXPECT_EQ(got.sweep[s].stableRestart, want.sweep[s].stableRestart);
+    }
+  }
+}
+
+TEST_F(ResultsIo, JoinedToItsStudyGivesTheSameFileAgain) {
+  // The file holds the sweep; the study gives back the basis, the complete set's weights and
+  // the take summaries. Together they must be the analysis that wrote the file, to the byte.
+  const std::string original = resultsToJson(demoAnalysis(), "t", kBuiltinDemoStudy);
+  const fs::path p = write("results.json", original);
+  const ResultsFile r = readResults(p);
+  const StudyAnalysis joined = resultsForStudy(r, p, makeDemoStudy());
+  EXPECT_EQ(resultsToJson(joined, "t", kBuiltinDemoStudy), original);
+  ASSERT_EQ(joined.actors.size(), 3u);
+  for (std::size_t i = 0; i < joined.actors.size(); ++i) {
+    const ActorAnalysis &want = demoAnalysis().actors[i], &got = joined.actors[i];
+    ASSERT_TRUE(got.basis.has_value());
+    EXPECT_EQ(got.faceMarkerLayoutIndex, want.faceMarkerLayoutIndex);
+    ASSERT_EQ(got.referenceWeights.size(), want.referenceWeights.size());
+    for (std::size_t t = 0; t < want.referenceWeights.size(); ++t) {
+      const Eigen::ArrayXXd g = got.referenceWeights[t].array(),
+                            w = want.referenceWeights[t].array();
+      EXPECT_TRUE(((g == w) || (g.isNaN() && w.isNaN())).all()) << "take " << t;
+    }
+  }
+}
+
+TEST_F(ResultsIo, NamesTheStudyRelativeToTheResultsFolder) {
+  const fs::path study = writeStudyFiles(makeDemoStudy(), dir_ / "study", "demo");
+  writeResults(dir_ / "out", demoAnalysis(), "t", false, study.string());
+  const auto j = nlohmann::json::parse(slurp(dir_ / "out" / "results.json"));
+  EXPECT_EQ(j["study"], "../study/demo.study.json");
+  const ResultsFile r = readResults(dir_ / "out" / "results.json");
+  EXPECT_TRUE(fs::equivalent(r.study, study)) << r.study;
+  // The study read from there joins the results as well as the built-in one does.
+  const StudyAnalysis joined =
+      resultsForStudy(r, dir_ / "out" / "results.json", readStudy(r.study));
+  EXPECT_EQ(joined.actors.size(), 3u);
+}
+
+TEST_F(ResultsIo, DamagedFilesNameTheField) {
+  EXPECT_NE(readError(damaged([](auto& j) { j["format"] = "markerlab-study"; })).find("format"),
+            std::string::npos);
+  const std::string marker = readError(
+      damaged([](auto& j) { j["actors"][0]["sweep"][0]["markers"][0] = "NoSuchMarker"; }));
+  EXPECT_NE(marker.find("actors[0].sweep[0].markers"), std::string::npos) << marker;
+  EXPECT_NE(marker.find("'NoSuchMarker' is not one of the actor's face markers"),
+            std::string::npos);
+  const std::string best = readError(damaged([](auto& j) { j["actors"][1]["best"]["k"] = 999; }));
+  EXPECT_NE(best.find("actors[1].best.k: k = 999 is not in the sweep"), std::string::npos) << best;
+  const std::string freq = readError(damaged([](auto& j) {
+    auto& f = j["actors"][0]["sweep"][2]["frequencies"];
+    f[f.begin().key()] = 1.5;
+  }));
+  EXPECT_NE(freq.find("actors[0].sweep[2].frequencies."), std::string::npos) << freq;
+  EXPECT_NE(freq.find("expected a fraction in 0..1"), std::string::npos) << freq;
+  const std::string seed = readError(damaged([](auto& j) { j["parameters"]["seed"] = "one"; }));
+  EXPECT_NE(seed.find("parameters.seed: expected an integer, found a string"), std::string::npos)
+      << seed;
+  const std::string solver =
+      readError(damaged([](auto& j) { j["parameters"]["solver"] = "magic"; }));
+  EXPECT_NE(solver.find("parameters"), std::string::npos) << solver;
+  EXPECT_NE(solver.find("magic"), std::string::npos) << solver;
+  const std::string names =
+      readError(damaged([](auto& j) { j["actors"][2].erase("face_marker_names"); }));
+  EXPECT_NE(names.find("actors[2].face_marker_names: missing field"), std::string::npos) << names;
+  EXPECT_NE(readError(write("empty.json", "")).find("empty"), std::string::npos);
+}
+
+TEST_F(ResultsIo, ResultsOfAnotherStudyAreRefused) {
+  const fs::path p = write("results.json", resultsToJson(demoAnalysis(), "t"));
+  const ResultsFile r = readResults(p);
+  EXPECT_TRUE(r.study.empty());
+  Study other = makeDemoStudy();
+  other.actors[1].name = "Zoe";
+  try {
+    resultsForStudy(r, p, other);
+    FAIL() << "expected an error";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("actor 'Ben': the study has no actor of that name"),
+              std::string::npos)
+        << e.what();
+  }
+  Study fewer = makeDemoStudy();
+  fewer.actors[0].layout.markers.pop_back();
+  try {
+    resultsForStudy(r, p, fewer);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Ada"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace markerlab
