@@ -37,7 +37,6 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(io)
-add_subdirectory(cli)
 if(MARKERLAB_BUILD_GUI)
   # Debian's VTK Qt module is built for Qt 5: VTK is embedded in Qt 6 by our own adapter
   # (gui/vtk_view), so only VTK's rendering modules are asked for.
@@ -47,6 +46,8 @@ if(MARKERLAB_BUILD_GUI)
                InteractionStyle IOImage)
   add_subdirectory(gui)
 endif()
+# After the GUI: with it, markerlab-cli links its figures (analyze --figures).
+add_subdirectory(cli)
 
 if(MARKERLAB_BUILD_TESTS)
   enable_testing()

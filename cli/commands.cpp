@@ -25,6 +25,9 @@
 #include "io/scan_io.h"
 #include "io/study_io.h"
 #include "io/take_io.h"
+#ifdef MARKERLAB_HAVE_FIGURES
+#include "gui/figures.h"
+#endif
 
 namespace markerlab::cli {
 
@@ -201,8 +204,17 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   const auto outOption = takeOption(args, "--out");
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
+  const bool figures = takeFlag(args, "--figures");
   AnalysisParameters parameters = parseParameters(args);
   if (!outOption) usageError("--out DIR is required");
+  if (figures) {
+#ifdef MARKERLAB_HAVE_FIGURES
+    if (const std::string why = gui::figuresUnavailableReason(); !why.empty())
+      throw InputError("--figures: " + why);
+#else
+    usageError("--figures needs markerlab-cli built with the GUI (MARKERLAB_BUILD_GUI=ON)");
+#endif
+  }
   const fs::path out = *outOption;
   fs::path studyPath;
   if (demo) {
@@ -227,12 +239,32 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   Progress progress([&](const ProgressStep& s) { printer(s); });
   if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
   const Study study = readStudy(studyPath, &progress);
+#ifdef MARKERLAB_HAVE_FIGURES
+  if (figures && !force)
+    for (const fs::path& p : gui::figurePaths(study, out))
+      if (fs::exists(p))
+        throw FileError(p, "", "exists already; choose another folder or pass --force");
+#endif
   const StudyAnalysis analysis = analyzeStudy(study, parameters, &progress);
   printer.finish();
-  writeResults(out, analysis, kTool, force);
+  writeResults(out, analysis, kTool, force, studyPath.string());
   printSummary(analysis);
   std::cout << "wrote " << (out / "results.json").string() << " and "
             << (out / "curve.csv").string() << "\n";
+#ifdef MARKERLAB_HAVE_FIGURES
+  if (figures) {
+    if (!quiet) std::cerr << "rendering the figures\n";
+    std::vector<fs::path> written;
+    try {
+      written = gui::writeFigures(study, analysis, out);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw InputError(std::string("--figures: ") + e.what());
+    }
+    std::cout << "wrote " << written.size() << " figures in " << out.string() << "\n";
+  }
+#endif
   return 0;
 }
 

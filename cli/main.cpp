@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "take_commands.h"
 #include "core/error.h"
+#include "take_commands.h"
 
 namespace {
 
@@ -32,7 +32,7 @@ Usage:
   markerlab-cli --help | --version
 
 analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sweep and the
-         evaluation. Writes DIR/results.json and DIR/curve.csv.
+         evaluation. Writes DIR/results.json and DIR/curve.csv (and figures with --figures).
 demo     Writes the built-in demo study (three synthetic actors) under DIR/study and analyses
          it into DIR. Needs no files.
 info     Tells what a take (.c3d, .csv), scan (.obj, .ply, .off, .stl), layout (.layout.json)
@@ -62,7 +62,11 @@ Options of analyze and demo:
   --best-threshold X  with --best-rule threshold: the largest acceptable error
   --knee-weight X     with knee: weight of the error against the marker count (default 1)
   --absolute-rows     cluster |eigenvector rows| (the sign-invariant PFA variant)
-  --force             overwrite an existing DIR/results.json
+  --figures           also write, per actor, the error chart (DIR/ACTOR.curve.svg, .pdf,
+                      .png: 85 x 65 mm, 300 dpi) and the head with the best set
+                      (DIR/ACTOR.head.png), and DIR/curves.svg/.pdf/.png with every actor.
+                      Needs an X display for the head (xvfb-run -a on a server)
+  --force             overwrite an existing DIR/results.json (and figures)
   --quiet             no progress output
 
 Exit status: 0 ok, 1 bad input, 2 internal error.

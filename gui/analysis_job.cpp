@@ -4,6 +4,8 @@
 
 #include "core/demo_study.h"
 #include "core/error.h"
+#include "io/file_error.h"
+#include "io/results_io.h"
 #include "io/study_io.h"
 
 namespace markerlab::gui {
@@ -50,6 +52,54 @@ void AnalysisWorker::analyze(std::shared_ptr<const LoadedStudy> study,
   } catch (const Cancelled&) {
     emit analysisFinished(
         true, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  } catch (const std::exception& e) {
+    emit failed(QString::fromStdString(e.what()));
+  }
+}
+
+void AnalysisWorker::loadResults(const QString& path, std::shared_ptr<const LoadedStudy> current) {
+  progress_.resetCancel();
+  try {
+    emit this->progress("reading " + path, 0.0);
+    const std::filesystem::path file = path.toStdString();
+    const ResultsFile results = readResults(file);
+    std::shared_ptr<const LoadedStudy> study = current;
+    auto sameFile = [](const std::string& a, const QString& b) {
+      std::error_code ec;
+      return !b.isEmpty() && std::filesystem::equivalent(a, b.toStdString(), ec);
+    };
+    const bool reuse =
+        current &&
+        (results.study.empty() ||
+         (results.study == kBuiltinDemoStudy && current->source.startsWith("built-in")) ||
+         sameFile(results.study, current->source));
+    if (!reuse) {
+      if (results.study.empty())
+        throw FileError(file, "study",
+                        "the file names no study: open the study it was computed from first");
+      auto loaded = std::make_shared<LoadedStudy>();
+      if (results.study == kBuiltinDemoStudy) {
+        loaded->source = "built-in demo study";
+        loaded->study = makeDemoStudy();
+      } else {
+        if (!std::filesystem::exists(results.study))
+          throw FileError(
+              file, "study",
+              "its study " + results.study + " is not there any more (moved or deleted?)");
+        loaded->source = QString::fromStdString(results.study);
+        loaded->study = readStudy(results.study, &progress_);
+      }
+      for (const Actor& actor : loaded->study.actors) loaded->heads.push_back(makeHeadModel(actor));
+      study = std::move(loaded);
+    }
+    emit this->progress("preparing the actors of " + path, 0.5);
+    StudyAnalysis joined = resultsForStudy(results, file, study->study, &progress_);
+    emit studyLoaded(study);
+    for (ActorAnalysis& a : joined.actors)
+      emit actorAnalysed(std::make_shared<const ActorAnalysis>(std::move(a)));
+    emit resultsOpened(path, joined.parameters);
+  } catch (const Cancelled&) {
+    emit failed("opening " + path + " was cancelled");
   } catch (const std::exception& e) {
     emit failed(QString::fromStdString(e.what()));
   }

@@ -30,12 +30,16 @@ class AnalysisWorker : public QObject {
  public slots:
   void loadStudy(const QString& path);  // empty path: the built-in demo study
   void analyze(std::shared_ptr<const LoadedStudy> study, markerlab::AnalysisParameters parameters);
+  // A saved results.json: its study (the one named in the file, else `current`) is loaded,
+  // every actor prepared again, then studyLoaded, actorAnalysed per actor and resultsOpened.
+  void loadResults(const QString& path, std::shared_ptr<const LoadedStudy> current);
 
  signals:
   void progress(const QString& stage, double fraction);
   void studyLoaded(std::shared_ptr<const markerlab::gui::LoadedStudy> study);
   void actorAnalysed(std::shared_ptr<const markerlab::ActorAnalysis> actor);
   void analysisFinished(bool cancelled, double seconds);
+  void resultsOpened(const QString& path, markerlab::AnalysisParameters parameters);
   void failed(const QString& message);  // names the file and the fault
 
  private:

@@ -113,7 +113,7 @@ void AnimationView::setComparedSet(const std::vector<int>& faceMarkers, int k) {
   const int generation = ++generation_;
   status_->setText(QString("solving k = %1 ...").arg(k));
   auto analysis = analysis_;
-  const SolverMode mode = SolverMode::Bounded;
+  const SolverMode mode = solverMode_;
   // Solving a take is computation: a worker thread, the result handed back by a queued call.
   QThread* thread = QThread::create([this, analysis, faceMarkers, generation, mode, k] {
     const WeightSolver solver(analysis->basis->shapesMm, mode);

@@ -34,6 +34,10 @@ class AnimationView : public QWidget {
   void setActor(const Actor* actor, const HeadModel* head,
                 std::shared_ptr<const ActorAnalysis> analysis);
   void setComparedSet(const std::vector<int>& faceMarkers, int k);
+  // The solver the analysis ran with, so that the set's weights are comparable to the
+  // complete set's (which the analysis solved in that mode).
+  void setSolverMode(SolverMode mode) { solverMode_ = mode; }
+  SolverMode solverMode() const { return solverMode_; }
   void setFrame(int frame);
   int frame() const { return frame_; }
   int worstFrame() const;
@@ -69,6 +73,7 @@ class AnimationView : public QWidget {
   Eigen::MatrixXd setWeights_;  // frames of take 0 x shapes
   std::vector<double> error_;
   int frame_ = 0;
+  SolverMode solverMode_ = SolverMode::Bounded;
   int generation_ = 0;  // drops results of a set that was replaced meanwhile
   double elapsed_ = 0.0;
   qint64 lastTick_ = 0;

@@ -73,18 +73,23 @@ HeadScene::HeadScene(vtkRenderer* renderer) : renderer_(renderer) {
   scalarBar_->SetTitle("Selection frequency");
   scalarBar_->SetNumberOfLabels(6);
   scalarBar_->SetLabelFormat("%.1f");
-  scalarBar_->SetMaximumWidthInPixels(90);
-  scalarBar_->SetPosition(0.86, 0.1);
-  scalarBar_->SetWidth(0.12);
-  scalarBar_->SetHeight(0.8);
+  // Along the bottom, under the chin: a horizontal bar leaves the title room to be read,
+  // where a vertical one squeezes it to the bar's width.
+  scalarBar_->SetOrientationToHorizontal();
+  scalarBar_->SetPosition(0.3, 0.005);
+  scalarBar_->SetWidth(0.4);
+  scalarBar_->SetHeight(0.11);
+  scalarBar_->SetBarRatio(0.25);
+  scalarBar_->SetUnconstrainedFontSize(true);
+  scalarBar_->SetTextPositionToPrecedeScalarBar();  // labels under the bar, the title over it
   for (vtkTextProperty* t :
        {scalarBar_->GetTitleTextProperty(), scalarBar_->GetLabelTextProperty()}) {
     t->SetColor(0.1, 0.1, 0.1);
-    t->SetFontSize(12);
     t->ShadowOff();
     t->BoldOff();
     t->ItalicOff();
   }
+  setScalarBarFontSize(13);
   scalarBar_->SetVisibility(false);
   renderer_->AddActor2D(scalarBar_);
 }
@@ -285,6 +290,11 @@ void HeadScene::setMeshPoints(const VertexMatrix& vertices) {
       markerPositions_.row(static_cast<int>(m)) = vertices.row(*vertex);
   }
   rebuildMarkers();
+}
+
+void HeadScene::setScalarBarFontSize(int pixels) {
+  scalarBar_->GetTitleTextProperty()->SetFontSize(pixels);
+  scalarBar_->GetLabelTextProperty()->SetFontSize(std::max(6, pixels * 9 / 10));
 }
 
 void HeadScene::setScalarBarVisible(bool visible) {

@@ -36,6 +36,8 @@ class HeadScene {
   // Morphed vertex positions (same count as the neutral); marker glyphs on vertices follow.
   void setMeshPoints(const VertexMatrix& vertices);
   void setScalarBarVisible(bool visible);
+  // Text height of the scalar bar in pixels: figures rendered large scale it with the image.
+  void setScalarBarFontSize(int pixels);
   void setCamera(CameraPreset preset);  // oriented from the data: symmetry, head markers
   void resetCamera();
 

@@ -17,14 +17,14 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("Marker selection for facial motion capture");
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addPositionalArgument("study", "a study (*.study.json) to open");
+  parser.addPositionalArgument("file", "a study (*.study.json) or saved results (results.json)");
   QCommandLineOption demo("demo", "open the built-in demo study");
   parser.addOption(demo);
   parser.process(app);
   markerlab::gui::MainWindow window;
   window.show();
   if (!parser.positionalArguments().isEmpty())
-    window.openStudy(parser.positionalArguments().front());
+    window.openFile(parser.positionalArguments().front());
   else if (parser.isSet(demo))
     window.openDemoStudy();
   return app.exec();

@@ -2,10 +2,7 @@
 
 #include <vtkCamera.h>
 #include <vtkOutputWindow.h>
-#include <vtkPNGWriter.h>
-#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkWindowToImageFilter.h>
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
@@ -14,6 +11,7 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -40,6 +38,7 @@
 #include "chart_export.h"
 #include "curve_chart.h"
 #include "curve_model.h"
+#include "figures.h"
 #include "head_scene.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
@@ -114,6 +113,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), runner_(new JobRu
     if (r && index >= 0 && index < static_cast<int>(r->sweep.size())) selectK(r->sweep[index].k);
   });
   connect(headView_, &VtkView::clicked, this, [this](QPoint p) { pickAt(p); });
+  // Hovering shows the marker under the mouse as clicking does; the pick is a projection of
+  // the markers, cheap enough for every mouse move.
+  connect(headView_, &VtkView::hovered, this, [this](QPoint p) { pickAt(p); });
 
   auto dock = [this](const QString& title, QWidget* widget, Qt::DockWidgetArea area) {
     auto* d = new QDockWidget(title, this);
@@ -187,7 +189,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), runner_(new JobRu
         emit studyLoaded();
       });
   connect(worker, &AnalysisWorker::failed, this, [this](const QString& message) {
-    const bool wasLoading = !progress_->isVisible() || statusText_->text().startsWith("load");
+    const bool wasLoading = job_ == Job::Loading;
+    job_ = Job::None;
     runner_->setBusy(false);
     progress_->setVisible(false);
     cancel_->setVisible(false);
@@ -214,6 +217,24 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), runner_(new JobRu
             if (name == currentActor_ || currentActor_.isEmpty()) selectActor(name);
             refreshTree();
             emit actorAnalysed(name);
+          });
+  connect(worker, &AnalysisWorker::resultsOpened, this,
+          [this](const QString& path, const AnalysisParameters& parameters) {
+            runner_->setBusy(false);
+            progress_->setVisible(false);
+            cancel_->setVisible(false);
+            parameters_ = parameters;
+            animation_->setSolverMode(parameters.solver);
+            pending_.clear();
+            if (!currentActor_.isEmpty()) selectActor(currentActor_);
+            addRecent(path);
+            log(QString("opened %1: %2 actors, computed with %3 restarts, seed %4")
+                    .arg(path)
+                    .arg(results_.size())
+                    .arg(parameters.pfa.restarts)
+                    .arg(parameters.pfa.seed));
+            statusText_->setText("results of " + path);
+            emit resultsOpened(path);
           });
   connect(worker, &AnalysisWorker::analysisFinished, this, [this](bool cancelled, double seconds) {
     runner_->setBusy(false);
@@ -259,6 +280,11 @@ void MainWindow::buildMenus() {
                                                       "MarkerLab study (*.study.json *.json)");
     if (!path.isEmpty()) openStudy(path);
   });
+  file->addAction("Open r&esults…", QKeySequence("Ctrl+Shift+O"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, "Open results", QString(),
+                                                      "MarkerLab results (results.json *.json)");
+    if (!path.isEmpty()) openResults(path);
+  });
   recentMenu_ = file->addMenu("Open &recent");
   rebuildRecentMenu();
   file->addSeparator();
@@ -267,12 +293,14 @@ void MainWindow::buildMenus() {
     const QString dir =
         QFileDialog::getExistingDirectory(this, "Folder for results.json and curve.csv");
     if (dir.isEmpty()) return;
-    StudyAnalysis analysis;
-    analysis.parameters = parameters_;
-    for (const Actor& a : loaded_->study.actors)
-      if (auto r = result(QString::fromStdString(a.name))) analysis.actors.push_back(*r);
+    if (QFileInfo::exists(dir + "/results.json") &&
+        !qEnvironmentVariableIsSet("MARKERLAB_NO_DIALOGS") &&
+        QMessageBox::question(this, "Save results",
+                              dir + "/results.json exists already. Replace it?") !=
+            QMessageBox::Yes)
+      return;
     try {
-      writeResults(dir.toStdString(), analysis, "markerlab " MARKERLAB_GUI_VERSION, true);
+      saveResults(dir);
       log("wrote " + dir + "/results.json");
     } catch (const std::exception& e) {
       showError("Save results", e.what());
@@ -349,11 +377,20 @@ void MainWindow::showError(const QString& title, const QString& message) {
   QMessageBox::warning(this, title, message);
 }
 
-void MainWindow::openStudy(const QString& path) {
-  if (runner_->busy()) return showError("Open study", "Wait for the running job, or cancel it.");
+bool MainWindow::beginLoading(const QString& title, const QString& path) {
+  if (runner_->busy()) {
+    showError(title, "Wait for the running job, or cancel it.");
+    return false;
+  }
   runner_->setBusy(true);
+  job_ = Job::Loading;
   progress_->setVisible(true);
   statusText_->setText("loading " + path);
+  return true;
+}
+
+void MainWindow::openStudy(const QString& path) {
+  if (!beginLoading("Open study", path)) return;
   AnalysisWorker* worker = runner_->worker();
   QMetaObject::invokeMethod(
       worker, [worker, path] { worker->loadStudy(path); }, Qt::QueuedConnection);
@@ -363,10 +400,34 @@ void MainWindow::openDemoStudy() {
   openStudy(QString());
 }
 
+void MainWindow::openResults(const QString& path) {
+  if (!beginLoading("Open results", path)) return;
+  AnalysisWorker* worker = runner_->worker();
+  QMetaObject::invokeMethod(
+      worker, [worker, path, current = loaded_] { worker->loadResults(path, current); },
+      Qt::QueuedConnection);
+}
+
+bool MainWindow::isResultsFile(const QString& path) {
+  // The format name sits in the first lines of every file MarkerLab writes.
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) return QFileInfo(path).fileName().endsWith("results.json");
+  return file.read(4096).contains("\"markerlab-results\"");
+}
+
+void MainWindow::openFile(const QString& path) {
+  if (isResultsFile(path))
+    openResults(path);
+  else
+    openStudy(path);
+}
+
 void MainWindow::runAnalysis(const AnalysisParameters& parameters) {
   if (!loaded_) return showError("Run analysis", "Open a study first.");
   if (runner_->busy()) return showError("Run analysis", "An analysis is already running.");
   parameters_ = parameters;
+  animation_->setSolverMode(parameters.solver);
+  job_ = Job::Analysing;
   lastProgress_ = 0.0;
   runner_->setBusy(true);
   pending_.clear();
@@ -543,6 +604,10 @@ QString MainWindow::pickAt(QPoint position) {
   return picked_;
 }
 
+QString MainWindow::markerInfo() const {
+  return markerInfo_->text();
+}
+
 void MainWindow::exportSelectionLayout(const QString& path) const {
   const Actor* actor = actorNamed(currentActor_);
   auto r = result(currentActor_);
@@ -591,47 +656,26 @@ void MainWindow::exportCurveCsv(const QString& path) const {
   saveText(path, QByteArray::fromStdString(curveToCsv(analysis)));
 }
 
+void MainWindow::saveResults(const QString& folder) const {
+  if (results_.empty()) throw std::runtime_error("no results to save: run the analysis first");
+  StudyAnalysis analysis;
+  analysis.parameters = parameters_;
+  for (const Actor& a : loaded_->study.actors)
+    if (auto r = result(QString::fromStdString(a.name))) analysis.actors.push_back(*r);
+  // The study is named in the file, so that File › Open results can show it again.
+  const std::string study =
+      loaded_->source.startsWith("built-in") ? kBuiltinDemoStudy : loaded_->source.toStdString();
+  writeResults(folder.toStdString(), analysis, "markerlab " MARKERLAB_GUI_VERSION, true, study);
+}
+
 void MainWindow::exportHeadPng(const QString& path, int width, int height, bool scalarBar) {
   const int index = actorIndex(currentActor_);
   if (index < 0) throw std::runtime_error("no head to export: open a study first");
-  // Rendered offscreen at the asked size, larger than the window, from a scene of its own
-  // with the view's camera: the window is never resized or disturbed.
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
-  window->SetSize(width, height);
-  auto renderer = vtkSmartPointer<vtkRenderer>::New();
-  renderer->SetBackground(1, 1, 1);
-  renderer->SetBackgroundAlpha(1);
-  window->AddRenderer(renderer);
-  HeadScene scene(renderer);
-  scene.setModel(loaded_->heads[index], loaded_->study.actors[index].layout);
-  if (const SweepPoint* p = currentPoint()) {
-    auto r = result(currentActor_);
-    std::vector<double> frequency(loaded_->study.actors[index].layout.markers.size(), 0.0);
-    std::vector<char> selected(frequency.size(), 0);
-    for (std::size_t i = 0; i < r->faceMarkerLayoutIndex.size(); ++i)
-      frequency[r->faceMarkerLayoutIndex[i]] = p->frequency[i];
-    for (int m : p->faceMarkers) selected[r->faceMarkerLayoutIndex[m]] = 1;
-    scene.setSelection(frequency, selected);
-  }
-  scene.setScalarBarVisible(scalarBar);
-  renderer->GetActiveCamera()->DeepCopy(headView_->renderer()->GetActiveCamera());
-  renderer->ResetCameraClippingRange();
-  window->Render();
-  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
-  grab->SetInput(window);
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  const QString temp = path + ".tmp.png";
-  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
-  writer->SetFileName(temp.toStdString().c_str());
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->Write();
-  if (!QFileInfo::exists(temp))
-    throw std::runtime_error(path.toStdString() + ": cannot write the PNG");
-  QFile::remove(path);
-  if (!QFile::rename(temp, path))
-    throw std::runtime_error(path.toStdString() + ": cannot rename into place");
+  // Offscreen at the asked size with the view's camera: what the researcher sees, larger.
+  auto r = result(currentActor_);
+  renderHeadPng(loaded_->heads[index], loaded_->study.actors[index].layout, r.get(), currentPoint(),
+                path.toStdString(), width, height, scalarBar,
+                headView_->renderer()->GetActiveCamera());
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
@@ -640,7 +684,7 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
 
 void MainWindow::dropEvent(QDropEvent* event) {
   const auto urls = event->mimeData()->urls();
-  if (!urls.isEmpty() && urls.front().isLocalFile()) openStudy(urls.front().toLocalFile());
+  if (!urls.isEmpty() && urls.front().isLocalFile()) openFile(urls.front().toLocalFile());
 }
 
 void MainWindow::addRecent(const QString& path) {
@@ -657,7 +701,7 @@ void MainWindow::rebuildRecentMenu() {
   recentMenu_->clear();
   const QStringList recent = QSettings().value("recent").toStringList();
   for (const QString& path : recent)
-    recentMenu_->addAction(path, this, [this, path] { openStudy(path); });
+    recentMenu_->addAction(path, this, [this, path] { openFile(path); });
   recentMenu_->setEnabled(!recent.isEmpty());
 }
 

@@ -33,6 +33,12 @@ class MainWindow : public QMainWindow {
   // Loads on the worker thread; studyLoaded() or loadFailed() follows.
   void openStudy(const QString& path);
   void openDemoStudy();
+  // A saved results.json, shown without re-running (its study is loaded if need be);
+  // resultsOpened() or loadFailed() follows.
+  void openResults(const QString& path);
+  // A study or a results.json, told apart by their content.
+  void openFile(const QString& path);
+  static bool isResultsFile(const QString& path);
   void runAnalysis(const AnalysisParameters& parameters);
   void cancel();
   void selectActor(const QString& actor);
@@ -49,6 +55,8 @@ class MainWindow : public QMainWindow {
   HeadScene* headScene() const { return headScene_.get(); }
   AnimationView* animation() const { return animation_; }
   double lastProgress() const { return lastProgress_; }
+  const AnalysisParameters& parameters() const { return parameters_; }
+  QString markerInfo() const;
   QString pickedMarker() const { return picked_; }
   // Picks at a widget position of the head view; returns and shows the marker's name.
   QString pickAt(QPoint widgetPosition);
@@ -57,6 +65,8 @@ class MainWindow : public QMainWindow {
   void exportSelectionLayout(const QString& path) const;
   void exportSelectionCsv(const QString& path) const;
   void exportCurveCsv(const QString& path) const;
+  // results.json and curve.csv into `folder`, naming the study so they can be opened again.
+  void saveResults(const QString& folder) const;
   void exportHeadPng(const QString& path, int width, int height, bool scalarBar);
 
  signals:
@@ -64,6 +74,7 @@ class MainWindow : public QMainWindow {
   void loadFailed(const QString& message);
   void actorAnalysed(const QString& actor);
   void analysisFinished(bool cancelled);
+  void resultsOpened(const QString& path);
   void progressChanged(double fraction);
 
  protected:
@@ -73,6 +84,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildMenus();
+  // Marks the runner busy with a load; false (and an error shown) while another job runs.
+  bool beginLoading(const QString& title, const QString& path);
   void log(const QString& line);
   void showError(const QString& title, const QString& message);
   void refreshTree();
@@ -88,6 +101,7 @@ class MainWindow : public QMainWindow {
   std::map<QString, std::shared_ptr<const ActorAnalysis>> results_;
   std::map<QString, std::shared_ptr<const ActorAnalysis>> pending_;  // of the running job
   AnalysisParameters parameters_;
+  enum class Job { None, Loading, Analysing } job_ = Job::None;  // what a failure interrupted
   QString currentActor_;
   int currentK_ = -1;
   double lastProgress_ = 0.0;

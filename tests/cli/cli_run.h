@@ -13,9 +13,11 @@ struct CliRun {
   std::string output;  // stdout and stderr
 };
 
-inline CliRun runCli(const std::string& arguments) {
+// `prefix` goes before the program, e.g. "env -u DISPLAY".
+inline CliRun runCli(const std::string& arguments, const std::string& prefix = "") {
   CliRun r;
-  const std::string command = std::string(MARKERLAB_CLI) + " " + arguments + " 2>&1";
+  const std::string command =
+      (prefix.empty() ? "" : prefix + " ") + std::string(MARKERLAB_CLI) + " " + arguments + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buffer{};

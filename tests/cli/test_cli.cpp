@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -139,4 +140,73 @@ TEST_F(Cli, DemoWritesStudyAndResultsAndKeepsThemUnlessForced) {
       cb((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(ca, cb);
   EXPECT_FALSE(ca.empty());
+}
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// Width and height from a PNG's IHDR chunk (bytes 16..23, big-endian).
+std::pair<int, int> pngSize(const fs::path& p) {
+  const std::string b = slurp(p);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return {-1, -1};
+  auto be = [&](int at) {
+    return (static_cast<unsigned char>(b[at]) << 24) |
+           (static_cast<unsigned char>(b[at + 1]) << 16) |
+           (static_cast<unsigned char>(b[at + 2]) << 8) | static_cast<unsigned char>(b[at + 3]);
+  };
+  return {be(16), be(20)};
+}
+
+bool haveDisplay() {
+  const char* d = std::getenv("DISPLAY");
+  return d && *d;
+}
+
+}  // namespace
+
+TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
+  if (!haveDisplay()) GTEST_SKIP() << "no X display: run the tests under xvfb-run";
+  const fs::path out = dir_ / "figures";
+  const CliRun r = run("demo --out " + out.string() + " --restarts 5 --quiet --figures");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("wrote 15 figures"), std::string::npos) << r.output;
+  for (const std::string actor : {"Ada", "Ben", "Cleo"}) {
+    SCOPED_TRACE(actor);
+    const std::string svg = slurp(out / (actor + ".curve.svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos);
+    EXPECT_NE(svg.find(actor), std::string::npos);  // the legend names the actor
+    const std::string pdf = slurp(out / (actor + ".curve.pdf"));
+    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
+    // 85 x 65 mm at 300 dpi.
+    EXPECT_EQ(pngSize(out / (actor + ".curve.png")), std::make_pair(1004, 768));
+    EXPECT_EQ(pngSize(out / (actor + ".head.png")), std::make_pair(1600, 1200));
+  }
+  const std::string all = slurp(out / "curves.svg");
+  for (const char* actor : {"Ada", "Ben", "Cleo"}) EXPECT_NE(all.find(actor), std::string::npos);
+  EXPECT_EQ(pngSize(out / "curves.png"), std::make_pair(1004, 768));
+  // Figures are kept like results: a second run without --force changes nothing.
+  const auto before = fs::last_write_time(out / "Ada.head.png");
+  fs::remove(out / "results.json");
+  const CliRun again = run("analyze " + (out / "study" / "demo.study.json").string() + " --out " +
+                           out.string() + " --restarts 5 --quiet --figures");
+  EXPECT_EQ(again.status, 1);
+  EXPECT_NE(again.output.find("exists already"), std::string::npos) << again.output;
+  EXPECT_EQ(fs::last_write_time(out / "Ada.head.png"), before);
+}
+
+TEST_F(Cli, FiguresWithoutADisplayAreRefusedBeforeTheRun) {
+  const fs::path out = dir_ / "nodisplay";
+  const CliRun r = markerlab::test::runCli(
+      "demo --out " + out.string() + " --restarts 5 --quiet --figures", "env -u DISPLAY");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("--figures: the head figure is rendered with OpenGL and needs an X "
+                          "display"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "results.json"));  // refused before any work
 }

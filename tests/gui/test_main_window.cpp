@@ -7,17 +7,22 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QImage>
+#include <QMouseEvent>
 #include <QSignalSpy>
 #include <QTest>
 #include <cmath>
 #include <filesystem>
 
 #include "gui/animation_view.h"
+#include "gui/chart_export.h"
 #include "gui/curve_chart.h"
+#include "gui/figures.h"
 #include "gui/head_scene.h"
 #include "gui/main_window.h"
 #include "gui/vtk_view.h"
+#include "image_compare.h"
 #include "io/layout_io.h"
+#include "io/results_io.h"
 
 extern bool markerlabHaveDisplay;
 
@@ -43,10 +48,11 @@ class MainWindowTest : public ::testing::Test {
     window_->openDemoStudy();
     ASSERT_TRUE(waitFor(loaded, 60000)) << "the demo study did not load";
   }
-  void analyse(int restarts, int kMax = 0) {
+  void analyse(int restarts, int kMax = 0, SolverMode solver = SolverMode::Bounded) {
     AnalysisParameters p;
     p.pfa.restarts = restarts;
     p.pfa.kMax = kMax;
+    p.solver = solver;
     QSignalSpy done(window_.get(), &MainWindow::analysisFinished);
     window_->runAnalysis(p);
     ASSERT_TRUE(waitFor(done, 120000));
@@ -58,8 +64,27 @@ class MainWindowTest : public ::testing::Test {
     QTest::qWait(100);
     return window_->headView()->frame().convertToFormat(QImage::Format_RGB32);
   }
+  QString tempDir(const QString& what) {
+    const QString dir = QDir::tempPath() + "/markerlab_gui_" + what + "_" +
+                        QString::number(QCoreApplication::applicationPid());
+    QDir(dir).removeRecursively();
+    QDir().mkpath(dir);
+    return dir;
+  }
   std::unique_ptr<MainWindow> window_;
 };
+
+void expectSameSweep(const ActorAnalysis& want, const ActorAnalysis& got) {
+  SCOPED_TRACE(want.name);
+  EXPECT_EQ(got.best, want.best);
+  ASSERT_EQ(got.sweep.size(), want.sweep.size());
+  for (std::size_t s = 0; s < want.sweep.size(); ++s) {
+    EXPECT_EQ(got.sweep[s].k, want.sweep[s].k);
+    EXPECT_EQ(got.sweep[s].faceMarkers, want.sweep[s].faceMarkers);
+    EXPECT_EQ(got.sweep[s].frequency, want.sweep[s].frequency);
+    EXPECT_EQ(got.sweep[s].error, want.sweep[s].error);
+  }
+}
 
 }  // namespace
 
@@ -198,4 +223,163 @@ TEST_F(MainWindowTest, ALoadErrorNamesTheFileAndKeepsTheStudy) {
   ASSERT_NE(window_->study(), nullptr);
   EXPECT_EQ(window_->study()->study.actors.size(), 3u);  // what was loaded before stays
   EXPECT_FALSE(window_->busy());
+}
+
+TEST_F(MainWindowTest, SavedResultsOpenAgainWithoutRerunning) {
+  analyse(5);
+  const QString dir = tempDir("results");
+  window_->saveResults(dir);
+  // A fresh window, as on the next day: the file names the study it came from.
+  MainWindow other;
+  other.resize(1200, 800);
+  other.show();
+  QSignalSpy opened(&other, &MainWindow::resultsOpened);
+  QSignalSpy ran(&other, &MainWindow::analysisFinished);
+  other.openFile(dir + "/results.json");
+  ASSERT_TRUE(waitFor(opened, 60000)) << "the results did not open";
+  EXPECT_EQ(ran.count(), 0) << "opening results must not run the analysis";
+  ASSERT_NE(other.study(), nullptr);
+  EXPECT_EQ(other.study()->source, "built-in demo study");
+  EXPECT_EQ(other.parameters().pfa.restarts, 5);
+  EXPECT_EQ(other.chart()->seriesCount(), 3);
+  for (const Actor& a : window_->study()->study.actors) {
+    const QString name = QString::fromStdString(a.name);
+    ASSERT_TRUE(other.result(name)) << a.name;
+    expectSameSweep(*window_->result(name), *other.result(name));
+  }
+  // The head and the animation work from it as from a run.
+  auto r = other.result(other.currentActor());
+  EXPECT_EQ(other.currentK(), r->sweep[r->best].k);
+  QSignalSpy ready(other.animation(), &AnimationView::setWeightsReady);
+  other.selectK(r->sweep.front().k);
+  ASSERT_TRUE(waitFor(ready, 20000));
+  EXPECT_GT(other.animation()->errorAt(other.animation()->worstFrame()), 0.0);
+  QDir(dir).removeRecursively();
+}
+
+TEST_F(MainWindowTest, ResultsWhoseStudyIsGoneAreRefusedAndTheStudyStays) {
+  analyse(3, 6);
+  const QString dir = tempDir("orphan");
+  StudyAnalysis analysis;
+  for (const Actor& a : window_->study()->study.actors)
+    analysis.actors.push_back(*window_->result(QString::fromStdString(a.name)));
+  writeResults(dir.toStdString(), analysis, "test", true, "/nonexistent/gone.study.json");
+  QSignalSpy failed(window_.get(), &MainWindow::loadFailed);
+  window_->openFile(dir + "/results.json");
+  ASSERT_TRUE(waitFor(failed, 10000));
+  const QString message = failed.takeFirst().at(0).toString();
+  EXPECT_TRUE(
+      message.contains("results.json: study: its study /nonexistent/gone.study.json is "
+                       "not there any more"))
+      << message.toStdString();
+  EXPECT_EQ(window_->study()->study.actors.size(), 3u);
+  EXPECT_TRUE(window_->result("Ada"));  // the results shown before stay too
+  EXPECT_FALSE(window_->busy());
+  QDir(dir).removeRecursively();
+}
+
+TEST_F(MainWindowTest, HoveringAMarkerShowsItsNameMirrorAndFrequency) {
+  analyse(5);
+  auto r = window_->result(window_->currentActor());
+  HeadScene* scene = window_->headScene();
+  renderHead();
+  const double ratio = window_->headView()->devicePixelRatioF();
+  const int height = window_->headView()->height();
+  // A face marker with a mirror partner that the pick finds at its own projection.
+  for (std::size_t i = 0; i < r->faceMarkerLayoutIndex.size(); ++i) {
+    const int marker = r->faceMarkerLayoutIndex[i];
+    const LayoutMarker& m = scene->layout().markers[marker];
+    const Eigen::Vector2d d = scene->project(marker);
+    if (m.mirror.empty() || scene->pick(d.x(), d.y(), 2.0) != marker) continue;
+    const QPointF at(d.x() / ratio, height - d.y() / ratio);
+    QMouseEvent move(QEvent::MouseMove, at, window_->headView()->mapToGlobal(at), Qt::NoButton,
+                     Qt::NoButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(window_->headView(), &move);
+    EXPECT_EQ(window_->pickedMarker().toStdString(), m.name);
+    const QString info = window_->markerInfo();
+    EXPECT_TRUE(info.contains(QString::fromStdString(m.name)));
+    EXPECT_TRUE(info.contains("mirror " + QString::fromStdString(m.mirror))) << info.toStdString();
+    const SweepPoint& p = r->sweep[r->best];
+    EXPECT_TRUE(info.contains(QString("selected in %1 %").arg(100 * p.frequency[i], 0, 'f', 1)))
+        << info.toStdString();
+    return;
+  }
+  FAIL() << "no mirrored face marker could be hovered";
+}
+
+TEST_F(MainWindowTest, TheAnimationSolvesWithTheRunsSolver) {
+  // Unconstrained weights leave [0, 1]; a bounded solve of the set would not match them.
+  analyse(5, 0, SolverMode::Unconstrained);
+  AnimationView* animation = window_->animation();
+  EXPECT_EQ(animation->solverMode(), SolverMode::Unconstrained);
+  auto r = window_->result(window_->currentActor());
+  const std::vector<int>& set = r->sweep.front().faceMarkers;
+  QSignalSpy ready(animation, &AnimationView::setWeightsReady);
+  window_->selectK(r->sweep.front().k);
+  ASSERT_TRUE(waitFor(ready, 20000));
+  // An independent solve of the same frames in each mode.
+  const Eigen::MatrixXd& all = r->referenceWeights[0];
+  auto errorsWith = [&](SolverMode mode) {
+    const WeightSolver solver(r->basis->shapesMm, mode);
+    const Eigen::MatrixXd w = solveTakeWeights(solver, r->displacementsMm[0], r->frameUsed[0], set);
+    std::vector<double> e(all.rows(), std::nan(""));
+    for (int f = 0; f < all.rows(); ++f)
+      if ((w.row(f) - all.row(f)).allFinite())
+        e[f] = (w.row(f) - all.row(f)).array().square().mean();
+    return e;
+  };
+  const std::vector<double> none = errorsWith(SolverMode::Unconstrained),
+                            bounded = errorsWith(SolverMode::Bounded);
+  int compared = 0, differ = 0;
+  for (int f = 0; f < static_cast<int>(none.size()); ++f) {
+    if (!std::isfinite(none[f])) continue;
+    ++compared;
+    EXPECT_NEAR(animation->errorAt(f), none[f], 1e-12 * (1 + none[f])) << "frame " << f;
+    differ += std::abs(bounded[f] - none[f]) > 1e-9 * (1 + none[f]);
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(differ, 0) << "the modes agree on this take, so the test proves nothing";
+}
+
+// Rendering drift is caught against committed pictures: the head of the demo's first actor
+// from the front with its best set, and the chart of all actors.
+TEST_F(MainWindowTest, HeadAndChartMatchTheirBaselines) {
+  AnalysisParameters p;
+  p.pfa.restarts = 20;
+  p.pfa.seed = 1;
+  QSignalSpy done(window_.get(), &MainWindow::analysisFinished);
+  window_->runAnalysis(p);
+  ASSERT_TRUE(waitFor(done, 120000));
+  const QString dir = tempDir("baselines");
+  const int index = 0;
+  const Actor& actor = window_->study()->study.actors[index];
+  auto r = window_->result(QString::fromStdString(actor.name));
+  ASSERT_TRUE(r);
+  renderHeadPng(window_->study()->heads[index], actor.layout, r.get(), &r->sweep[r->best],
+                (dir + "/head.png").toStdString(), 640, 480, true);
+  const QString head =
+      markerlab::test::compareWithBaseline(QImage(dir + "/head.png"), "head_front");
+  EXPECT_TRUE(head.isEmpty()) << head.toStdString();
+  // The tolerance tells a changed picture: the same head without its selection differs.
+  renderHeadPng(window_->study()->heads[index], actor.layout, r.get(), nullptr,
+                (dir + "/bare.png").toStdString(), 640, 480, true);
+  const QString bare = markerlab::test::compareWithBaseline(QImage(dir + "/bare.png"), "head_front",
+                                                            "head_front_unselected");
+  EXPECT_TRUE(bare.contains("differs from its baseline")) << bare.toStdString();
+  exportChartPng(window_->chart()->chart(), dir + "/chart.png", kFigureWidthMm, kFigureHeightMm,
+                 150);
+  const QString chart = markerlab::test::compareWithBaseline(QImage(dir + "/chart.png"), "chart");
+  EXPECT_TRUE(chart.isEmpty()) << chart.toStdString();
+  QDir(dir).removeRecursively();
+}
+
+TEST(ImageCompare, MeasuresTheDifferenceOfEveryChannel) {
+  QImage a(10, 10, QImage::Format_RGB32);
+  a.fill(qRgb(100, 100, 100));
+  QImage b = a;
+  b.setPixel(0, 0, qRgb(200, 100, 100));  // one pixel, one channel off by 100
+  b.setPixel(1, 0, qRgb(100, 130, 100));  // one pixel off by 30: not "bad"
+  const auto d = markerlab::test::imageDifference(a, b);
+  EXPECT_DOUBLE_EQ(d.meanAbsolute, 130.0 / 300.0);
+  EXPECT_DOUBLE_EQ(d.badFraction, 0.01);
 }

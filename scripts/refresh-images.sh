@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Regenerates the pictures of the user guide (docs/images) from the demo study, by running the
+# GUI tests that draw them under a virtual X server. With --baselines, also takes the images
+# of this build as the new baselines of the image comparisons (tests/gui/baselines): look at
+# build/tests/gui/images/baselines first, and commit them only if they are right.
+#
+#   scripts/refresh-images.sh [--baselines] [BUILD_DIR]   (default BUILD_DIR: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+baselines=0
+if [[ "${1:-}" == "--baselines" ]]; then baselines=1; shift; fi
+build="${1:-build}"
+if [[ ! -f "$build/build.ninja" && ! -f "$build/Makefile" ]]; then
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+fi
+cmake --build "$build" --target markerlab_gui_tests
+images="$build/tests/gui/images"
+rm -rf "$images"
+# The tests that draw the pictures; a baseline mismatch is expected when refreshing baselines.
+filter='MainWindowTest.HeadViewShowsFrequencyColoursAtTheMarkersAndPicksThem:MainWindowTest.ExportsReadBack:MainWindowTest.HeadAndChartMatchTheirBaselines'
+MARKERLAB_NO_DIALOGS=1 xvfb-run -a -s "-screen 0 1920x1200x24" \
+  "$build/tests/gui/markerlab_gui_tests" --gtest_filter="$filter" || [[ $baselines == 1 ]]
+cp "$images/main_window.png" docs/images/main-window-demo.png
+cp "$images/head_export.png" docs/images/head-export-demo.png
+echo "updated docs/images/main-window-demo.png and docs/images/head-export-demo.png"
+if [[ $baselines == 1 ]]; then
+  for name in head_front chart; do
+    cp "$images/baselines/$name.png" "tests/gui/baselines/$name.png"
+  done
+  echo "updated tests/gui/baselines/head_front.png and chart.png"
+fi
+git status --short docs/images tests/gui/baselines
