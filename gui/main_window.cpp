@@ -8,12 +8,15 @@
 #include <QCheckBox>
 #include <QCloseEvent>
 #include <QDateTime>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QInputDialog>
@@ -27,6 +30,7 @@
 #include <QSaveFile>
 #include <QSettings>
 #include <QSlider>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolButton>
 #include <QTreeWidget>
@@ -323,10 +327,61 @@ void MainWindow::buildMenus() {
                [this](const QString& p) { exportChartSvg(chart_->chart(), p); });
   exportAction("Chart as PDF…", "PDF (*.pdf)",
                [this](const QString& p) { exportChartPdf(chart_->chart(), p); });
-  exportAction("Chart as PNG (300 dpi)…", "PNG (*.png)",
-               [this](const QString& p) { exportChartPng(chart_->chart(), p); });
-  exportAction("Head as PNG (2400 × 1800)…", "PNG (*.png)",
-               [this](const QString& p) { exportHeadPng(p, 2400, 1800, true); });
+  // PNGs ask for their resolution first, remembered for the next figure.
+  exportMenu->addAction("Chart as PNG…", this, [this] {
+    QSettings settings;
+    bool ok = false;
+    const int dpi = QInputDialog::getInt(this, "Chart as PNG", "Resolution (dots per inch):",
+                                         settings.value("export/chartDpi", kFigureDpi).toInt(), 72,
+                                         1200, 50, &ok);
+    if (!ok) return;
+    settings.setValue("export/chartDpi", dpi);
+    const QString path =
+        QFileDialog::getSaveFileName(this, "Chart as PNG", QString(), "PNG (*.png)");
+    if (path.isEmpty()) return;
+    try {
+      exportChartPng(chart_->chart(), path, kFigureWidthMm, kFigureHeightMm, dpi);
+      log(QString("exported %1 (%2 dpi)").arg(path).arg(dpi));
+    } catch (const std::exception& e) {
+      showError("Chart as PNG", e.what());
+    }
+  });
+  exportMenu->addAction("Head as PNG…", this, [this] {
+    QSettings settings;
+    QDialog options(this);
+    options.setWindowTitle("Head as PNG");
+    auto* form = new QFormLayout(&options);
+    auto* width = new QSpinBox;
+    auto* height = new QSpinBox;
+    for (QSpinBox* box : {width, height}) {
+      box->setRange(64, 8192);
+      box->setSuffix(" px");
+    }
+    width->setValue(settings.value("export/headWidth", 2400).toInt());
+    height->setValue(settings.value("export/headHeight", 1800).toInt());
+    auto* bar = new QCheckBox("with the scalar bar");
+    bar->setChecked(settings.value("export/headScalarBar", true).toBool());
+    form->addRow("Width", width);
+    form->addRow("Height", height);
+    form->addRow(bar);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    connect(buttons, &QDialogButtonBox::accepted, &options, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &options, &QDialog::reject);
+    form->addRow(buttons);
+    if (options.exec() != QDialog::Accepted) return;
+    settings.setValue("export/headWidth", width->value());
+    settings.setValue("export/headHeight", height->value());
+    settings.setValue("export/headScalarBar", bar->isChecked());
+    const QString path =
+        QFileDialog::getSaveFileName(this, "Head as PNG", QString(), "PNG (*.png)");
+    if (path.isEmpty()) return;
+    try {
+      exportHeadPng(path, width->value(), height->value(), bar->isChecked());
+      log(QString("exported %1 (%2 x %3)").arg(path).arg(width->value()).arg(height->value()));
+    } catch (const std::exception& e) {
+      showError("Head as PNG", e.what());
+    }
+  });
   exportAction("Selection as layout JSON…", "Layout (*.layout.json)",
                [this](const QString& p) { exportSelectionLayout(p); });
   exportAction("Selection as CSV…", "CSV (*.csv)",

@@ -195,6 +195,23 @@ TEST_F(MainWindowTest, ExportsReadBack) {
   const QImage head(dir + "/head.png");
   EXPECT_EQ(head.width(), 1600);
   EXPECT_EQ(head.height(), 1200);
+  // The same head with and without the scalar bar: the bar's colours are the difference.
+  window_->exportHeadPng(dir + "/with.png", 800, 600, true);
+  window_->exportHeadPng(dir + "/bare.png", 800, 600, false);
+  auto colourful = [](const QImage& image) {
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) {
+        const QColor c = image.pixelColor(x, y);
+        n += std::max({c.red(), c.green(), c.blue()}) - std::min({c.red(), c.green(), c.blue()}) >
+             60;
+      }
+    return n;
+  };
+  const QImage with(dir + "/with.png"), bare(dir + "/bare.png");
+  EXPECT_EQ(bare.size(), QSize(800, 600));
+  // The bar is 40 % of the width and about 2.5 % of the height.
+  EXPECT_GT(colourful(with) - colourful(bare), 800 * 600 / 200);
   window_->exportCurveCsv(dir + "/curve.csv");
   QFile csv(dir + "/curve.csv");
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
