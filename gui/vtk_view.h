@@ -3,7 +3,16 @@
 // adapter renders VTK offscreen (its own context) and paints the frame it reads back. Sharing
 // a QOpenGLWidget's context (vtkGenericOpenGLRenderWindow blitting into the widget's
 // framebuffer) gave sheared frames under Xvfb + Mesa llvmpipe here; the readback costs a few
-// milliseconds a frame and is correct everywhere.
+// milliseconds a frame and is correct everywhere. What a minimal QOpenGLWidget adapter showed
+// (VTK 9.1, Qt 6.4, Mesa; OwnContext off, NoBlit, make-current/is-current observers,
+// OpenGLInitContext in initializeGL, state Reset/Push/Pop around Render, pixel-store and
+// bindings reset afterwards): the widget's FBO is complete before VTK's Render, Render raises
+// GL_INVALID_FRAMEBUFFER_OPERATION, and afterwards the widget's FBO reports
+// GL_FRAMEBUFFER_UNSUPPORTED and VTK's display framebuffer INCOMPLETE_MISSING_ATTACHMENT, as
+// if VTK attached its buffers to the FBO Qt had bound. Also, after OpenGLInitContext VTK's
+// texture unit manager reports 0 units (Qt's context has 192) until OpenGLInit is called;
+// that fixes the units but not the framebuffers, with F3D's external-window Start() as well.
+// A plain QOpenGLWidget clearing itself is fine on the same machine.
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 #include <QImage>
