@@ -1,9 +1,7 @@
 #include "json_util.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "file_error.h"
+#include "text_util.h"
 
 namespace markerlab::json_util {
 
@@ -20,13 +18,7 @@ std::string describeType(const Json& j) {
 }
 
 Json readJsonFile(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw FileError(path, "", "no such file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path, "", "cannot open for reading");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = text_util::readTextFile(path, "JSON");
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw FileError(path, "", "the file is empty (expected a JSON object)");
   try {
