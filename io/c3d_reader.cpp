@@ -116,6 +116,30 @@ std::string trimRight(std::string s) {
   return s;
 }
 
+std::string trim(std::string s) {
+  s = trimRight(std::move(s));
+  std::size_t first = 0;
+  while (first < s.size() && (s[first] == ' ' || s[first] == '\0' || s[first] == '\t')) ++first;
+  return s.substr(first);
+}
+
+// Text from the file for a message: bytes outside printable ASCII as \xNN.
+std::string printable(const std::string& s) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7F) {
+      out += c;
+    } else {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xF];
+    }
+  }
+  return out;
+}
+
 struct Parameter {
   int groupId = 0;
   std::string group;  // upper case; empty when no group record has this parameter's id
@@ -493,13 +517,26 @@ Take readC3d(const fs::path& path, C3dInfo* info, Eigen::MatrixXf* residualWords
                         " (expected a non-zero scale, negative for float storage)");
   const bool floatStorage = scale < 0.0;
 
+  // Lengths: the take is in mm. A missing or blank POINT:UNITS is mm (formats.md: lengths are
+  // mm unless a file says otherwise, and the C3D writers that leave it out mean mm); any unit
+  // but mm, cm or m is refused, since a guessed scale would make a silently wrong analysis.
   std::string units;
-  if (const auto u = values.strings("POINT", "UNITS"); u && !u->empty()) units = u->front();
-  double unitFactor = 1.0;  // unknown or missing units: assume millimetres, as most files are
+  const auto unitTexts = values.strings("POINT", "UNITS");
+  if (unitTexts && !unitTexts->empty()) units = trim(unitTexts->front());
+  if (const Parameter* p = params.find("POINT", "UNITS"); p && !unitTexts)
+    throw FileError(path, values.place("POINT", "UNITS", ""),
+                    "POINT:UNITS is not text (type " + std::to_string(p->type) +
+                        "; expected a character parameter: mm, cm or m)");
+  double unitFactor = 1.0;
   if (const std::string unit = upper(units); unit == "M")
     unitFactor = 1000.0;
   else if (unit == "CM")
     unitFactor = 10.0;
+  else if (!unit.empty() && unit != "MM")
+    throw FileError(path, values.place("POINT", "UNITS", ""),
+                    "POINT:UNITS is '" + printable(units) +
+                        "' (expected mm, cm or m, in any case; a missing or blank POINT:UNITS is "
+                        "taken as mm)");
 
   // Frames: POINT:FRAMES is int16 and wraps past 32767 (read unsigned); longer takes keep
   // the true count in POINT:LONG_FRAMES or TRIAL.

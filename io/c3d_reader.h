@@ -23,14 +23,18 @@ struct C3dInfo {
   int analogSamplesPerFrame = 0;  // skipped, but part of every frame's size
   int parameterBlock = 0;         // 1-based block numbers, as the file counts them
   int dataStartBlock = 0;
-  std::string units;  // POINT:UNITS as written (trimmed); the Take is in mm regardless
+  // POINT:UNITS as written (trimmed; empty when missing or blank, read as mm); the Take is in
+  // mm regardless.
+  std::string units;
   // Samples whose residual word says valid but whose coordinates are NaN or infinite (float
   // storage only): they become gaps, and are counted here.
   long nonFiniteSamples = 0;
 };
 
 // Throws FileError (naming the place: header word, parameter block and byte, frame) when the
-// file cannot be read as a C3D file with at least one uniquely labelled point and one frame.
+// file cannot be read as a C3D file with at least one uniquely labelled point and one frame,
+// or when POINT:UNITS is not mm, cm or m (any case, blanks around it; missing or blank = mm).
+// Coordinates in cm or m are converted to mm.
 // Invalid samples (negative residual word) become NaN in all three coordinates.
 // residualWords, when given, receives the raw residual word of every sample (frames x points):
 // negative = invalid, 0 = interpolated, otherwise camera mask and residual.

@@ -671,6 +671,71 @@ TEST_F(DamagedC3d, UnitsAreConvertedToMillimetres) {
   }
 }
 
+TEST_F(DamagedC3d, UnitsInAnyCaseWithBlanksAroundThem) {
+  using namespace std::string_literals;  // "\0" inside a literal
+  const Take mm = readC3d(write("mm.c3d", good_));
+  const Record units = parameter("POINT", "UNITS");
+  ASSERT_EQ(units.dims, std::vector<int>{4});
+  const std::pair<std::string, double> accepted[] = {
+      {"MM  ", 1.0},    {" mm ", 1.0},     {"Cm\0\0"s, 10.0}, {"  CM", 10.0},
+      {"M   ", 1000.0}, {"\tm  ", 1000.0}, {"    ", 1.0},     {std::string(4, '\0'), 1.0}};
+  for (const auto& [text, factor] : accepted) {
+    Bytes bytes = good_;
+    std::memcpy(&bytes[units.data], text.data(), 4);
+    C3dInfo info;
+    const Take take = readC3d(write("units.c3d", bytes), &info);
+    std::string trimmed = text;
+    std::erase_if(trimmed, [](char c) { return c == ' ' || c == '\t' || c == '\0'; });
+    EXPECT_EQ(info.units, trimmed);
+    // sample01 point 0, frame 0: (248.58, 226.83, 37.42) in the file's units.
+    EXPECT_NEAR(take.position(0, 0).x(), 248.58 * factor, 0.005 * factor) << "'" << text << "'";
+    EXPECT_NEAR((take.position(0, 0) - mm.position(0, 0) * factor).norm(), 0.0, 1e-9);
+  }
+}
+
+TEST_F(DamagedC3d, MissingUnitsAreMillimetres) {
+  // Renamed, the parameter is not there: the spec's default, mm.
+  Bytes bytes = good_;
+  const Record units = parameter("POINT", "UNITS");
+  ASSERT_EQ(bytes[units.start + 2 + 4], 'S');
+  bytes[units.start + 2 + 4] = 'X';  // UNITS -> UNITX
+  C3dInfo info;
+  const Take take = readC3d(write("nounits.c3d", bytes), &info);
+  EXPECT_EQ(info.units, "");
+  EXPECT_NEAR(take.position(0, 0).x(), 248.58, 0.005);
+}
+
+TEST_F(DamagedC3d, UnknownUnitsAreAnErrorNamingTheUnit) {
+  using namespace std::string_literals;
+  const Record units = parameter("POINT", "UNITS");
+  for (const std::string& text : {"in  "s, "ft  "s, "km  "s, "mmm "s, "um  "s, "m m "s, "MM.\0"s}) {
+    Bytes bytes = good_;
+    std::memcpy(&bytes[units.data], text.data(), 4);
+    const std::string message = expectFileError(write("inches.c3d", bytes));
+    std::string shown = text;
+    while (!shown.empty() && (shown.back() == ' ' || shown.back() == '\0')) shown.pop_back();
+    EXPECT_TRUE(contains(message, "POINT:UNITS is '" + shown + "'")) << message;
+    EXPECT_TRUE(contains(message, "expected mm, cm or m")) << message;
+    EXPECT_TRUE(contains(message, "(POINT:UNITS)")) << message;  // the parameter's place
+  }
+  // Unprintable bytes are shown, not written raw into the message.
+  Bytes bytes = good_;
+  const unsigned char odd[4] = {'m', 0x01, 0xFF, ' '};
+  std::memcpy(&bytes[units.data], odd, 4);
+  const std::string message = expectFileError(write("odd.c3d", bytes));
+  EXPECT_TRUE(contains(message, "POINT:UNITS is 'm\\x01\\xFF'")) << message;
+}
+
+TEST_F(DamagedC3d, UnitsThatAreNotTextAreAnError) {
+  // int16 [2]: the same 4 bytes, so the rest of the parameter section is unchanged.
+  Bytes bytes = good_;
+  const Record units = parameter("POINT", "UNITS");
+  bytes[units.offsetField + 2] = 2;
+  bytes[units.offsetField + 4] = 2;
+  const std::string message = expectFileError(write("numeric_units.c3d", bytes));
+  EXPECT_TRUE(contains(message, "POINT:UNITS is not text (type 2")) << message;
+}
+
 TEST_F(DamagedC3d, UppercaseExtensionThroughReadTake) {
   const Take take = readTake(write("UPPER.C3D", good_));
   EXPECT_EQ(take.markerCount(), 26);
