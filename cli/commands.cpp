@@ -287,18 +287,27 @@ int infoCommand(const std::vector<std::string>& args) {
     throw FileError(path, "format", "expected \"markerlab-layout\" or \"markerlab-study\"");
   }
   if (ext == ".c3d" || ext == ".csv" || ext == ".trc") {
-    C3dInfo c3d;
-    const bool isC3d = ext == ".c3d";
-    const Take take = isC3d ? readC3d(path, &c3d) : readTake(path);
+    // Read as analyze reads it, so that the names below are the ones a layout must use.
+    TakeReadInfo read;
+    const Take take = readTakeWithInfo(path, read);
     std::cout << path.string() << ": take, " << take.markerCount() << " markers, "
               << take.frameCount() << " frames at " << take.rateHz << " Hz ("
               << std::setprecision(4) << (take.rateHz > 0 ? take.frameCount() / take.rateHz : 0.0)
               << " s)\n";
-    if (isC3d)
-      std::cout << "  C3D: " << c3d.processor << ", " << (c3d.floatStorage ? "float" : "integer")
-                << " storage, POINT:SCALE " << c3d.pointScale << ", units "
-                << (c3d.units.empty() ? "(none: mm)" : c3d.units) << ", "
-                << c3d.analogSamplesPerFrame << " analog samples per frame\n";
+    if (const auto& c3d = read.c3d)
+      std::cout << "  C3D: " << c3d->processor << ", " << (c3d->floatStorage ? "float" : "integer")
+                << " storage, POINT:SCALE " << c3d->pointScale << ", units "
+                << (c3d->units.empty() ? "(none: mm)" : c3d->units) << ", "
+                << c3d->analogSamplesPerFrame << " analog samples per frame\n";
+    if (!read.subjectPrefix.empty())
+      std::cout << "  subject prefix '" << read.subjectPrefix << "' stripped from "
+                << std::count_if(
+                       read.originalNames.begin(), read.originalNames.end(),
+                       [&](const std::string& n) { return n.starts_with(read.subjectPrefix); })
+                << " of " << read.originalNames.size() << " labels\n";
+    if (read.nonFiniteSamples > 0)
+      std::cout << "  " << read.nonFiniteSamples
+                << " samples marked valid have non-finite coordinates: read as gaps\n";
     const auto gaps = gapReport(take.positionsMm);
     long invalid = 0;
     for (const auto& g : gaps) invalid += g.invalidFrames;

@@ -69,6 +69,7 @@ Take readTakeWithInfo(const std::filesystem::path& path, TakeReadInfo& info) {
     C3dInfo c3d;
     take = readC3d(path, &c3d);
     info.nonFiniteSamples = c3d.nonFiniteSamples;
+    info.c3d = c3d;
   } else if (extension == ".trc") {
     take = readTrcTake(path);
   } else if (extension == ".csv") {

@@ -2,9 +2,11 @@
 // One entry point for reading and writing a take, whatever its format: the CLI and the GUI open
 // takes by path and should not need to know the formats.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "c3d_reader.h"
 #include "core/take.h"
 
 namespace markerlab {
@@ -19,6 +21,7 @@ struct TakeReadInfo {
   // C3D float storage: samples marked valid whose coordinates are NaN or infinite (read as
   // gaps).
   long nonFiniteSamples = 0;
+  std::optional<C3dInfo> c3d;  // what the C3D reader reported, for a .c3d file
 };
 
 // By extension, case-insensitive: .c3d (readC3d), .trc (readTrcTake), .csv (readCsvTake,

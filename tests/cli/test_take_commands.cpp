@@ -128,3 +128,52 @@ TEST_F(TakeCommands, LayoutFromWritesToStdoutAndNamesBadHeads) {
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.output, "--head needs a value")) << r.output;
 }
+
+TEST_F(TakeCommands, InfoNamesMarkersAsTheTakeUsesThemAndReportsEveryMarkersGaps) {
+  MARKERLAB_REQUIRE_DATA(data);
+  // sample04 labels most markers "Matt:...": info prints the names a layout must use (the
+  // prefix is stripped when a take is loaded) and says once what was stripped.
+  CliResult r = cli("info " + (data / "c3d" / "sample04_sub_labels.c3d").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "take, 114 markers, 333 frames at 60 Hz")) << r.output;
+  EXPECT_TRUE(has(r.output, "units mm, 720 analog samples per frame")) << r.output;
+  EXPECT_TRUE(has(r.output, "subject prefix 'Matt:' stripped from 90 of 114 labels")) << r.output;
+  EXPECT_EQ(r.output.find("Matt:C7"), std::string::npos) << r.output;
+  EXPECT_TRUE(
+      has(r.output, "\n  C7                      88 invalid frames in 1 gaps, longest 88\n"))
+      << r.output;
+  // Unprefixed trajectories beside them stay as written.
+  EXPECT_TRUE(has(r.output, "\n  RS                      333 invalid frames")) << r.output;
+  // 37962 samples, 18209 valid (data/c3d/README.md).
+  EXPECT_TRUE(has(r.output, "gaps: 19753 invalid of 37962 samples")) << r.output;
+
+  // Without a prefix nothing is said of one; every marker has its line.
+  r = cli("info " + (data / "facial-sing" / "Facial-Sing.c3d").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(has(r.output, "subject prefix")) << r.output;
+  EXPECT_TRUE(has(r.output, "\n  root-1                  no gaps\n")) << r.output;
+  EXPECT_TRUE(
+      has(r.output, "\n  Unlabeled1              2965 invalid frames in 15 gaps, longest 865\n"))
+      << r.output;
+  EXPECT_TRUE(has(r.output, "gaps: 3716 invalid of 114000 samples")) << r.output;
+}
+
+TEST_F(TakeCommands, InfoRefusesUnknownC3dUnits) {
+  MARKERLAB_REQUIRE_DATA(data);
+  std::ifstream in(data / "c3d" / "sample01_Eb015pi.c3d", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  // The UNITS parameter record whose value is "mm  ": name length 5, a positive group id, the
+  // name, the offset (2), type -1, 1 dimension of 4, then the text.
+  std::size_t name = 0;
+  while ((name = bytes.find("UNITS", name + 1)) != std::string::npos)
+    if (bytes[name - 2] == 5 && bytes[name - 1] > 0 && bytes.compare(name + 10, 4, "mm  ") == 0)
+      break;
+  ASSERT_NE(name, std::string::npos);
+  bytes.replace(name + 10, 4, "inch");
+  std::ofstream(at("inches.c3d"), std::ios::binary) << bytes;
+  const CliResult r = cli("info " + at("inches.c3d"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(has(r.output, "inches.c3d: parameter block ")) << r.output;
+  EXPECT_TRUE(has(r.output, "(POINT:UNITS): POINT:UNITS is 'inch' (expected mm, cm or m"))
+      << r.output;
+}
