@@ -107,3 +107,45 @@ TEST(Stabilizer, CollinearHeadMarkersCannotFixARotation) {
   EXPECT_EQ(s.frameValid, (std::vector<char>{1, 0}));
   EXPECT_EQ(s.framesSkipped, 1);
 }
+
+TEST(Stabilizer, AnyThreeValidHeadMarkersStabiliseAFrame) {
+  // Five head markers, two of them lost in turn (a different pair every frame), and one face
+  // marker: every frame still has 3 valid head markers and is stabilised exactly.
+  Eigen::Matrix3Xd rest(3, 6);
+  rest << 0, 80, -80, 0, 40, 10,  //
+      120, 60, 60, 0, 100, -40,   //
+      30, -20, -20, 100, 60, 90;
+  const int frames = 10;
+  FrameMatrix positions(frames, 18);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Matrix3d r = rotationAbout({1.0, 0.2 * f, -0.5}, 0.05 * f);
+    const Eigen::Vector3d t(3.0 * f, -2.0 * f, 700.0);
+    for (int m = 0; m < 6; ++m) positions.block<1, 3>(f, 3 * m) = (r * rest.col(m) + t).transpose();
+    positions.block<1, 3>(f, 3 * (f % 5)).setConstant(std::nan(""));
+    positions.block<1, 3>(f, 3 * ((f + 2) % 5)).setConstant(std::nan(""));
+  }
+  const StabilisedTake s = stabilise(positions, {0, 1, 2, 3, 4}, rest.leftCols(5));
+  EXPECT_EQ(s.framesSkipped, 0);
+  EXPECT_EQ(s.frameValid, std::vector<char>(frames, 1));
+  EXPECT_LT(s.headResidualMaxMm, 1e-9);
+  for (int f = 0; f < frames; ++f)
+    EXPECT_LT((s.positionsMm.block<1, 3>(f, 15).transpose() - rest.col(5)).cwiseAbs().maxCoeff(),
+              1e-9)
+        << "frame " << f;
+}
+
+TEST(Stabilizer, AFrameRangeWithoutHeadMarkersIsSkippedAndCountedNotZeroFilled) {
+  Eigen::Matrix3Xd rest = Eigen::Matrix3Xd::Random(3, 5) * 100;
+  FrameMatrix positions(20, 15);
+  for (int f = 0; f < 20; ++f)
+    for (int m = 0; m < 5; ++m) positions.block<1, 3>(f, 3 * m) = rest.col(m).transpose();
+  positions.block(5, 0, 8, 12).setConstant(std::nan(""));  // frames 5..12: no head marker
+  const StabilisedTake s = stabilise(positions, {0, 1, 2, 3}, rest.leftCols(4));
+  EXPECT_EQ(s.framesSkipped, 8);
+  for (int f = 0; f < 20; ++f) {
+    EXPECT_EQ(s.frameValid[f] != 0, f < 5 || f > 12) << f;
+    // The face marker was seen in every frame, but a frame without a head pose has no place
+    // for it: a gap, never 0.
+    EXPECT_EQ(sampleValid(s.positionsMm, f, 4), f < 5 || f > 12) << f;
+  }
+}

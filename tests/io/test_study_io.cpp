@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -217,4 +219,63 @@ TEST(Results, JsonHasTheFieldsOfTheFormatSpecAndNoNaN) {
   EXPECT_EQ(a["best"]["rule"], "knee");
   const std::string csv = curveToCsv(analysis);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "actor,k,markers,mse,reconstruction_mm");
+}
+
+TEST(Results, FramesWithoutHeadMarkersAreSkippedCountedAndReportedPerMarker) {
+  // The demo actor's performance loses every head marker in frames 100..139 (the head band
+  // slipped out of view): those frames are skipped and counted, not zero-filled, and the gap
+  // report of results.json names each head marker with its 40-frame gap.
+  Study demo = makeDemoStudy();
+  Actor& actor = demo.actors[0];
+  AnalysisParameters p;
+  p.pfa.restarts = 4;
+  p.pfa.kMax = 4;
+  const ActorAnalysis before = analyzeActor(actor, p);
+  Take& take = actor.takes.at(0);
+  std::vector<std::string> headNames;
+  for (int h : actor.layout.headMarkers()) {
+    headNames.push_back(actor.layout.markers[h].name);
+    const auto it = std::find(take.markerNames.begin(), take.markerNames.end(), headNames.back());
+    ASSERT_NE(it, take.markerNames.end());
+    const int column = 3 * static_cast<int>(it - take.markerNames.begin());
+    take.positionsMm.block(100, column, 40, 3).setConstant(std::nan(""));
+  }
+  ASSERT_GE(headNames.size(), 3u);
+  StudyAnalysis analysis;
+  analysis.parameters = p;
+  analysis.actors.push_back(analyzeActor(actor, p));
+  const ActorAnalysis& after = analysis.actors[0];
+  ASSERT_EQ(before.takes.at(0).framesSkipped, 0);
+  EXPECT_EQ(after.takes.at(0).framesSkipped, 40);
+  // The PCA sees 40 stabilised frames fewer, and no weights are solved for them.
+  EXPECT_EQ(after.framesUsed + after.framesIncomplete,
+            before.framesUsed + before.framesIncomplete - 40);
+  for (int f = 100; f < 140; ++f) {
+    EXPECT_EQ(after.frameUsed.at(0)[f], 0) << f;
+    EXPECT_TRUE(after.referenceWeights.at(0).row(f).array().isNaN().all()) << f;
+  }
+  EXPECT_EQ(after.frameUsed.at(0)[99], 1);
+  EXPECT_EQ(after.frameUsed.at(0)[140], 1);
+
+  const auto j = nlohmann::json::parse(resultsToJson(analysis, "markerlab test"));
+  const auto& t = j["actors"][0]["takes"][0];
+  EXPECT_EQ(t["frames_skipped"], 40);
+  EXPECT_EQ(j["actors"][0]["frames_used"], after.framesUsed);
+  for (const std::string& name : headNames) {
+    ASSERT_TRUE(t["gaps"].contains(name)) << name;
+    EXPECT_EQ(t["gaps"][name]["invalid_frames"], 40) << name;
+    EXPECT_EQ(t["gaps"][name]["runs"], 1) << name;
+    EXPECT_EQ(t["gaps"][name]["longest_run"], 40) << name;
+  }
+  // The face markers' own occlusions are reported beside them, as the take has them.
+  const auto& gaps = after.takes[0].gaps;
+  int faceWithGaps = 0;
+  for (int m : actor.layout.faceMarkers())
+    if (gaps.at(m).invalidFrames > 0) {
+      ++faceWithGaps;
+      const auto& g = t["gaps"][actor.layout.markers[m].name];
+      EXPECT_EQ(g["invalid_frames"], gaps[m].invalidFrames);
+      EXPECT_EQ(g["longest_run"], gaps[m].longestRun);
+    }
+  EXPECT_GT(faceWithGaps, 0) << "the demo take has face-marker occlusions";
 }
