@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <limits>
@@ -734,6 +735,88 @@ TEST_F(DamagedC3d, UnitsThatAreNotTextAreAnError) {
   bytes[units.offsetField + 4] = 2;
   const std::string message = expectFileError(write("numeric_units.c3d", bytes));
   EXPECT_TRUE(contains(message, "POINT:UNITS is not text (type 2")) << message;
+}
+
+TEST_F(DamagedC3d, EveryHeaderFieldOutOfRangeIsRefusedNamingIt) {
+  // The header fields the reader falls back on when a parameter is missing (here renamed), set
+  // out of range one at a time: each is refused with a message naming the header word.
+  const auto hide = [&](Bytes& bytes, const std::string& name) {
+    const Record r = parameter("POINT", name);
+    bytes[r.offsetField - 1] = 'Q';  // the last letter: POINT:FRAMES -> POINT:FRAMEQ
+  };
+  const auto setFloat = [](Bytes& bytes, std::size_t at, float value) {
+    std::memcpy(&bytes[at], &value, 4);  // Intel file on a little-endian host
+  };
+  struct Case {
+    const char* what;
+    std::function<void(Bytes&)> damage;
+    std::vector<std::string> expected;
+  };
+  const Case cases[] = {
+      {"word 2: points",
+       [&](Bytes& b) { setIntelI16(b, 2, 32767); },
+       {"POINT:USED is 26 but the header says 32767 (header word 2)"}},
+      {"word 3: analog samples",
+       [&](Bytes& b) { setIntelI16(b, 4, 32767); },
+       {"32767 analog samples", "truncated, or a wrong frame count?"}},
+      {"words 4-5: last frame before the first",
+       [&](Bytes& b) {
+         hide(b, "FRAMES");
+         setIntelI16(b, 6, 10);
+         setIntelI16(b, 8, 5);
+       },
+       {"header words 4-5", "no frames", "10..5"}},
+      {"words 4-5: far more frames than the file",
+       [&](Bytes& b) {
+         hide(b, "FRAMES");
+         setIntelI16(b, 6, 1);
+         setIntelI16(b, 8, 30000);
+       },
+       {"30000 frames (header words 4-5)"}},
+      {"words 7-8: scale 0",
+       [&](Bytes& b) {
+         hide(b, "SCALE");
+         setFloat(b, 12, 0.0f);
+       },
+       {"header words 7-8", "expected a non-zero scale"}},
+      {"words 7-8: scale NaN",
+       [&](Bytes& b) {
+         hide(b, "SCALE");
+         setFloat(b, 12, std::nanf(""));
+       },
+       {"header words 7-8", "expected a non-zero scale"}},
+      {"word 9: data start 0",
+       [&](Bytes& b) {
+         hide(b, "DATA_START");
+         setIntelI16(b, 16, 0);
+       },
+       {"header word 9", "block 0"}},
+      {"word 9: data start past the end",
+       [&](Bytes& b) {
+         hide(b, "DATA_START");
+         setIntelI16(b, 16, 30000);
+       },
+       {"header word 9", "block 30000, past the end of the file (306 blocks)"}},
+      {"words 11-12: rate -50",
+       [&](Bytes& b) {
+         hide(b, "RATE");
+         setFloat(b, 20, -50.0f);
+       },
+       {"header words 11-12", "expected a positive rate"}},
+      {"words 11-12: rate infinite",
+       [&](Bytes& b) {
+         hide(b, "RATE");
+         setFloat(b, 20, std::numeric_limits<float>::infinity());
+       },
+       {"header words 11-12", "expected a positive rate"}},
+  };
+  for (const Case& c : cases) {
+    Bytes bytes = good_;
+    c.damage(bytes);
+    const std::string message = expectFileError(write("header.c3d", bytes));
+    for (const std::string& part : c.expected)
+      EXPECT_TRUE(contains(message, part)) << c.what << ": " << message;
+  }
 }
 
 TEST_F(DamagedC3d, UppercaseExtensionThroughReadTake) {
