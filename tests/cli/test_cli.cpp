@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -93,6 +94,55 @@ TEST_F(Cli, LayoutMarkerMissingFromATakeNamesMarkerAndTake) {
   EXPECT_NE(r.output.find("layout marker 'Chin' is missing from take"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("take.csv"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
+}
+
+TEST_F(Cli, FailedAnalysisKeepsTheEarlierResultsEvenWithForce) {
+  // A take whose head markers are never all seen: the analysis fails after the study has
+  // loaded. The results of an earlier run stay as they were, and no temporary file is left.
+  write("a.layout.json", kLayout);
+  std::string csv = "frame";
+  for (const char* m : {"H1", "H2", "H3", "Brow_L", "Brow_R", "Chin"})
+    for (const char* a : {"_X", "_Y", "_Z"}) csv += std::string(",") + m + a;
+  csv += "\n";
+  for (int f = 0; f < 5; ++f) {
+    csv += std::to_string(f) + ",NaN,NaN,NaN";  // H1 missing throughout
+    for (int c = 3; c < 18; ++c) csv += "," + std::to_string(c * 10 + f);
+    csv += "\n";
+  }
+  write("take.csv", csv);
+  const fs::path study = write("s.study.json", R"({"format": "markerlab-study", "version": 1,
+    "actors": [{"name": "A", "layout": "a.layout.json", "takes": ["take.csv"]}]})");
+  fs::create_directories(dir_ / "out");
+  write("out/results.json", "earlier results\n");
+  write("out/curve.csv", "earlier curve\n");
+  const CliRun r =
+      run("analyze " + study.string() + " --out " + (dir_ / "out").string() + " --force --quiet");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("no frame has 3 valid head markers"), std::string::npos) << r.output;
+  std::ifstream results(dir_ / "out" / "results.json"), curve(dir_ / "out" / "curve.csv");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(results)), {}), "earlier results\n");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(curve)), {}), "earlier curve\n");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "out")) ++files, (void)e;
+  EXPECT_EQ(files, 2);
+}
+
+TEST_F(Cli, InterruptedAnalysisLeavesNoResults) {
+  // SIGINT while the demo runs (far more restarts than 4 s allow): results.json and curve.csv
+  // are not written, and no temporary file is left beside the study.
+  const fs::path out = dir_ / "interrupted";
+  const std::string command = "timeout -s INT 4 " + std::string(MARKERLAB_CLI) + " demo --out " +
+                              out.string() + " --restarts 1000000 --quiet";
+  const int raw = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 124) << "timeout reports that it had to interrupt the run";
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  EXPECT_FALSE(fs::exists(out / "curve.csv"));
+  if (fs::exists(out)) {
+    for (const auto& e : fs::directory_iterator(out))
+      EXPECT_EQ(e.path().filename(), "study") << e.path();
+  }
 }
 
 TEST_F(Cli, NonReciprocalMirrorNamesTheLayoutFileAndTheMarkers) {
