@@ -13,13 +13,6 @@
 
 namespace markerlab {
 
-namespace {
-
-// The reference head pose: the head markers at the basis take's neutral frame (the neutral
-// face defines the head frame), else at the take's first frame with 3 or more valid head
-// markers. A head marker missing there is brought in from the nearest frame that has it,
-// moved onto the reference by a rigid fit on the markers the two frames share, so that every
-// head marker can take part in stabilising the frames where it is seen.
 Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<int>& head,
                                int preferredFrame, const std::string& what) {
   const int frames = static_cast<int>(positions.rows());
@@ -31,6 +24,10 @@ Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<i
   int frame = -1;
   if (preferredFrame >= 0 && preferredFrame < frames && validCount(preferredFrame) >= 3)
     frame = preferredFrame;
+  // No preferred frame (a plain capture): formats.md's reference, the first frame in which
+  // every head marker is valid.
+  for (int f = 0; preferredFrame < 0 && frame < 0 && f < frames; ++f)
+    if (validCount(f) == static_cast<int>(head.size())) frame = f;
   for (int f = std::max(0, preferredFrame); frame < 0 && f < frames; ++f)
     if (validCount(f) >= 3) frame = f;
   if (frame < 0)
@@ -65,6 +62,8 @@ Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<i
   }
   return reference;
 }
+
+namespace {
 
 FrameMatrix faceColumns(const FrameMatrix& positions, const std::vector<int>& face) {
   FrameMatrix out(positions.rows(), 3 * static_cast<int>(face.size()));
@@ -169,7 +168,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     reference = referenceHead(inLayoutOrder(*actor.basisTake, layout), head,
                               actor.basis->neutralFrame, "basis take " + actor.basisTake->source);
   } else {
-    reference = referenceHead(inLayoutOrder(actor.takes.front(), layout), head, 0,
+    reference = referenceHead(inLayoutOrder(actor.takes.front(), layout), head, -1,
                               "take " + actor.takes.front().source);
   }
 

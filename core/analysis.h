@@ -90,6 +90,18 @@ struct StudyAnalysis {
   std::vector<ActorAnalysis> actors;
 };
 
+// The reference head pose stabilisation maps every frame onto (3 x head.size(), one column
+// per head marker; `positions` in layout order, `head` layout indices). With preferredFrame
+// >= 0 (the basis take's neutral frame: the neutral face defines the head frame) that frame
+// when it has 3 or more valid head markers, else the first later frame that has; with
+// preferredFrame < 0 (a plain capture) the first frame in which every head marker is valid
+// (formats.md), else the first with 3. A head marker missing in the chosen frame is brought
+// in from the nearest frame that has it, by a rigid fit on the markers the two share, so that
+// it can take part in stabilising the frames where it is seen. Throws InputError (naming
+// `what`) when no frame has 3 valid head markers.
+Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<int>& head,
+                               int preferredFrame, const std::string& what);
+
 // Throws InputError for data that cannot be analysed, Cancelled when progress is cancelled.
 ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
                            const Progress* progress = nullptr, double progressStart = 0.0,

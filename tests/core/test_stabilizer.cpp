@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "core/analysis.h"
+#include "core/error.h"
 #include "core/marker_data.h"
 #include "core/random.h"
 #include "core/stabilizer.h"
@@ -147,5 +149,45 @@ TEST(Stabilizer, AFrameRangeWithoutHeadMarkersIsSkippedAndCountedNotZeroFilled) 
     // The face marker was seen in every frame, but a frame without a head pose has no place
     // for it: a gap, never 0.
     EXPECT_EQ(sampleValid(s.positionsMm, f, 4), f < 5 || f > 12) << f;
+  }
+}
+
+TEST(Stabilizer, ReferencePoseOfAPlainCaptureIsTheFirstFrameWithEveryHeadMarker) {
+  // Four head markers under a known rigid motion per frame; marker 3 is lost in frames 0-1.
+  Eigen::Matrix3Xd rest(3, 4);
+  rest << 0, 80, -80, 0,  //
+      120, 60, 60, 0,     //
+      30, -20, -20, 100;
+  FrameMatrix positions(6, 12);
+  for (int f = 0; f < 6; ++f) {
+    const Eigen::Matrix3d r = rotationAbout({0.2, 1.0, 0.1 * f}, 0.1 * f);
+    const Eigen::Vector3d t(5.0 * f, 0.0, -3.0 * f);
+    for (int m = 0; m < 4; ++m) positions.block<1, 3>(f, 3 * m) = (r * rest.col(m) + t).transpose();
+  }
+  const FrameMatrix complete = positions;
+  positions.block<2, 3>(0, 9).setConstant(std::nan(""));
+  const std::vector<int> head = {0, 1, 2, 3};
+  // Plain capture (formats.md): frame 2, the first with all four.
+  const Eigen::Matrix3Xd plain = referenceHead(positions, head, -1, "take t");
+  EXPECT_LT((plain - markerColumns(complete, 2, head)).cwiseAbs().maxCoeff(), 1e-12);
+  // With a basis: its neutral frame 0, marker 3 brought in from frame 2 by the rigid fit on
+  // the three markers the frames share, which here puts it exactly where it was.
+  const Eigen::Matrix3Xd neutral = referenceHead(positions, head, 0, "basis take b");
+  EXPECT_LT((neutral - markerColumns(complete, 0, head)).cwiseAbs().maxCoeff(), 1e-9);
+  // No frame with every head marker: the first with 3, the missing one stays NaN.
+  positions.block<6, 3>(0, 9).setConstant(std::nan(""));
+  const Eigen::Matrix3Xd three = referenceHead(positions, head, -1, "take t");
+  EXPECT_LT((three.leftCols(3) - markerColumns(complete, 0, {0, 1, 2})).cwiseAbs().maxCoeff(),
+            1e-12);
+  EXPECT_FALSE(three.col(3).allFinite());
+  // No frame with 3: an error naming the take.
+  positions.block<6, 3>(0, 6).setConstant(std::nan(""));
+  try {
+    referenceHead(positions, head, -1, "take t.c3d");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("take t.c3d: no frame has 3 valid head markers"),
+              std::string::npos)
+        << e.what();
   }
 }
