@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <limits>
@@ -668,6 +669,153 @@ TEST_F(DamagedC3d, UnitsAreConvertedToMillimetres) {
     EXPECT_EQ(info.units, text.substr(0, text.find(' ')));
     const Eigen::Vector3d expected = mm.position(0, 0) * factor;
     EXPECT_NEAR((converted.position(0, 0) - expected).norm(), 0.0, 1e-9) << text;
+  }
+}
+
+TEST_F(DamagedC3d, UnitsInAnyCaseWithBlanksAroundThem) {
+  using namespace std::string_literals;  // "\0" inside a literal
+  const Take mm = readC3d(write("mm.c3d", good_));
+  const Record units = parameter("POINT", "UNITS");
+  ASSERT_EQ(units.dims, std::vector<int>{4});
+  const std::pair<std::string, double> accepted[] = {
+      {"MM  ", 1.0},    {" mm ", 1.0},     {"Cm\0\0"s, 10.0}, {"  CM", 10.0},
+      {"M   ", 1000.0}, {"\tm  ", 1000.0}, {"    ", 1.0},     {std::string(4, '\0'), 1.0}};
+  for (const auto& [text, factor] : accepted) {
+    Bytes bytes = good_;
+    std::memcpy(&bytes[units.data], text.data(), 4);
+    C3dInfo info;
+    const Take take = readC3d(write("units.c3d", bytes), &info);
+    std::string trimmed = text;
+    std::erase_if(trimmed, [](char c) { return c == ' ' || c == '\t' || c == '\0'; });
+    EXPECT_EQ(info.units, trimmed);
+    // sample01 point 0, frame 0: (248.58, 226.83, 37.42) in the file's units.
+    EXPECT_NEAR(take.position(0, 0).x(), 248.58 * factor, 0.005 * factor) << "'" << text << "'";
+    EXPECT_NEAR((take.position(0, 0) - mm.position(0, 0) * factor).norm(), 0.0, 1e-9);
+  }
+}
+
+TEST_F(DamagedC3d, MissingUnitsAreMillimetres) {
+  // Renamed, the parameter is not there: the spec's default, mm.
+  Bytes bytes = good_;
+  const Record units = parameter("POINT", "UNITS");
+  ASSERT_EQ(bytes[units.start + 2 + 4], 'S');
+  bytes[units.start + 2 + 4] = 'X';  // UNITS -> UNITX
+  C3dInfo info;
+  const Take take = readC3d(write("nounits.c3d", bytes), &info);
+  EXPECT_EQ(info.units, "");
+  EXPECT_NEAR(take.position(0, 0).x(), 248.58, 0.005);
+}
+
+TEST_F(DamagedC3d, UnknownUnitsAreAnErrorNamingTheUnit) {
+  using namespace std::string_literals;
+  const Record units = parameter("POINT", "UNITS");
+  for (const std::string& text : {"in  "s, "ft  "s, "km  "s, "mmm "s, "um  "s, "m m "s, "MM.\0"s}) {
+    Bytes bytes = good_;
+    std::memcpy(&bytes[units.data], text.data(), 4);
+    const std::string message = expectFileError(write("inches.c3d", bytes));
+    std::string shown = text;
+    while (!shown.empty() && (shown.back() == ' ' || shown.back() == '\0')) shown.pop_back();
+    EXPECT_TRUE(contains(message, "POINT:UNITS is '" + shown + "'")) << message;
+    EXPECT_TRUE(contains(message, "expected mm, cm or m")) << message;
+    EXPECT_TRUE(contains(message, "(POINT:UNITS)")) << message;  // the parameter's place
+  }
+  // Unprintable bytes are shown, not written raw into the message.
+  Bytes bytes = good_;
+  const unsigned char odd[4] = {'m', 0x01, 0xFF, ' '};
+  std::memcpy(&bytes[units.data], odd, 4);
+  const std::string message = expectFileError(write("odd.c3d", bytes));
+  EXPECT_TRUE(contains(message, "POINT:UNITS is 'm\\x01\\xFF'")) << message;
+}
+
+TEST_F(DamagedC3d, UnitsThatAreNotTextAreAnError) {
+  // int16 [2]: the same 4 bytes, so the rest of the parameter section is unchanged.
+  Bytes bytes = good_;
+  const Record units = parameter("POINT", "UNITS");
+  bytes[units.offsetField + 2] = 2;
+  bytes[units.offsetField + 4] = 2;
+  const std::string message = expectFileError(write("numeric_units.c3d", bytes));
+  EXPECT_TRUE(contains(message, "POINT:UNITS is not text (type 2")) << message;
+}
+
+TEST_F(DamagedC3d, EveryHeaderFieldOutOfRangeIsRefusedNamingIt) {
+  // The header fields the reader falls back on when a parameter is missing (here renamed), set
+  // out of range one at a time: each is refused with a message naming the header word.
+  const auto hide = [&](Bytes& bytes, const std::string& name) {
+    const Record r = parameter("POINT", name);
+    bytes[r.offsetField - 1] = 'Q';  // the last letter: POINT:FRAMES -> POINT:FRAMEQ
+  };
+  const auto setFloat = [](Bytes& bytes, std::size_t at, float value) {
+    std::memcpy(&bytes[at], &value, 4);  // Intel file on a little-endian host
+  };
+  struct Case {
+    const char* what;
+    std::function<void(Bytes&)> damage;
+    std::vector<std::string> expected;
+  };
+  const Case cases[] = {
+      {"word 2: points",
+       [&](Bytes& b) { setIntelI16(b, 2, 32767); },
+       {"POINT:USED is 26 but the header says 32767 (header word 2)"}},
+      {"word 3: analog samples",
+       [&](Bytes& b) { setIntelI16(b, 4, 32767); },
+       {"32767 analog samples", "truncated, or a wrong frame count?"}},
+      {"words 4-5: last frame before the first",
+       [&](Bytes& b) {
+         hide(b, "FRAMES");
+         setIntelI16(b, 6, 10);
+         setIntelI16(b, 8, 5);
+       },
+       {"header words 4-5", "no frames", "10..5"}},
+      {"words 4-5: far more frames than the file",
+       [&](Bytes& b) {
+         hide(b, "FRAMES");
+         setIntelI16(b, 6, 1);
+         setIntelI16(b, 8, 30000);
+       },
+       {"30000 frames (header words 4-5)"}},
+      {"words 7-8: scale 0",
+       [&](Bytes& b) {
+         hide(b, "SCALE");
+         setFloat(b, 12, 0.0f);
+       },
+       {"header words 7-8", "expected a non-zero scale"}},
+      {"words 7-8: scale NaN",
+       [&](Bytes& b) {
+         hide(b, "SCALE");
+         setFloat(b, 12, std::nanf(""));
+       },
+       {"header words 7-8", "expected a non-zero scale"}},
+      {"word 9: data start 0",
+       [&](Bytes& b) {
+         hide(b, "DATA_START");
+         setIntelI16(b, 16, 0);
+       },
+       {"header word 9", "block 0"}},
+      {"word 9: data start past the end",
+       [&](Bytes& b) {
+         hide(b, "DATA_START");
+         setIntelI16(b, 16, 30000);
+       },
+       {"header word 9", "block 30000, past the end of the file (306 blocks)"}},
+      {"words 11-12: rate -50",
+       [&](Bytes& b) {
+         hide(b, "RATE");
+         setFloat(b, 20, -50.0f);
+       },
+       {"header words 11-12", "expected a positive rate"}},
+      {"words 11-12: rate infinite",
+       [&](Bytes& b) {
+         hide(b, "RATE");
+         setFloat(b, 20, std::numeric_limits<float>::infinity());
+       },
+       {"header words 11-12", "expected a positive rate"}},
+  };
+  for (const Case& c : cases) {
+    Bytes bytes = good_;
+    c.damage(bytes);
+    const std::string message = expectFileError(write("header.c3d", bytes));
+    for (const std::string& part : c.expected)
+      EXPECT_TRUE(contains(message, part)) << c.what << ": " << message;
   }
 }
 
