@@ -66,11 +66,22 @@ AnimationView::AnimationView(QWidget* parent) : QWidget(parent) {
     s->attachAxis(errorX_);
     s->attachAxis(errorY_);
   }
+  // A strip under the heads: small text and few ticks, or Qt elides every label to "...".
+  QFont small = chart->font();
+  small.setPointSizeF(7.5);
+  for (QValueAxis* axis : {errorX_, errorY_}) {
+    axis->setLabelsFont(small);
+    axis->setTitleFont(small);
+  }
+  errorX_->setLabelFormat("%d");
+  errorX_->setTickCount(6);
+  errorY_->setLabelFormat("%.2g");
+  errorY_->setTickCount(3);
   chart->legend()->hide();
   chart->setMargins(QMargins(2, 2, 2, 2));
   errorChart_ = new QChartView(chart);
-  errorChart_->setMinimumHeight(110);
-  errorChart_->setMaximumHeight(160);
+  errorChart_->setMinimumHeight(150);
+  errorChart_->setMaximumHeight(220);
   layout->addWidget(errorChart_);
   timer_.setInterval(16);  // ~60 fps; frames advance by elapsed time, not by ticks
   connect(&timer_, &QTimer::timeout, this, &AnimationView::advance);

@@ -141,7 +141,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), runner_(new JobRu
     if (actor != currentActor_) selectActor(actor);
     selectK(k);
   });
-  dock("Curves", chart_, Qt::RightDockWidgetArea);
+  QDockWidget* curves = dock("Curves", chart_, Qt::RightDockWidgetArea);
   animation_ = new AnimationView;
   dock("Animation", animation_, Qt::BottomDockWidgetArea);
   log_ = new QPlainTextEdit;
@@ -262,7 +262,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), runner_(new JobRu
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
-  if (!settings.contains("window/geometry")) resize(1400, 900);
+  if (!settings.contains("window/geometry")) {
+    resize(1400, 900);
+    // The first time: room for the chart's axes, the head keeps the rest.
+    resizeDocks({curves}, {460}, Qt::Horizontal);
+  }
 }
 
 MainWindow::~MainWindow() {

@@ -1,15 +1,18 @@
 #include "vtk_view.h"
 
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
-#include <vtkRenderWindow.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkOpenGLFramebufferObject.h>
+#include <vtkOpenGLState.h>
 #include <vtkRenderer.h>
-#include <vtkUnsignedCharArray.h>
 #include <QMouseEvent>
-#include <QPainter>
+#include <QOpenGLContext>
+#include <QOpenGLExtraFunctions>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace markerlab::gui {
 
@@ -18,28 +21,52 @@ void VtkView::setDefaultSurfaceFormat() {
   format.setRenderableType(QSurfaceFormat::OpenGL);
   format.setVersion(3, 2);
   format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setStencilBufferSize(8);
+  format.setSamples(0);
   QSurfaceFormat::setDefaultFormat(format);
 }
 
 VtkView::VtkView(QWidget* parent)
-    : QWidget(parent),
-      window_(vtkSmartPointer<vtkRenderWindow>::New()),
+    : QOpenGLWidget(parent),
+      window_(vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New()),
       renderer_(vtkSmartPointer<vtkRenderer>::New()) {
   setMouseTracking(true);
   setMinimumSize(200, 150);
-  setAttribute(Qt::WA_OpaquePaintEvent);
   renderer_->SetBackground(1.0, 1.0, 1.0);
+  // Opaque, or the widget composites as transparent over the window.
   renderer_->SetBackgroundAlpha(1.0);
-  window_->SetOffScreenRendering(1);
+  window_->SetOwnContext(false);
+  window_->SetFrameBlitModeToNoBlit();  // paintGL blits VTK's frame itself
   window_->SetMultiSamples(0);
+  window_->SetForceMaximumHardwareLineWidth(1);
   window_->AddRenderer(renderer_);
+  auto events = vtkSmartPointer<vtkCallbackCommand>::New();
+  events->SetClientData(this);
+  events->SetCallback([](vtkObject*, unsigned long id, void* self, void* callData) {
+    QOpenGLContext* context = static_cast<VtkView*>(self)->context();
+    if (id == vtkCommand::WindowMakeCurrentEvent) {
+      // The context only, not QOpenGLWidget::makeCurrent: that also binds the widget's
+      // framebuffer behind the back of VTK's state cache, and VTK then attaches its own
+      // buffers to Qt's framebuffer.
+      if (context && QOpenGLContext::currentContext() != context)
+        context->makeCurrent(context->surface());
+    } else if (id == vtkCommand::WindowIsCurrentEvent) {
+      *static_cast<bool*>(callData) = context && QOpenGLContext::currentContext() == context;
+    }
+  });
+  window_->AddObserver(vtkCommand::WindowMakeCurrentEvent, events);
+  window_->AddObserver(vtkCommand::WindowIsCurrentEvent, events);
   renderTimer_.setSingleShot(true);
   renderTimer_.setInterval(16);
   connect(&renderTimer_, &QTimer::timeout, this, [this] { update(); });
 }
 
 VtkView::~VtkView() {
-  window_->Finalize();
+  // Before QOpenGLWidget destroys the context: its aboutToBeDestroyed would reach a VtkView
+  // whose members are gone.
+  if (context()) disconnect(context(), nullptr, this, nullptr);
+  releaseGraphics();
 }
 
 vtkRenderer* VtkView::renderer() const {
@@ -50,44 +77,65 @@ vtkRenderWindow* VtkView::renderWindow() const {
 }
 
 void VtkView::requestRender() {
-  dirty_ = true;
   if (!renderTimer_.isActive()) renderTimer_.start();
 }
 
-void VtkView::renderNow() {
+void VtkView::releaseGraphics() {
+  // VTK's buffers, shaders and textures live in the widget's context: free them while it is
+  // still there (the context is replaced when a dock is floated into a window of its own).
+  if (!context()) return;
+  makeCurrent();
+  window_->Finalize();
+  doneCurrent();
+}
+
+void VtkView::initializeGL() {
+  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &VtkView::releaseGraphics,
+          Qt::UniqueConnection);
   const qreal ratio = devicePixelRatioF();
-  const int w = std::max(1, static_cast<int>(width() * ratio));
-  const int h = std::max(1, static_cast<int>(height() * ratio));
-  window_->SetSize(w, h);
+  window_->SetSize(std::max(1, static_cast<int>(width() * ratio)),
+                   std::max(1, static_cast<int>(height() * ratio)));
+  window_->SetReadyForRendering(true);
+  // The whole initialisation, not OpenGLInitContext alone: that leaves VTK's texture units
+  // uncounted (zero), and VTK's framebuffers then lack their attachments.
+  window_->OpenGLInit();
+}
+
+void VtkView::resizeGL(int width, int height) {
+  const qreal ratio = devicePixelRatioF();
+  window_->SetSize(std::max(1, static_cast<int>(width * ratio)),
+                   std::max(1, static_cast<int>(height * ratio)));
+}
+
+void VtkView::paintGL() {
+  // Qt changed OpenGL state since VTK last looked: VTK's cache starts again from the truth.
+  vtkOpenGLState* state = window_->GetState();
+  state->Reset();
+  state->Push();
+  state->vtkglDepthFunc(GL_LEQUAL);  // Qt's default is GL_LESS
+  window_->SetReadyForRendering(true);
   window_->Render();
-  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  window_->GetRGBACharPixelData(0, 0, w - 1, h - 1, 0, pixels);
-  // VTK's rows run bottom up.
-  QImage image(w, h, QImage::Format_RGBA8888);
-  const unsigned char* rgba = pixels->GetPointer(0);
-  for (int y = 0; y < h; ++y)
-    std::memcpy(image.scanLine(h - 1 - y), rgba + static_cast<std::size_t>(y) * w * 4,
-                static_cast<std::size_t>(w) * 4);
-  image.setDevicePixelRatio(ratio);
-  image_ = std::move(image);
-  dirty_ = false;
+  // VTK's display framebuffer into the widget's.
+  QOpenGLExtraFunctions* gl = context()->extraFunctions();
+  const int* size = window_->GetSize();
+  state->PushReadFramebufferBinding();
+  window_->GetDisplayFramebuffer()->Bind(GL_READ_FRAMEBUFFER);
+  window_->GetDisplayFramebuffer()->ActivateReadBuffer(0);
+  gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+  const GLenum colour = GL_COLOR_ATTACHMENT0;
+  gl->glDrawBuffers(1, &colour);
+  gl->glDisable(GL_SCISSOR_TEST);
+  gl->glBlitFramebuffer(0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT,
+                        GL_NEAREST);
+  state->PopReadFramebufferBinding();
+  state->Pop();
+  window_->SetReadyForRendering(false);
 }
 
 QImage VtkView::frame() {
-  if (dirty_ || image_.isNull()) renderNow();
-  return image_;
+  return grabFramebuffer();
 }
 
-void VtkView::paintEvent(QPaintEvent*) {
-  if (dirty_ || image_.isNull()) renderNow();
-  QPainter painter(this);
-  painter.drawImage(QPoint(0, 0), image_);
-}
-
-void VtkView::resizeEvent(QResizeEvent* event) {
-  QWidget::resizeEvent(event);
-  dirty_ = true;
-}
 void VtkView::mousePressEvent(QMouseEvent* event) {
   pressPosition_ = lastPosition_ = event->position().toPoint();
   dragButton_ = event->button();
