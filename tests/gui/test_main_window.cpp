@@ -4,6 +4,7 @@
 
 #include <QCoreApplication>
 #include <QDir>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QImage>
@@ -399,4 +400,29 @@ TEST(ImageCompare, MeasuresTheDifferenceOfEveryChannel) {
   const auto d = markerlab::test::imageDifference(a, b);
   EXPECT_DOUBLE_EQ(d.meanAbsolute, 130.0 / 300.0);
   EXPECT_DOUBLE_EQ(d.badFraction, 0.01);
+}
+
+// Floating a dock gives its OpenGL widgets a new context: VTK must let go of the old one and
+// draw again in the new one.
+TEST_F(MainWindowTest, TheHeadsStillDrawAfterTheirDockIsFloated) {
+  analyse(3, 6);
+  auto* dock = window_->findChild<QDockWidget*>("Animation");
+  ASSERT_NE(dock, nullptr);
+  VtkView* view = window_->animation()->completeView();
+  auto headPixels = [](const QImage& image) {
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) n += QColor(image.pixel(x, y)).lightness() < 235;
+    return n;
+  };
+  const int docked = headPixels(view->frame());
+  EXPECT_GT(docked, 500);
+  dock->setFloating(true);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(dock));
+  QTest::qWait(100);
+  const int floating = headPixels(view->frame());
+  EXPECT_GT(floating, 500) << "nothing drawn in the floated dock";
+  dock->setFloating(false);
+  QTest::qWait(100);
+  EXPECT_GT(headPixels(view->frame()), 500) << "nothing drawn once docked again";
 }
