@@ -1,6 +1,7 @@
 #include "weight_solver.h"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "error.h"
@@ -61,6 +62,67 @@ void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b) {
   }
 }
 
+// The factor as rows of U: u[k * n + i] = U(k, i) for i >= k. Row k of U is then contiguous,
+// and choleskyInPlace's sums can run across i instead of along k: every entry still receives
+// its terms one at a time in the order k = 0, 1, ..., so it is rounded exactly as there, but
+// the entries of a row are independent and go through the vector unit two at a time.
+bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u) {
+  using Row = Eigen::Map<Eigen::VectorXd>;
+  for (int j = 0; j < n; ++j) {
+    double* uj = u + static_cast<std::ptrdiff_t>(j) * n;
+    // The upper triangle, as choleskyInPlace reads it (a need not be exactly symmetric).
+    for (int i = j; i < n; ++i) uj[i] = a(indices[j], indices[i]);
+  }
+  for (int k = 0; k < n; ++k) {
+    double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
+    // uk holds A(k, .) minus the terms of rows 0..k-1: choleskyInPlace's d and s.
+    const double d = uk[k];
+    if (!(d > 0.0)) return false;
+    const double root = std::sqrt(d);
+    uk[k] = root;
+    for (int i = k + 1; i < n; ++i) uk[i] /= root;
+    for (int j = k + 1; j < n; ++j) {
+      double* uj = u + static_cast<std::ptrdiff_t>(j) * n;
+      Row(uj + j, n - j) -= uk[j] * Row(uk + j, n - j);
+    }
+  }
+  return true;
+}
+
+void choleskySolveRows(const double* u, int n, double* b) {
+  using Row = Eigen::Map<Eigen::VectorXd>;
+  using ConstRow = Eigen::Map<const Eigen::VectorXd>;
+  // U^T y = b: y_i = (b_i - sum_{k<i} U(k, i) y_k) / U(i, i), the terms of each b_i subtracted
+  // in the order k = 0, 1, ... as in choleskySolveInPlace, as soon as y_k is known.
+  for (int k = 0; k < n; ++k) {
+    const double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
+    b[k] /= uk[k];
+    Row(b + k + 1, n - k - 1) -= b[k] * ConstRow(uk + k + 1, n - k - 1);
+  }
+  // U x = y: x_i = (y_i - sum_{k>i} U(i, k) x_k) / U(i, i), along row i as there.
+  for (int i = n - 1; i >= 0; --i) {
+    const double* ui = u + static_cast<std::ptrdiff_t>(i) * n;
+    double s = b[i];
+    for (int k = i + 1; k < n; ++k) s -= ui[k] * b[k];
+    b[i] = s / ui[i];
+  }
+}
+
+const double* FreeSetFactorCache::find(std::uint64_t freeSet) const {
+  const auto it = entries_.find(freeSet);
+  if (it == entries_.end()) return nullptr;
+  ++hits_;
+  return it->second.data();
+}
+
+double* FreeSetFactorCache::insert(std::uint64_t freeSet, int nf) {
+  if (entries_.size() >= maxEntries_) entries_.clear();
+  ++misses_;
+  std::vector<double>& entry = entries_[freeSet];
+  entry.resize(static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf));
+  return entry.data();
+}
+
 BoxQpSolver::BoxQpSolver(int n) {
   resize(n);
 }
@@ -109,8 +171,104 @@ bool BoxQpSolver::solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
   return true;
 }
 
+// solveFree's numbers for the free set of `state`, the factor taken from the cache when the
+// set was seen before. The right-hand side is c - H_FB w_B as there, summed across all rows
+// at once (each row's terms still in column order), and the bound variables at exactly 0
+// are skipped: r - H_ij * 0 is r again, since r starts at c_i (never -0) and a sum that is
+// not -0 never becomes -0 in round-to-nearest.
+bool BoxQpSolver::solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
+                                  const Eigen::VectorXd& c, const Eigen::VectorXd& w,
+                                  const std::vector<signed char>& state) {
+  const int n = static_cast<int>(c.size());
+  free_.clear();
+  std::uint64_t freeSet = 0;
+  gradient_ = c;  // scratch: c - H_FB w_B for every row
+  for (int j = 0; j < n; ++j) {
+    if (state[j] == 0) {
+      free_.push_back(j);
+      freeSet |= std::uint64_t{1} << j;
+    } else if (w[j] != 0.0) {
+      gradient_.noalias() -= H.col(j) * w[j];
+    }
+  }
+  const int nf = static_cast<int>(free_.size());
+  z_ = w;
+  if (nf == 0) return true;
+  for (int a = 0; a < nf; ++a) rhs_[a] = gradient_[free_[a]];
+  const double* factor = cache ? cache->find(freeSet) : nullptr;
+  if (!factor) {
+    double* entry;
+    if (cache) {
+      entry = cache->insert(freeSet, nf);
+    } else {
+      factorRows_.resize(static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf));
+      entry = factorRows_.data();
+    }
+    if (!choleskyRowsOf(H, free_.data(), nf, entry)) {
+      if (cache) cache->clear();  // no half-made entry stays behind
+      return false;
+    }
+    factor = entry;
+  }
+  choleskySolveRows(factor, nf, rhs_.data());
+  for (int a = 0; a < nf; ++a) z_[free_[a]] = rhs_[a];
+  return true;
+}
+
+// H z - c and gradientError's bound 4 n eps (|H| |z| + |c|), each row summed in column order
+// from +0 as the matrix-vector products of the straightforward path sum it, column by column
+// across the rows. Terms with z_j exactly 0 add +-0 to a sum that is never -0: skipped.
+void BoxQpSolver::boundGradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c) {
+  const int n = static_cast<int>(c.size());
+  const double scale = 4.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+  gradient_.setZero();
+  gradientError_.setZero();
+  for (int j = 0; j < n; ++j) {
+    const double zj = z_[j];
+    if (zj == 0.0) continue;
+    gradient_.noalias() += H.col(j) * zj;
+    gradientError_.noalias() += H.col(j).cwiseAbs() * std::abs(zj);
+  }
+  gradient_ -= c;
+  gradientError_ = scale * (gradientError_ + c.cwiseAbs());
+}
+
+template <bool Fast>
+bool BoxQpSolver::freeMinimiser(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
+                                const Eigen::VectorXd& c, const Eigen::VectorXd& w,
+                                const std::vector<signed char>& state) {
+  if constexpr (Fast)
+    return solveFreeCached(H, cache, c, w, state);
+  else
+    return solveFree(H, c, w, state);
+}
+
+template <bool Fast>
+void BoxQpSolver::gradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c) {
+  if constexpr (Fast) {
+    boundGradients(H, c);
+  } else {
+    gradient_.noalias() = H * z_;
+    gradient_ -= c;
+    gradientError(H, c, z_);
+  }
+}
+
 int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower,
                        double upper, Eigen::VectorXd& w, std::vector<signed char>& state) {
+  return solveImpl<false>(H, nullptr, c, lower, upper, w, state);
+}
+
+int BoxQpSolver::solve(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
+                       const Eigen::VectorXd& c, double lower, double upper, Eigen::VectorXd& w,
+                       std::vector<signed char>& state) {
+  return solveImpl<true>(H, cache, c, lower, upper, w, state);
+}
+
+template <bool Fast>
+int BoxQpSolver::solveImpl(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
+                           const Eigen::VectorXd& c, double lower, double upper, Eigen::VectorXd& w,
+                           std::vector<signed char>& state) {
   const int n = static_cast<int>(c.size());
   if (n == 0) return 1;
   if (factor_.rows() < n) resize(n);
@@ -130,10 +288,9 @@ int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, doubl
   for (; pivot <= maxPivots; ++pivot) {
     for (int i = 0; i < n; ++i)
       if (state[i] != 0) w[i] = state[i] < 0 ? lower : upper;
-    if (!solveFree(H, c, w, state)) throw Error("weight solver: Gram matrix not positive definite");
-    gradient_.noalias() = H * z_;
-    gradient_ -= c;
-    gradientError(H, c, z_);
+    if (!freeMinimiser<Fast>(H, cache, c, w, state))
+      throw Error("weight solver: Gram matrix not positive definite");
+    gradients<Fast>(H, c);
     int infeasible = 0;
     auto isInfeasible = [&](int i) {
       if (state[i] == 0) return z_[i] < lower - slack || z_[i] > upper + slack;
@@ -174,18 +331,21 @@ int BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, doubl
       w[i] = z_[i];
     }
   }
-  const int more = solveActiveSet(H, c, lower, upper, w, state);
+  const int more = solveActiveSet<Fast>(H, cache, c, lower, upper, w, state);
   return more < 0 ? -1 : pivot + more;
 }
 
-int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower,
-                                double upper, Eigen::VectorXd& w, std::vector<signed char>& state) {
+template <bool Fast>
+int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
+                                const Eigen::VectorXd& c, double lower, double upper,
+                                Eigen::VectorXd& w, std::vector<signed char>& state) {
   const int n = static_cast<int>(c.size());
   // Multipliers smaller than this are taken as zero: it keeps round-off from freeing and
   // re-binding the same variable forever.
   const int maxIterations = 20 * n + 100;
   for (int iteration = 1; iteration <= maxIterations; ++iteration) {
-    if (!solveFree(H, c, w, state)) throw Error("weight solver: Gram matrix not positive definite");
+    if (!freeMinimiser<Fast>(H, cache, c, w, state))
+      throw Error("weight solver: Gram matrix not positive definite");
     double alpha = 1.0;
     int blocking = -1;
     for (int i : free_) {
@@ -199,9 +359,7 @@ int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd&
     }
     if (blocking < 0) {
       w = z_;
-      gradient_.noalias() = H * w;
-      gradient_ -= c;
-      gradientError(H, c, w);
+      gradients<Fast>(H, c);
       // Release every bound variable whose multiplier has the wrong sign, not only the worst:
       // with noisy data many near-zero weights change side from one frame to the next, and
       // one release per iteration would cost a factorisation each. The minimiser over the
@@ -234,7 +392,7 @@ int BoxQpSolver::solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd&
 }
 
 WeightSolver::WeightSolver(Eigen::MatrixXd basisMm, SolverMode mode, double relativeRidge)
-    : basis_(std::move(basisMm)), mode_(mode) {
+    : basis_(std::move(basisMm)), basisRows_(basis_), mode_(mode) {
   const int n = shapeCount();
   const int markers = markerCount();
   markerGram_.resize(markers);
@@ -255,14 +413,28 @@ double WeightSolver::upperBound() const {
   return mode_ == SolverMode::Bounded ? 1.0 : std::numeric_limits<double>::infinity();
 }
 
+namespace {
+
+std::vector<double> unconstrainedFactorOf(const Eigen::MatrixXd& gram) {
+  const int n = static_cast<int>(gram.cols());
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  std::vector<double> factor(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  if (!choleskyRowsOf(gram, all.data(), n, factor.data()))
+    throw Error("weight solver: Gram matrix not positive definite");
+  return factor;
+}
+
+}  // namespace
+
 SetWeightSolver::SetWeightSolver(const WeightSolver& solver, std::vector<int> markers)
     : solver_(solver), markers_(std::move(markers)), qp_(solver.shapeCount()) {
   const int n = solver.shapeCount();
   gramOfSet_ = Eigen::MatrixXd::Identity(n, n) * solver.ridge();
   for (int m : markers_) gramOfSet_ += solver.markerGram(m);
-  unconstrainedFactor_ = gramOfSet_;
-  if (!choleskyInPlace(unconstrainedFactor_, n))
-    throw Error("weight solver: Gram matrix of the marker set not positive definite");
+  if (solver.mode() == SolverMode::Unconstrained)
+    unconstrainedFactor_ = unconstrainedFactorOf(gramOfSet_);
+  cached_ = n <= FreeSetFactorCache::kMaxVariables;
   h_.resize(n, n);
   c_.resize(n);
   resetWarmStart();
@@ -277,44 +449,45 @@ void SetWeightSolver::resetWarmStart() {
 
 void SetWeightSolver::solve(const double* displacementMm, double* weights) {
   const int n = solver_.shapeCount();
-  const Eigen::MatrixXd& basis = solver_.basis();
+  const RowMajorMatrix& basis = solver_.basisRows();
   c_.setZero();
-  bool allValid = true;
+  gaps_.clear();
   for (int m : markers_) {
     const double* d = displacementMm + 3 * m;
     if (!(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]))) {
-      allValid = false;
+      gaps_.push_back(m);
       continue;
     }
-    for (int a = 0; a < 3; ++a) c_.noalias() += basis.row(3 * m + a).transpose() * d[a];
-  }
-  if (solver_.mode() == SolverMode::Unconstrained && allValid) {
-    Eigen::Map<Eigen::VectorXd> out(weights, n);
-    out = c_;
-    choleskySolveInPlace(unconstrainedFactor_, n, weights);
-    return;
+    // c += B_r^T d_r, element by element as B^T d over rows in order, from contiguous rows.
+    for (int a = 0; a < 3; ++a)
+      c_.noalias() += Eigen::Map<const Eigen::VectorXd>(&basis(3 * m + a, 0), n) * d[a];
   }
   const Eigen::MatrixXd* h = &gramOfSet_;
-  if (!allValid) {
-    // Removing the few gap markers from the precomputed Gram costs 3 rank-one updates each,
-    // far less than rebuilding it from the markers present.
-    h_ = gramOfSet_;
-    for (int m : markers_) {
-      const double* d = displacementMm + 3 * m;
-      if (!(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2])))
-        h_ -= solver_.markerGram(m);
+  FreeSetFactorCache* cache = cached_ ? &factorCache_ : nullptr;
+  const std::vector<double>* unconstrainedFactor = &unconstrainedFactor_;
+  if (!gaps_.empty()) {
+    if (!gapGramValid_ || gaps_ != gapMarkers_) {
+      // Removing the few gap markers from the precomputed Gram costs 3 rank-one updates each,
+      // far less than rebuilding it from the markers present.
+      h_ = gramOfSet_;
+      for (int m : gaps_) h_ -= solver_.markerGram(m);
+      gapMarkers_ = gaps_;
+      gapGramValid_ = true;
+      gapFactorCache_.clear();
+      if (solver_.mode() == SolverMode::Unconstrained)
+        gapUnconstrainedFactor_ = unconstrainedFactorOf(h_);
     }
     h = &h_;
+    cache = cached_ ? &gapFactorCache_ : nullptr;
+    unconstrainedFactor = &gapUnconstrainedFactor_;
   }
   if (solver_.mode() == SolverMode::Unconstrained) {
-    h_ = *h;
-    if (!choleskyInPlace(h_, n)) throw Error("weight solver: Gram matrix not positive definite");
-    Eigen::Map<Eigen::VectorXd> out(weights, n);
-    out = c_;
-    choleskySolveInPlace(h_, n, weights);
+    Eigen::Map<Eigen::VectorXd>(weights, n) = c_;
+    choleskySolveRows(unconstrainedFactor->data(), n, weights);
     return;
   }
-  const int iterations = qp_.solve(*h, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
+  const int iterations =
+      qp_.solve(*h, cache, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
   if (iterations < 0) ++nonConverged_;
   iterations_ += iterations < 0 ? 0 : iterations;
   Eigen::Map<Eigen::VectorXd>(weights, n) = w_;

@@ -2,7 +2,9 @@
 // Blendshape weights of a frame: w = argmin |B_S w - d_S|^2 (+ a tiny ridge) over the
 // coordinates of the face markers S used and valid in that frame, with bounds on w.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace markerlab {
@@ -27,22 +29,73 @@ inline constexpr double kDefaultRelativeRidge = 1e-10;
 // the active set whose equality-constrained minimiser satisfies the KKT conditions, solved by
 // Cholesky. `w` and `state` carry a warm start from one
 // call to the next (w must be feasible; state -1 at lower, +1 at upper, 0 free).
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Cholesky factors of the free-set blocks of one matrix H, keyed by the free set (a bit per
+// variable, so at most 64 variables). The factor of a free set is a pure function of H and
+// the set, so a factor taken from here is the very one a fresh factorisation would give.
+// Each entry is the factor as choleskyRowsOf leaves it.
+class FreeSetFactorCache {
+ public:
+  static constexpr int kMaxVariables = 64;
+  explicit FreeSetFactorCache(std::size_t maxEntries = 512) : maxEntries_(maxEntries) {}
+  const double* find(std::uint64_t freeSet) const;
+  // Storage for the factor of a free set not yet cached (nf * nf doubles). When full, the
+  // cache starts over: entries are only ever a speed-up, never part of the answer.
+  double* insert(std::uint64_t freeSet, int nf);
+  void clear() { entries_.clear(); }
+  std::size_t size() const { return entries_.size(); }
+  long long hits() const { return hits_; }
+  long long misses() const { return misses_; }
+
+ private:
+  std::unordered_map<std::uint64_t, std::vector<double>> entries_;
+  std::size_t maxEntries_;
+  mutable long long hits_ = 0;
+  long long misses_ = 0;
+};
+
 class BoxQpSolver {
  public:
   explicit BoxQpSolver(int n = 0);
   void resize(int n);
   // Returns the number of active-set iterations, or -1 when the iteration cap was reached (w is
-  // then feasible but not optimal).
+  // then feasible but not optimal). The straightforward path: a fresh factorisation of the
+  // free set at every step, the gradient as a product with the whole of H.
   int solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower, double upper,
             Eigen::VectorXd& w, std::vector<signed char>& state);
+  // The same steps and the same numbers, bit for bit, with the factors of free sets seen
+  // before taken from `cache` (when given: it must hold factors of this H only, and H have
+  // at most 64 variables), new factors and the forward solve vectorised across rows, and the
+  // products with H skipping the exact zeros of w. c must have no -0 entry.
+  int solve(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
+            double lower, double upper, Eigen::VectorXd& w, std::vector<signed char>& state);
 
  private:
-  int solveActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower, double upper,
-                     Eigen::VectorXd& w, std::vector<signed char>& state);
+  template <bool Fast>
+  int solveImpl(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
+                double lower, double upper, Eigen::VectorXd& w, std::vector<signed char>& state);
+  template <bool Fast>
+  int solveActiveSet(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
+                     double lower, double upper, Eigen::VectorXd& w,
+                     std::vector<signed char>& state);
+  // The free minimiser z_ (solveFree or solveFreeCached), and the gradient with its rounding
+  // bound (the whole of it, or boundGradients).
+  template <bool Fast>
+  bool freeMinimiser(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
+                     const Eigen::VectorXd& w, const std::vector<signed char>& state);
+  template <bool Fast>
+  void gradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c);
   bool solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w,
                  const std::vector<signed char>& state);
+  bool solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
+                       const Eigen::VectorXd& c, const Eigen::VectorXd& w,
+                       const std::vector<signed char>& state);
   Eigen::MatrixXd factor_;
+  std::vector<double> factorRows_;  // a fresh factor of the fast path without a cache
   void gradientError(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w);
+  // gradient_ and gradientError_ by columns, skipping the exact zeros of z_.
+  void boundGradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c);
   Eigen::VectorXd rhs_, z_, gradient_, gradientError_;
   std::vector<int> free_;
 };
@@ -61,12 +114,22 @@ class SetWeightSolver {
   int nonConverged() const { return nonConverged_; }
   long long iterations() const { return iterations_; }  // active-set iterations so far
   const std::vector<int>& markers() const { return markers_; }
+  const FreeSetFactorCache& factorCache() const { return factorCache_; }
 
  private:
   const WeightSolver& solver_;
   std::vector<int> markers_;
-  Eigen::MatrixXd gramOfSet_;            // B_S^T B_S + ridge
-  Eigen::MatrixXd unconstrainedFactor_;  // Cholesky of gramOfSet_ (upper), for mode none
+  Eigen::MatrixXd gramOfSet_;  // B_S^T B_S + ridge
+  // Cholesky of gramOfSet_ for mode none, as choleskyRowsOf leaves it.
+  std::vector<double> unconstrainedFactor_;
+  // The factors of the free sets seen so far: of gramOfSet_ (frames without gaps), and of h_,
+  // the Gram of the frames whose gaps are the markers gapMarkers_ (consecutive frames
+  // usually share their gaps). No caches beyond 64 shapes.
+  bool cached_ = false;
+  FreeSetFactorCache factorCache_, gapFactorCache_;
+  std::vector<int> gaps_, gapMarkers_;
+  bool gapGramValid_ = false;
+  std::vector<double> gapUnconstrainedFactor_;  // of h_, for mode none
   Eigen::MatrixXd h_;
   Eigen::VectorXd c_, w_;
   std::vector<signed char> state_;
@@ -85,6 +148,8 @@ class WeightSolver {
   SolverMode mode() const { return mode_; }
   double ridge() const { return ridge_; }
   const Eigen::MatrixXd& basis() const { return basis_; }
+  // The basis with rows contiguous: row 3 m + a is B's row of axis a of marker m.
+  const RowMajorMatrix& basisRows() const { return basisRows_; }
   const Eigen::MatrixXd& markerGram(int marker) const { return markerGram_[marker]; }
   double lowerBound() const;
   double upperBound() const;
@@ -97,6 +162,7 @@ class WeightSolver {
 
  private:
   Eigen::MatrixXd basis_;
+  RowMajorMatrix basisRows_;
   SolverMode mode_;
   double ridge_;
   std::vector<Eigen::MatrixXd> markerGram_;  // B_m^T B_m per marker
@@ -107,5 +173,12 @@ class WeightSolver {
 bool choleskyInPlace(Eigen::MatrixXd& a, int n);
 // Solves L L^T x = b in place with the factor from choleskyInPlace.
 void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b);
+// choleskyInPlace of the submatrix a(indices, indices) (n of them, ascending), the same
+// numbers bit for bit, into u as rows of U: u[k * n + i] = U(k, i) for i >= k (below the
+// diagonal: unspecified). Each entry gets its terms in choleskyInPlace's order, but the
+// entries of a row are computed together (vectorised). False if not positive definite.
+bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u);
+// choleskySolveInPlace's numbers, bit for bit, from the factor of choleskyRowsOf.
+void choleskySolveRows(const double* u, int n, double* b);
 
 }  // namespace markerlab

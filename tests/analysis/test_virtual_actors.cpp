@@ -106,3 +106,49 @@ TEST(VirtualActors, AnalysisGivesThePostersCurveAndIsIndependentOfThreads) {
                 actor.sweep[actor.best].faceMarkers.size(), actor.sweep[actor.best].error);
   }
 }
+
+// The evaluation's set solver (cached free-set factors, gap Grams kept across frames) against a
+// fresh straightforward solve of every frame of the virtual actors: the same weights, bit for
+// bit, for the stable sets of a short sweep.
+TEST(VirtualActors, SetSolverEqualsFreshSolvesOnTheActorsFrames) {
+  MARKERLAB_REQUIRE_DATA(data);
+  AnalysisParameters p;
+  p.pfa.restarts = 5;
+  p.pfa.kMax = 12;
+  const ActorAnalysis a = analyzeActor(virtualStudy(data).actors.at(0), p);
+  const WeightSolver solver(a.basis->shapesMm, p.solver);
+  const int shapes = solver.shapeCount();
+  int frames = 0;
+  for (std::size_t k = 0; k < a.sweep.size(); k += 3) {
+    const std::vector<int>& set = a.sweep[k].faceMarkers;
+    SetWeightSolver sequence(solver, set);
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
+    for (int m : set) gram += solver.markerGram(m);
+    for (std::size_t t = 0; t < a.displacementsMm.size(); ++t) {
+      Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes), w(shapes);
+      std::vector<signed char> stateRef(shapes, -1);
+      sequence.resetWarmStart();
+      const FrameMatrix& d = a.displacementsMm[t];
+      for (int f = 0; f < d.rows(); ++f) {
+        if (!a.frameUsed[t][f]) continue;
+        sequence.solve(d.row(f).data(), w.data());
+        Eigen::MatrixXd h = gram;
+        Eigen::VectorXd c = Eigen::VectorXd::Zero(shapes);
+        for (int m : set) {
+          if (!d.block<1, 3>(f, 3 * m).allFinite()) {
+            h -= solver.markerGram(m);
+            continue;
+          }
+          for (int ax = 0; ax < 3; ++ax)
+            c.noalias() += solver.basis().row(3 * m + ax).transpose() * d(f, 3 * m + ax);
+        }
+        BoxQpSolver fresh(shapes);
+        fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef);
+        for (int s = 0; s < shapes; ++s)
+          ASSERT_EQ(w[s], wRef[s]) << "k " << a.sweep[k].k << " frame " << f << " shape " << s;
+        ++frames;
+      }
+    }
+  }
+  EXPECT_GT(frames, 1000);
+}
