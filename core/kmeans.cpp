@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -40,14 +42,33 @@ void meansOf(const PointMatrix& points, const std::vector<int>& assignment, int 
     if (counts[c] > 0) centroids.row(c) /= counts[c];
 }
 
+// meansOf's numbers (each sum from zero over the points in order, then divided by the
+// count), summed in a contiguous row per cluster instead of a strided centroid row.
+void meansInto(const PointMatrix& points, const std::vector<int>& assignment, int k,
+               Eigen::MatrixXd& centroids, std::vector<int>& counts, std::vector<double>& sums) {
+  const int dims = static_cast<int>(points.cols());
+  sums.assign(static_cast<std::size_t>(k) * dims, 0.0);
+  std::fill(counts.begin(), counts.end(), 0);
+  for (int i = 0; i < static_cast<int>(points.rows()); ++i) {
+    double* sum = sums.data() + static_cast<std::ptrdiff_t>(assignment[i]) * dims;
+    const double* x = &points(i, 0);
+    for (int p = 0; p < dims; ++p) sum[p] += x[p];
+    ++counts[assignment[i]];
+  }
+  for (int c = 0; c < k; ++c) {
+    const double* sum = sums.data() + static_cast<std::ptrdiff_t>(c) * dims;
+    const double count = counts[c];
+    for (int p = 0; p < dims; ++p) centroids(c, p) = counts[c] > 0 ? sum[p] / count : sum[p];
+  }
+}
+
 // Empty clusters, after every mean is final: each takes over the point worst served by its
 // cluster, from a cluster that keeps at least one other point, and that donor's mean
 // loses the point. A point already on its centroid (distance 0: duplicate rows, k above
 // the number of distinct rows) is served perfectly; moving it would only cycle, so the
-// cluster stays empty. onMoved(i) is told of every point that changes cluster.
-template <typename OnMoved>
+// cluster stays empty.
 void reseedEmpty(const PointMatrix& points, int k, KMeansResult& r, std::vector<int>& counts,
-                 double* distanceToOwn, OnMoved onMoved) {
+                 double* distanceToOwn) {
   const int n = static_cast<int>(points.rows());
   for (int c = 0; c < k; ++c) {
     if (counts[c] > 0) continue;
@@ -65,7 +86,6 @@ void reseedEmpty(const PointMatrix& points, int k, KMeansResult& r, std::vector<
     counts[c] = 1;
     distanceToOwn[farthest] = 0.0;
     r.centroids.row(c) = points.row(farthest);
-    onMoved(farthest);
   }
 }
 
@@ -103,8 +123,13 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
   Eigen::MatrixXd cross(n, k);
   Eigen::VectorXd distanceToOwn(n);
   for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
-    // |x - c|^2 = |x|^2 + |c|^2 - 2 x.c, with x.c for all pairs as one matrix product.
-    cross.noalias() = points * r.centroids.transpose();
+    // |x - c|^2 = |x|^2 + |c|^2 - 2 x.c, each x.c summed over the dimensions in order.
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < k; ++c) {
+        double dot = 0.0;
+        for (int p = 0; p < dims; ++p) dot += points(i, p) * r.centroids(c, p);
+        cross(i, c) = dot;
+      }
     const Eigen::VectorXd centroidNorms = r.centroids.rowwise().squaredNorm();
     bool changed = false;
     for (int i = 0; i < n; ++i) {
@@ -122,7 +147,7 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
       break;
     }
     meansOf(points, r.assignment, k, r.centroids, counts);
-    reseedEmpty(points, k, r, counts, distanceToOwn.data(), [](int) {});
+    reseedEmpty(points, k, r, counts, distanceToOwn.data());
   }
   if (r.iterations > options.maxIterations) r.iterations = options.maxIterations;
   Eigen::VectorXd bestDistance;
@@ -130,47 +155,147 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
   return r;
 }
 
+namespace {
+
+// Two lanes of plain IEEE operations (an SSE2 register on x86-64): every lane is rounded
+// exactly as the scalar expression it stands for.
+using Pair = double __attribute__((vector_size(16)));
+using PairMask = long long __attribute__((vector_size(16)));
+
+Pair loadPair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+void storePair(double* p, Pair v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// The distances of every point to centroids c0 and c1 (c1 < 0: c0 alone), each kMeansFrom's
+// (|x|^2 + |c|^2) - 2 x.c with x.c summed over the dimensions in order, eight points at a
+// time: the lanes are points, so the sums are independent and keep the adder busy.
+// pointsT: dims x np, the points transposed (np a multiple of 8, zeros past the last point).
+void centroidDistances(const double* pointsT, int np, int dims, const double* pointNorms,
+                       const Eigen::MatrixXd& centroids, const double* centroidNorms, int c0,
+                       int c1, double* distances) {
+  double* column0 = distances + static_cast<std::ptrdiff_t>(c0) * np;
+  if (c1 < 0) {
+    for (int i = 0; i < np; i += 8) {
+      Pair a0 = {0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
+      for (int p = 0; p < dims; ++p) {
+        const double* xp = pointsT + static_cast<std::ptrdiff_t>(p) * np + i;
+        const double y = centroids(c0, p);
+        a0 += loadPair(xp) * y, a1 += loadPair(xp + 2) * y;
+        a2 += loadPair(xp + 4) * y, a3 += loadPair(xp + 6) * y;
+      }
+      const double cn = centroidNorms[c0];
+      const double* pn = pointNorms + i;
+      storePair(column0 + i, (loadPair(pn) + cn) - 2.0 * a0);
+      storePair(column0 + i + 2, (loadPair(pn + 2) + cn) - 2.0 * a1);
+      storePair(column0 + i + 4, (loadPair(pn + 4) + cn) - 2.0 * a2);
+      storePair(column0 + i + 6, (loadPair(pn + 6) + cn) - 2.0 * a3);
+    }
+    return;
+  }
+  double* column1 = distances + static_cast<std::ptrdiff_t>(c1) * np;
+  for (int i = 0; i < np; i += 4) {
+    Pair a0 = {0.0, 0.0}, a1 = a0, b0 = a0, b1 = a0;
+    for (int p = 0; p < dims; ++p) {
+      const double* xp = pointsT + static_cast<std::ptrdiff_t>(p) * np + i;
+      const Pair x0 = loadPair(xp), x1 = loadPair(xp + 2);
+      const double y = centroids(c0, p), z = centroids(c1, p);
+      a0 += x0 * y, a1 += x1 * y;
+      b0 += x0 * z, b1 += x1 * z;
+    }
+    const Pair n0 = loadPair(pointNorms + i), n1 = loadPair(pointNorms + i + 2);
+    storePair(column0 + i, (n0 + centroidNorms[c0]) - 2.0 * a0);
+    storePair(column0 + i + 2, (n1 + centroidNorms[c0]) - 2.0 * a1);
+    storePair(column1 + i, (n0 + centroidNorms[c1]) - 2.0 * b0);
+    storePair(column1 + i + 2, (n1 + centroidNorms[c1]) - 2.0 * b1);
+  }
+}
+
+}  // namespace
+
 void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
                     const KMeansOptions& options, KMeansWorkspace& ws, KMeansResult& r) {
   const int n = static_cast<int>(points.rows());
   const int dims = static_cast<int>(points.cols());
   if (k < 1 || k > n) throw InputError("k-means: k must be in 1.." + std::to_string(n));
+  const int np = (n + 7) & ~7;  // points padded to whole blocks of eight
   r.centroids.resize(k, dims);
   for (int c = 0; c < k; ++c) r.centroids.row(c) = points.row(initialRows[c]);
   r.assignment.assign(n, -1);
   r.converged = false;
   ws.counts.assign(k, 0);
   ws.pointNorms = points.rowwise().squaredNorm();  // as kMeansFrom computes them
-  ws.cross.resize(n, k);
-  ws.distanceToOwn.resize(n);
-  ws.best.resize(n);
+  ws.pointsT.assign(static_cast<std::size_t>(dims) * np, 0.0);
+  ws.norms.assign(np, 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (int p = 0; p < dims; ++p) ws.pointsT[static_cast<std::size_t>(p) * np + i] = points(i, p);
+    ws.norms[i] = ws.pointNorms[i];
+  }
+  ws.distances.resize(static_cast<std::size_t>(k) * np);
+  ws.seen.assign(static_cast<std::size_t>(k) * dims, 0.0);
+  ws.current.assign(k, 0);  // whether `seen` holds centroid c's distances: none at first
+  ws.distanceToOwn.resize(np);
+  ws.best.resize(np);
   double* first = ws.distanceToOwn.data();
-  int* best = ws.best.data();
-  const double* pointNorms = ws.pointNorms.data();
   for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
-    // kMeansFrom's product and norms, into reused buffers.
-    ws.cross.noalias() = points * r.centroids.transpose();
-    ws.centroidNorms = r.centroids.rowwise().squaredNorm();
-    // Its argmin loop (ties to the lowest cluster index).
-    for (int i = 0; i < n; ++i) {
-      int b = 0;
-      double bestDistance = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < k; ++c) {
-        const double d = pointNorms[i] + ws.centroidNorms[c] - 2.0 * ws.cross(i, c);
-        if (d < bestDistance) bestDistance = d, b = c;
+    // A centroid whose members did not change is the same mean, bit for bit, and so are its
+    // distances: only the columns of centroids whose bits changed are computed again.
+    ws.centroidNorms = r.centroids.rowwise().squaredNorm();  // as kMeansFrom computes them
+    ws.moved.clear();
+    for (int c = 0; c < k; ++c) {
+      double* seen = &ws.seen[static_cast<std::size_t>(c) * dims];
+      bool same = ws.current[c] != 0;
+      for (int p = 0; p < dims && same; ++p) {
+        const double now = r.centroids(c, p);
+        same = std::memcmp(&now, seen + p, sizeof now) == 0;
       }
-      first[i] = bestDistance;
-      best[i] = b;
+      if (same) continue;
+      for (int p = 0; p < dims; ++p) seen[p] = r.centroids(c, p);
+      ws.current[c] = 1;
+      ws.moved.push_back(c);
+    }
+    const int movedCount = static_cast<int>(ws.moved.size());
+    for (int e = 0; e < movedCount; e += 2)
+      centroidDistances(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids,
+                        ws.centroidNorms.data(), ws.moved[e],
+                        e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
+    // kMeansFrom's argmin, four points at a time: the clusters in order, a strictly smaller
+    // distance wins (ties to the lowest cluster index).
+    for (int i = 0; i < np; i += 4) {
+      const double inf = std::numeric_limits<double>::infinity();
+      Pair best0 = {inf, inf}, best1 = best0;
+      PairMask index0 = {0, 0}, index1 = index0;
+      for (int c = 0; c < k; ++c) {
+        const double* column = ws.distances.data() + static_cast<std::ptrdiff_t>(c) * np + i;
+        const Pair d0 = loadPair(column), d1 = loadPair(column + 2);
+        const PairMask smaller0 = d0 < best0, smaller1 = d1 < best1;
+        const PairMask cc = {c, c};
+        best0 = smaller0 ? d0 : best0;
+        best1 = smaller1 ? d1 : best1;
+        index0 = smaller0 ? cc : index0;
+        index1 = smaller1 ? cc : index1;
+      }
+      storePair(first + i, best0);
+      storePair(first + i + 2, best1);
+      ws.best[i] = static_cast<int>(index0[0]);
+      ws.best[i + 1] = static_cast<int>(index0[1]);
+      ws.best[i + 2] = static_cast<int>(index1[0]);
+      ws.best[i + 3] = static_cast<int>(index1[1]);
     }
     bool changed = false;
     for (int i = 0; i < n; ++i)
-      if (r.assignment[i] != best[i]) r.assignment[i] = best[i], changed = true;
+      if (r.assignment[i] != ws.best[i]) r.assignment[i] = ws.best[i], changed = true;
     if (!changed) {
       r.converged = true;
       break;
     }
-    meansOf(points, r.assignment, k, r.centroids, ws.counts);
-    reseedEmpty(points, k, r, ws.counts, first, [](int) {});
+    meansInto(points, r.assignment, k, r.centroids, ws.counts, ws.sums);
+    reseedEmpty(points, k, r, ws.counts, first);
   }
   if (r.iterations > options.maxIterations) r.iterations = options.maxIterations;
   finish(points, k, r, ws.counts, ws.distance);

@@ -30,22 +30,26 @@ KMeansResult kMeans(const PointMatrix& points, int k, Random& random,
                     const KMeansOptions& options = {});
 
 // Same, from given initial centroid rows (exposed for tests). The straightforward Lloyd
-// iteration: every distance of every point in every iteration. It is the oracle of the tests
-// and the baseline of the benchmarks; the analysis runs kMeansFastFrom.
+// iteration: every distance of every point in every iteration, |x|^2 + |c|^2 - 2 x.c with
+// each x.c summed over the dimensions in order. It is the oracle of the tests and the
+// baseline of the benchmarks; the analysis runs kMeansFastFrom.
 KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initialRows,
                         const KMeansOptions& options = {});
 
 // Buffers of kMeansFastFrom, reused from one run to the next (one per thread).
 struct KMeansWorkspace {
   Eigen::VectorXd pointNorms, centroidNorms, distance;
-  Eigen::MatrixXd cross;
-  std::vector<int> counts, best, pool;
-  std::vector<double> distanceToOwn;
+  std::vector<int> counts, pool, moved, best;
+  std::vector<char> current;
+  std::vector<double> distanceToOwn, pointsT, norms, distances, seen, sums;
 };
 
 // Exactly kMeansFrom (assignment, centroids, representatives, iterations, convergence, bit
-// for bit: the same product, norms, comparisons and means), without allocating: the buffers
-// live in `workspace`. Hamerly's bounds were tried here and measured slower at PFA's sizes
+// for bit: the same sums, norms, comparisons and means), without allocating: the buffers
+// live in `workspace`. The distances run with the points as vector lanes (each lane's sum in
+// kMeansFrom's order), fused with the argmin, and only for the centroids whose bits changed
+// since the last iteration (an unchanged member set gives the same mean, hence the same
+// distances). Hamerly's bounds were tried here and measured slower at PFA's sizes
 // (n ~ 200 rows, q ~ 10, about 10 iterations): keeping the bounds, with the square roots and
 // rounding margins that make them safe, cost as much as the whole product, and more than
 // half of the points stayed unsettled (docs/performance.md).
