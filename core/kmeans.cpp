@@ -66,9 +66,10 @@ void meansInto(const PointMatrix& points, const std::vector<int>& assignment, in
 // cluster, from a cluster that keeps at least one other point, and that donor's mean
 // loses the point. A point already on its centroid (distance 0: duplicate rows, k above
 // the number of distinct rows) is served perfectly; moving it would only cycle, so the
-// cluster stays empty.
+// cluster stays empty. onMoved(i, donor) is told of every point that changes cluster.
+template <typename OnMoved>
 void reseedEmpty(const PointMatrix& points, int k, KMeansResult& r, std::vector<int>& counts,
-                 double* distanceToOwn) {
+                 double* distanceToOwn, OnMoved onMoved) {
   const int n = static_cast<int>(points.rows());
   for (int c = 0; c < k; ++c) {
     if (counts[c] > 0) continue;
@@ -86,6 +87,7 @@ void reseedEmpty(const PointMatrix& points, int k, KMeansResult& r, std::vector<
     counts[c] = 1;
     distanceToOwn[farthest] = 0.0;
     r.centroids.row(c) = points.row(farthest);
+    onMoved(farthest, donor);
   }
 }
 
@@ -147,7 +149,7 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
       break;
     }
     meansOf(points, r.assignment, k, r.centroids, counts);
-    reseedEmpty(points, k, r, counts, distanceToOwn.data());
+    reseedEmpty(points, k, r, counts, distanceToOwn.data(), [](int, int) {});
   }
   if (r.iterations > options.maxIterations) r.iterations = options.maxIterations;
   Eigen::VectorXd bestDistance;
@@ -239,6 +241,7 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   ws.distances.resize(static_cast<std::size_t>(k) * np);
   ws.seen.assign(static_cast<std::size_t>(k) * dims, 0.0);
   ws.current.assign(k, 0);  // whether `seen` holds centroid c's distances: none at first
+  ws.isMoved.assign(k, 0);
   ws.distanceToOwn.resize(np);
   ws.best.resize(np);
   double* first = ws.distanceToOwn.data();
@@ -264,30 +267,60 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
       centroidDistances(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids,
                         ws.centroidNorms.data(), ws.moved[e],
                         e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
-    // kMeansFrom's argmin, four points at a time: the clusters in order, a strictly smaller
-    // distance wins (ties to the lowest cluster index).
-    for (int i = 0; i < np; i += 4) {
-      const double inf = std::numeric_limits<double>::infinity();
-      Pair best0 = {inf, inf}, best1 = best0;
-      PairMask index0 = {0, 0}, index1 = index0;
-      for (int c = 0; c < k; ++c) {
-        const double* column = ws.distances.data() + static_cast<std::ptrdiff_t>(c) * np + i;
-        const Pair d0 = loadPair(column), d1 = loadPair(column + 2);
-        const PairMask smaller0 = d0 < best0, smaller1 = d1 < best1;
-        const PairMask cc = {c, c};
-        best0 = smaller0 ? d0 : best0;
-        best1 = smaller1 ? d1 : best1;
-        index0 = smaller0 ? cc : index0;
-        index1 = smaller1 ? cc : index1;
-      }
-      storePair(first + i, best0);
-      storePair(first + i + 2, best1);
-      ws.best[i] = static_cast<int>(index0[0]);
-      ws.best[i + 1] = static_cast<int>(index0[1]);
-      ws.best[i + 2] = static_cast<int>(index1[0]);
-      ws.best[i + 3] = static_cast<int>(index1[1]);
-    }
     bool changed = false;
+    if (2 * movedCount > k) {
+      // Most distances are new: kMeansFrom's argmin over every cluster, eight points at a
+      // time: the clusters in order, a strictly smaller distance wins (ties to the lowest
+      // cluster index).
+      for (int i = 0; i < np; i += 8) {
+        const double inf = std::numeric_limits<double>::infinity();
+        Pair best[4] = {{inf, inf}, {inf, inf}, {inf, inf}, {inf, inf}};
+        PairMask index[4] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+        for (int c = 0; c < k; ++c) {
+          const double* column = ws.distances.data() + static_cast<std::ptrdiff_t>(c) * np + i;
+          const PairMask cc = {c, c};
+          for (int t = 0; t < 4; ++t) {
+            const Pair d = loadPair(column + 2 * t);
+            const PairMask smaller = d < best[t];
+            best[t] = smaller ? d : best[t];
+            index[t] = smaller ? cc : index[t];
+          }
+        }
+        for (int t = 0; t < 4; ++t) {
+          storePair(first + i + 2 * t, best[t]);
+          ws.best[i + 2 * t] = static_cast<int>(index[t][0]);
+          ws.best[i + 2 * t + 1] = static_cast<int>(index[t][1]);
+        }
+      }
+    } else {
+      // A point whose cluster did not move keeps its distance to it, and every other
+      // unmoved distance is as before: at least that one, and larger where the index is
+      // lower. So the first minimum over all clusters is the first minimum of its cluster
+      // and the moved ones, the same answer as a scan of all of them.
+      for (int c = 0; c < k; ++c) ws.isMoved[c] = 0;
+      for (int c : ws.moved) ws.isMoved[c] = 1;
+      for (int i = 0; i < n; ++i) {
+        const double* distances = ws.distances.data() + i;
+        const int own = r.assignment[i];
+        int b = 0;
+        double bestDistance = std::numeric_limits<double>::infinity();
+        if (own < 0 || ws.isMoved[own]) {
+          for (int c = 0; c < k; ++c) {
+            const double d = distances[static_cast<std::ptrdiff_t>(c) * np];
+            if (d < bestDistance) bestDistance = d, b = c;
+          }
+        } else {
+          b = own;
+          bestDistance = first[i];
+          for (int c : ws.moved) {
+            const double d = distances[static_cast<std::ptrdiff_t>(c) * np];
+            if (d < bestDistance || (d == bestDistance && c < b)) bestDistance = d, b = c;
+          }
+        }
+        first[i] = bestDistance;
+        ws.best[i] = b;
+      }
+    }
     for (int i = 0; i < n; ++i)
       if (r.assignment[i] != ws.best[i]) r.assignment[i] = ws.best[i], changed = true;
     if (!changed) {
@@ -295,7 +328,12 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
       break;
     }
     meansInto(points, r.assignment, k, r.centroids, ws.counts, ws.sums);
-    reseedEmpty(points, k, r, ws.counts, first);
+    // A re-seeded point's distance to its new cluster is set to 0 above, not computed: both
+    // clusters are recomputed, so that the point takes the full argmin next time.
+    reseedEmpty(points, k, r, ws.counts, first, [&](int point, int donor) {
+      ws.current[donor] = 0;
+      ws.current[r.assignment[point]] = 0;
+    });
   }
   if (r.iterations > options.maxIterations) r.iterations = options.maxIterations;
   finish(points, k, r, ws.counts, ws.distance);

@@ -40,7 +40,7 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
 struct KMeansWorkspace {
   Eigen::VectorXd pointNorms, centroidNorms, distance;
   std::vector<int> counts, pool, moved, best;
-  std::vector<char> current;
+  std::vector<char> current, isMoved;
   std::vector<double> distanceToOwn, pointsT, norms, distances, seen, sums;
 };
 
