@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -29,8 +30,8 @@ PointMatrix eigenvectorRows(int n, int q, std::uint64_t seed) {
   Eigen::MatrixXd g(n, q);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < q; ++j) g(i, j) = random.normal();
-  const Eigen::MatrixXd u = Eigen::HouseholderQR<Eigen::MatrixXd>(g).householderQ() *
-                            Eigen::MatrixXd::Identity(n, q);
+  const Eigen::MatrixXd u =
+      Eigen::HouseholderQR<Eigen::MatrixXd>(g).householderQ() * Eigen::MatrixXd::Identity(n, q);
   return u;
 }
 
@@ -92,7 +93,8 @@ void kMeansArgs(benchmark::internal::Benchmark* b) {
 BENCHMARK(kMeansLloyd)->Apply(kMeansArgs);
 BENCHMARK(kMeansFast)->Apply(kMeansArgs);
 
-// A whole PFA restart as the analysis runs it (draw, fast k-means, features -> groups).
+// A whole PFA restart as the analysis runs it (draw, fast k-means, features -> groups);
+// q = 4 is the virtual actors' PCA dimension.
 void pfaRestartBench(benchmark::State& state) {
   const int n = 198, q = static_cast<int>(state.range(0)), k = static_cast<int>(state.range(1));
   const PointMatrix rows = eigenvectorRows(n, q, 1);
@@ -103,8 +105,10 @@ void pfaRestartBench(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pfaRestart(rows, groups, k, 1, restart++, 300));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(pfaRestartBench)->ArgNames({"q", "k"})->ArgsProduct({{10}, {5, 20, 60}})->Unit(
-    benchmark::kMicrosecond);
+BENCHMARK(pfaRestartBench)
+    ->ArgNames({"q", "k"})
+    ->ArgsProduct({{4, 10}, {5, 20, 60}})
+    ->Unit(benchmark::kMicrosecond);
 
 // One frame of `markers` markers x 50 shapes, per solver mode, solved in sequence as in a
 // take (warm start from the previous frame). Items = frames.
@@ -138,6 +142,36 @@ void weightSolve(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(toString(mode));
+  // The ratio against the straightforward solve of the same frames in the same run (thread
+  // CPU time): B^T d by Eigen's row products, a fresh factorisation at every step
+  // (BoxQpSolver without a cache), the warm start carried from frame to frame. The set
+  // solver goes on from where the loop above left it, as in a long take.
+  if (mode == SolverMode::Unconstrained) return;
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
+  for (int m : all) gram += solver.markerGram(m);
+  BoxQpSolver plain(shapes);
+  Eigen::VectorXd wPlain = Eigen::VectorXd::Zero(shapes), c(shapes);
+  std::vector<signed char> statePlain(shapes, -1);
+  double plainSeconds = 1e300, fastSeconds = 1e300;  // the fastest of alternating passes
+  for (int pass = 0; pass < 5; ++pass) {
+    const double t0 = threadSeconds();
+    for (int g = 0; g < frames; ++g) {
+      c.setZero();
+      for (int r = 0; r < basis.rows(); ++r)
+        c.noalias() += solver.basis().row(r).transpose() * displacements[g][r];
+      plain.solve(gram, c, solver.lowerBound(), solver.upperBound(), wPlain, statePlain);
+      benchmark::DoNotOptimize(wPlain.data());
+    }
+    const double t1 = threadSeconds();
+    for (int g = 0; g < frames; ++g) {
+      set.solve(displacements[g].data(), w.data());
+      benchmark::DoNotOptimize(w.data());
+    }
+    const double t2 = threadSeconds();
+    plainSeconds = std::min(plainSeconds, t1 - t0);
+    fastSeconds = std::min(fastSeconds, t2 - t1);
+  }
+  state.counters["x_vs_plain"] = plainSeconds / fastSeconds;
 }
 BENCHMARK(weightSolve)
     ->ArgNames({"mode", "markers"})

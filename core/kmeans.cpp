@@ -178,9 +178,12 @@ void storePair(double* p, Pair v) {
 // (|x|^2 + |c|^2) - 2 x.c with x.c summed over the dimensions in order, eight points at a
 // time: the lanes are points, so the sums are independent and keep the adder busy.
 // pointsT: dims x np, the points transposed (np a multiple of 8, zeros past the last point).
-void centroidDistances(const double* pointsT, int np, int dims, const double* pointNorms,
+// Dims > 0: the number of dimensions known at compile time (the loops unrolled), else `dims`.
+template <int Dims>
+void centroidDistances(const double* pointsT, int np, int runtimeDims, const double* pointNorms,
                        const Eigen::MatrixXd& centroids, const double* centroidNorms, int c0,
                        int c1, double* distances) {
+  const int dims = Dims > 0 ? Dims : runtimeDims;
   double* column0 = distances + static_cast<std::ptrdiff_t>(c0) * np;
   if (c1 < 0) {
     for (int i = 0; i < np; i += 8) {
@@ -218,6 +221,42 @@ void centroidDistances(const double* pointsT, int np, int dims, const double* po
   }
 }
 
+using DistanceKernel = void (*)(const double*, int, int, const double*, const Eigen::MatrixXd&,
+                                const double*, int, int, double*);
+
+// The kernel for `dims`: unrolled for the few dimensions PCA keeps (the virtual actors keep 4,
+// the demo and Facial-Sing 9 to 11), the general loop beyond. The same sums either way.
+DistanceKernel distanceKernel(int dims) {
+  switch (dims) {
+    case 1:
+      return centroidDistances<1>;
+    case 2:
+      return centroidDistances<2>;
+    case 3:
+      return centroidDistances<3>;
+    case 4:
+      return centroidDistances<4>;
+    case 5:
+      return centroidDistances<5>;
+    case 6:
+      return centroidDistances<6>;
+    case 7:
+      return centroidDistances<7>;
+    case 8:
+      return centroidDistances<8>;
+    case 9:
+      return centroidDistances<9>;
+    case 10:
+      return centroidDistances<10>;
+    case 11:
+      return centroidDistances<11>;
+    case 12:
+      return centroidDistances<12>;
+    default:
+      return centroidDistances<0>;
+  }
+}
+
 }  // namespace
 
 void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
@@ -245,6 +284,7 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   ws.distanceToOwn.resize(np);
   ws.best.resize(np);
   double* first = ws.distanceToOwn.data();
+  const DistanceKernel kernel = distanceKernel(dims);
   for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
     // A centroid whose members did not change is the same mean, bit for bit, and so are its
     // distances: only the columns of centroids whose bits changed are computed again.
@@ -264,9 +304,8 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
     }
     const int movedCount = static_cast<int>(ws.moved.size());
     for (int e = 0; e < movedCount; e += 2)
-      centroidDistances(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids,
-                        ws.centroidNorms.data(), ws.moved[e],
-                        e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
+      kernel(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids, ws.centroidNorms.data(),
+             ws.moved[e], e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
     bool changed = false;
     if (2 * movedCount > k) {
       // Most distances are new: kMeansFrom's argmin over every cluster, eight points at a

@@ -109,3 +109,10 @@ TEST(KMeansFast, ReseedsAnEmptyClusterLikeLloyd) {
     expectSame(fast, slow, "reseed");
   }
 }
+
+TEST(KMeansFast, SameAsLloydForEveryUnrolledDimension) {
+  // The distance kernel is unrolled per dimension count up to 12; 13 takes the general loop.
+  for (int q = 1; q <= 13; ++q)
+    compareMany(eigenvectorRows(45, q, 300 + q), {2, 5, 13, 45}, 6,
+                "unrolled q=" + std::to_string(q));
+}
