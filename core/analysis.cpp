@@ -300,7 +300,8 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
       sets.push_back(&p.faceMarkers);
   std::vector<double> setError(sets.size());
   std::vector<int> setNotConverged(sets.size(), 0);
-  const FrameMatrix completeFace = samples;  // for the reconstruction metric
+  const FrameMatrix completeFace = samples;                  // for the reconstruction metric
+  const int referenceNotConverged = out.solverNotConverged;  // the complete set's solves
   parallelFor(0, static_cast<int>(sets.size()), parameters.pfa.threads, [&](int s) {
     if (progress) progress->throwIfCancelled();
     if (out.metric == ErrorMetric::ReconstructionMm) {
@@ -313,9 +314,20 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     }
     double squared = 0.0;
     long count = 0;
+    if (static_cast<int>(sets[s]->size()) == faceCount) {
+      // The complete set is the reference's own solve (the same markers, frames, warm start
+      // and arithmetic), so its weights are the reference bit for bit: every finite
+      // difference is exactly 0, and its non-converged frames are the reference's.
+      for (const Eigen::MatrixXd& weights : out.referenceWeights)
+        count += static_cast<long>(weights.array().isFinite().count());
+      setNotConverged[s] = referenceNotConverged;
+      setError[s] = count ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
     for (std::size_t t = 0; t < takes.size(); ++t) {
-      const Eigen::MatrixXd w = solveTakeWeights(
-          *solver, out.displacementsMm[t], takes[t].stabilised.frameValid, *sets[s], &setNotConverged[s]);
+      const Eigen::MatrixXd w =
+          solveTakeWeights(*solver, out.displacementsMm[t], takes[t].stabilised.frameValid,
+                           *sets[s], &setNotConverged[s]);
       const Eigen::MatrixXd diff = w - out.referenceWeights[t];
       for (Eigen::Index i = 0; i < diff.size(); ++i)
         if (std::isfinite(diff.data()[i])) squared += diff.data()[i] * diff.data()[i], ++count;

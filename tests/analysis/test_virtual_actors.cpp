@@ -20,6 +20,14 @@ const Study& virtualStudy(const std::filesystem::path& data) {
   return study;
 }
 
+// The default analysis of one virtual actor, with a short sweep.
+ActorAnalysis shortSweep(const std::filesystem::path& data, int actor, int restarts, int kMax) {
+  AnalysisParameters p;
+  p.pfa.restarts = restarts;
+  p.pfa.kMax = kMax;
+  return analyzeActor(virtualStudy(data).actors.at(actor), p);
+}
+
 }  // namespace
 
 TEST(VirtualActors, CompleteSetRecoversTheGroundTruthWeights) {
@@ -112,11 +120,8 @@ TEST(VirtualActors, AnalysisGivesThePostersCurveAndIsIndependentOfThreads) {
 // bit, for the stable sets of a short sweep.
 TEST(VirtualActors, SetSolverEqualsFreshSolvesOnTheActorsFrames) {
   MARKERLAB_REQUIRE_DATA(data);
-  AnalysisParameters p;
-  p.pfa.restarts = 5;
-  p.pfa.kMax = 12;
-  const ActorAnalysis a = analyzeActor(virtualStudy(data).actors.at(0), p);
-  const WeightSolver solver(a.basis->shapesMm, p.solver);
+  const ActorAnalysis a = shortSweep(data, 0, 5, 12);
+  const WeightSolver solver(a.basis->shapesMm, AnalysisParameters{}.solver);
   const int shapes = solver.shapeCount();
   int frames = 0;
   for (std::size_t k = 0; k < a.sweep.size(); k += 3) {
@@ -151,4 +156,22 @@ TEST(VirtualActors, SetSolverEqualsFreshSolvesOnTheActorsFrames) {
     }
   }
   EXPECT_GT(frames, 1000);
+}
+
+// The evaluation takes the complete set's error as 0 without solving it again: its solve is
+// the reference's own. Checked here: the same weights bit for bit, NaN where the reference is.
+TEST(VirtualActors, CompleteSetSolvesToTheReferenceWeightsBitForBit) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const ActorAnalysis a = shortSweep(data, 1, 2, 2);
+  const WeightSolver solver(a.basis->shapesMm, AnalysisParameters{}.solver);
+  std::vector<int> all(a.faceMarkerNames.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  for (std::size_t t = 0; t < a.displacementsMm.size(); ++t) {
+    const Eigen::MatrixXd w = solveTakeWeights(solver, a.displacementsMm[t], a.frameUsed[t], all);
+    ASSERT_EQ(w.rows(), a.referenceWeights[t].rows());
+    for (Eigen::Index i = 0; i < w.size(); ++i) {
+      const double x = w.data()[i], y = a.referenceWeights[t].data()[i];
+      ASSERT_TRUE(std::isnan(x) ? std::isnan(y) : x == y) << "take " << t << " entry " << i;
+    }
+  }
 }
