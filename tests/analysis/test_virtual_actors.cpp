@@ -20,6 +20,14 @@ const Study& virtualStudy(const std::filesystem::path& data) {
   return study;
 }
 
+// The default analysis of one virtual actor, with a short sweep.
+ActorAnalysis shortSweep(const std::filesystem::path& data, int actor, int restarts, int kMax) {
+  AnalysisParameters p;
+  p.pfa.restarts = restarts;
+  p.pfa.kMax = kMax;
+  return analyzeActor(virtualStudy(data).actors.at(actor), p);
+}
+
 }  // namespace
 
 TEST(VirtualActors, CompleteSetRecoversTheGroundTruthWeights) {
@@ -104,5 +112,66 @@ TEST(VirtualActors, AnalysisGivesThePostersCurveAndIsIndependentOfThreads) {
     std::printf("actor %s: q %d, %zu k values, best k %d with %zu markers, MSE %.5f\n",
                 actor.name.c_str(), actor.q, actor.sweep.size(), actor.sweep[actor.best].k,
                 actor.sweep[actor.best].faceMarkers.size(), actor.sweep[actor.best].error);
+  }
+}
+
+// The evaluation's set solver (cached free-set factors, gap Grams kept across frames) against a
+// fresh straightforward solve of every frame of the virtual actors: the same weights, bit for
+// bit, for the stable sets of a short sweep.
+TEST(VirtualActors, SetSolverEqualsFreshSolvesOnTheActorsFrames) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const ActorAnalysis a = shortSweep(data, 0, 5, 12);
+  const WeightSolver solver(a.basis->shapesMm, AnalysisParameters{}.solver);
+  const int shapes = solver.shapeCount();
+  int frames = 0;
+  for (std::size_t k = 0; k < a.sweep.size(); k += 3) {
+    const std::vector<int>& set = a.sweep[k].faceMarkers;
+    SetWeightSolver sequence(solver, set);
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
+    for (int m : set) gram += solver.markerGram(m);
+    for (std::size_t t = 0; t < a.displacementsMm.size(); ++t) {
+      Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes), w(shapes);
+      std::vector<signed char> stateRef(shapes, -1);
+      sequence.resetWarmStart();
+      const FrameMatrix& d = a.displacementsMm[t];
+      for (int f = 0; f < d.rows(); ++f) {
+        if (!a.frameUsed[t][f]) continue;
+        sequence.solve(d.row(f).data(), w.data());
+        Eigen::MatrixXd h = gram;
+        Eigen::VectorXd c = Eigen::VectorXd::Zero(shapes);
+        for (int m : set) {
+          if (!d.block<1, 3>(f, 3 * m).allFinite()) {
+            h -= solver.markerGram(m);
+            continue;
+          }
+          for (int ax = 0; ax < 3; ++ax)
+            c.noalias() += solver.basis().row(3 * m + ax).transpose() * d(f, 3 * m + ax);
+        }
+        BoxQpSolver fresh(shapes);
+        fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef);
+        for (int s = 0; s < shapes; ++s)
+          ASSERT_EQ(w[s], wRef[s]) << "k " << a.sweep[k].k << " frame " << f << " shape " << s;
+        ++frames;
+      }
+    }
+  }
+  EXPECT_GT(frames, 1000);
+}
+
+// The evaluation takes the complete set's error as 0 without solving it again: its solve is
+// the reference's own. Checked here: the same weights bit for bit, NaN where the reference is.
+TEST(VirtualActors, CompleteSetSolvesToTheReferenceWeightsBitForBit) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const ActorAnalysis a = shortSweep(data, 1, 2, 2);
+  const WeightSolver solver(a.basis->shapesMm, AnalysisParameters{}.solver);
+  std::vector<int> all(a.faceMarkerNames.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  for (std::size_t t = 0; t < a.displacementsMm.size(); ++t) {
+    const Eigen::MatrixXd w = solveTakeWeights(solver, a.displacementsMm[t], a.frameUsed[t], all);
+    ASSERT_EQ(w.rows(), a.referenceWeights[t].rows());
+    for (Eigen::Index i = 0; i < w.size(); ++i) {
+      const double x = w.data()[i], y = a.referenceWeights[t].data()[i];
+      ASSERT_TRUE(std::isnan(x) ? std::isnan(y) : x == y) << "take " << t << " entry " << i;
+    }
   }
 }
