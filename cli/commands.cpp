@@ -316,7 +316,31 @@ int infoCommand(const std::vector<std::string>& args) {
       }
       return 0;
     }
-    throw FileError(path, "format", "expected \"markerlab-layout\" or \"markerlab-study\"");
+    if (format == "markerlab-results") {
+      const ResultsFile r = readResults(path);
+      const AnalysisParameters& p = r.analysis.parameters;
+      std::cout << path.string() << ": results of " << r.tool << ", " << r.analysis.actors.size()
+                << " actors, " << p.pfa.restarts << " restarts, seed " << p.pfa.seed << ", solver "
+                << toString(p.solver) << "\n";
+      if (!r.study.empty()) std::cout << "  study " << r.study << "\n";
+      for (const ActorAnalysis& a : r.analysis.actors) {
+        std::cout << "  actor " << a.name << ": " << a.faceMarkerNames.size()
+                  << " face markers, q = " << a.q << ", " << a.sweep.size() << " values of k";
+        if (a.best >= 0) {
+          const SweepPoint& b = a.sweep[a.best];
+          std::cout << "; best set (" << a.bestRule << ") k = " << b.k << ", "
+                    << b.faceMarkers.size() << " face markers, "
+                    << (a.metric == ErrorMetric::WeightMse ? "weight MSE "
+                                                           : "reconstruction error ")
+                    << std::setprecision(4) << b.error
+                    << (a.metric == ErrorMetric::WeightMse ? "" : " mm");
+        }
+        std::cout << "\n";
+      }
+      return 0;
+    }
+    throw FileError(path, "format",
+                    "expected \"markerlab-layout\", \"markerlab-study\" or \"markerlab-results\"");
   }
   if (ext == ".c3d" || ext == ".csv" || ext == ".trc") {
     // Read as analyze reads it, so that the names below are the ones a layout must use.

@@ -35,8 +35,8 @@ analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sw
          evaluation. Writes DIR/results.json and DIR/curve.csv (and figures with --figures).
 demo     Writes the built-in demo study (three synthetic actors) under DIR/study and analyses
          it into DIR. Needs no files.
-info     Tells what a take (.c3d, .csv), scan (.obj, .ply, .off, .stl), layout (.layout.json)
-         or study (.study.json) holds.
+info     Tells what a take (.c3d, .csv), scan (.obj, .ply, .off, .stl), layout (.layout.json),
+         study (.study.json) or results.json holds.
 export-take  Writes a take (.c3d, .trc, .csv) as C3D, TRC or CSV (by OUT's extension),
          reduced to the markers of LAYOUT in its order when given. Keeps an existing OUT
          unless --force.

@@ -217,6 +217,32 @@ bool haveDisplay() {
 
 }  // namespace
 
+TEST_F(Cli, InfoSummarisesSavedResults) {
+  const fs::path out = dir_ / "demo";
+  const CliRun r = run("demo --out " + out.string() + " --restarts 5 --seed 3 --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const CliRun info = run("info " + (out / "results.json").string());
+  ASSERT_EQ(info.status, 0) << info.output;
+  EXPECT_NE(info.output.find("3 actors, 5 restarts, seed 3, solver bounded"), std::string::npos)
+      << info.output;
+  EXPECT_NE(
+      info.output.find("study " + (out / "study" / "demo.study.json").lexically_normal().string()),
+      std::string::npos)
+      << info.output;
+  // The best set of each actor, as analyze printed it.
+  for (const char* actor : {"Ada", "Ben", "Cleo"}) {
+    const std::string line = std::string("actor ") + actor + ":";
+    const auto at = info.output.find(line);
+    ASSERT_NE(at, std::string::npos) << info.output;
+    EXPECT_NE(info.output.find("best set (knee) k = ", at), std::string::npos) << info.output;
+    const auto analysed = r.output.find(line);
+    ASSERT_NE(analysed, std::string::npos) << r.output;
+    const auto kAt = r.output.find("k = ", analysed);
+    const std::string k = r.output.substr(kAt, r.output.find(',', kAt) - kAt);
+    EXPECT_NE(info.output.find(k, at), std::string::npos) << k << "\n" << info.output;
+  }
+}
+
 TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
   if (!haveDisplay()) GTEST_SKIP() << "no X display: run the tests under xvfb-run";
   const fs::path out = dir_ / "figures";
