@@ -18,9 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Small, as every test of this suite runs it once in its own process (and under the
+// sanitizers in CI): what is checked does not depend on the size of the sweep.
 AnalysisParameters fewRestarts() {
   AnalysisParameters p;
-  p.pfa.restarts = 25;
+  p.pfa.restarts = 5;
+  p.pfa.kMax = 12;
   p.pfa.seed = 7;
   p.pfa.threads = 2;
   return p;
@@ -64,7 +67,8 @@ TEST_F(ResultsIo, ReadsBackEveryValueWritten) {
   const ResultsFile r = readResults(dir_ / "results.json");
   EXPECT_EQ(r.tool, "markerlab test");
   EXPECT_EQ(r.study, kBuiltinDemoStudy);
-  EXPECT_EQ(r.analysis.parameters.pfa.restarts, 25);
+  EXPECT_EQ(r.analysis.parameters.pfa.restarts, 5);
+  EXPECT_EQ(r.analysis.parameters.pfa.kMax, 12);
   EXPECT_EQ(r.analysis.parameters.pfa.seed, 7u);
   EXPECT_EQ(r.analysis.parameters.variance, 0.98);
   EXPECT_EQ(r.analysis.parameters.solver, SolverMode::Bounded);
