@@ -13,6 +13,7 @@
 #include "core/kmeans.h"
 #include "core/pfa.h"
 #include "core/random.h"
+#include "core/simd.h"
 #include "core/weight_solver.h"
 #include "io/c3d_reader.h"
 #if __has_include("core/head_model.h")
@@ -39,6 +40,29 @@ double threadSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The CPU-time ratio of `run` on the SSE2 path against the AVX2 path, the fastest of three
+// alternating passes each, in this run (0 where the CPU has no AVX2). The benchmark itself
+// runs on the default path (AVX2 where supported).
+template <typename Run>
+double avx2OverSse2(Run run) {
+  if (!avx2Supported()) return 0.0;
+  const SimdPath before = simdPath();
+  double sse2 = 1e300, avx2 = 1e300;
+  for (int pass = 0; pass < 3; ++pass) {
+    setSimdPath(SimdPath::Sse2);
+    const double t0 = threadSeconds();
+    run();
+    const double t1 = threadSeconds();
+    setSimdPath(SimdPath::Avx2);
+    run();
+    const double t2 = threadSeconds();
+    sse2 = std::min(sse2, t1 - t0);
+    avx2 = std::min(avx2, t2 - t1);
+  }
+  setSimdPath(before);
+  return sse2 / avx2;
 }
 
 std::vector<int> startOf(int n, int k, int restart) {
@@ -82,6 +106,13 @@ void kMeansFast(benchmark::State& state) {
   }
   const double t2 = threadSeconds();
   state.counters["x_vs_lloyd"] = (t1 - t0) / (t2 - t1);
+  state.counters["avx2_x"] = avx2OverSse2([&] {
+    for (int r = 0; r < runs; ++r) {
+      const std::vector<int> start = startOf(n, k, r);
+      kMeansFastFrom(rows, start.data(), k, {}, workspace, result);
+      benchmark::DoNotOptimize(result.representatives.data());
+    }
+  });
 }
 
 void kMeansArgs(benchmark::internal::Benchmark* b) {
@@ -104,6 +135,9 @@ void pfaRestartBench(benchmark::State& state) {
   int restart = 0;
   for (auto _ : state) benchmark::DoNotOptimize(pfaRestart(rows, groups, k, 1, restart++, 300));
   state.SetItemsProcessed(state.iterations());
+  state.counters["avx2_x"] = avx2OverSse2([&] {
+    for (int r = 0; r < 100; ++r) benchmark::DoNotOptimize(pfaRestart(rows, groups, k, 1, r, 300));
+  });
 }
 BENCHMARK(pfaRestartBench)
     ->ArgNames({"q", "k"})

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/marker_data.h"
 #include "core/parallel.h"
+#include "core/simd.h"
 #include "io/c3d_reader.h"
 #include "io/file_error.h"
 #include "io/json_util.h"
@@ -382,8 +383,8 @@ int benchCommand(std::vector<std::string> args) {
   Progress progress([&](const ProgressStep& s) { printer(s); });
   std::cout << "bench: " << (args.empty() ? std::string("built-in demo study") : args[0]) << ", "
             << parameters.pfa.restarts << " restarts, threads "
-            << resolveThreadCount(parameters.pfa.threads) << "; loading took " << std::fixed
-            << std::setprecision(3) << loadSeconds << " s\n";
+            << resolveThreadCount(parameters.pfa.threads) << ", simd " << toString(simdPath())
+            << "; loading took " << std::fixed << std::setprecision(3) << loadSeconds << " s\n";
   std::cout
       << "actor        total s   prepare s   PFA s   evaluate s   k values   k-means runs/s\n";
   double total = 0;

@@ -2,7 +2,7 @@
 add_library(markerlab_core
   take.cpp layout.cpp layout_from_take.cpp scans.cpp study.cpp random.cpp parallel.cpp
   demo_study.cpp marker_data.cpp stabilizer.cpp basis.cpp weight_solver.cpp pca.cpp
-  kmeans.cpp pfa.cpp evaluation.cpp analysis.cpp head_model.cpp)
+  simd.cpp kmeans.cpp pfa.cpp evaluation.cpp analysis.cpp head_model.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(markerlab_core PRIVATE ${MARKERLAB_WARNINGS})

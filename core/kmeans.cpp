@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "error.h"
+#include "simd.h"
 
 namespace markerlab {
 
@@ -159,102 +160,204 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
 
 namespace {
 
-// Two lanes of plain IEEE operations (an SSE2 register on x86-64): every lane is rounded
-// exactly as the scalar expression it stands for.
-using Pair = double __attribute__((vector_size(16)));
-using PairMask = long long __attribute__((vector_size(16)));
+// L lanes of plain IEEE operations: SSE2 registers for L = 2, AVX2 registers for L = 4 (the
+// latter only inside functions compiled for AVX2, below). Every lane is rounded exactly as the
+// scalar expression it stands for, whatever the width: a wider path computes the same numbers.
+// Loads and stores go through unaligned, may_alias vector types, so that no function takes or
+// returns a vector (whose calling convention would differ between the two).
+template <int L>
+struct Lanes;
+template <>
+struct Lanes<2> {
+  using Vec = double __attribute__((vector_size(16)));
+  using Mask = long long __attribute__((vector_size(16)));
+  using Unaligned = double __attribute__((vector_size(16), aligned(8), may_alias));
+};
+template <>
+struct Lanes<4> {
+  using Vec = double __attribute__((vector_size(32)));
+  using Mask = long long __attribute__((vector_size(32)));
+  using Unaligned = double __attribute__((vector_size(32), aligned(8), may_alias));
+};
 
-Pair loadPair(const double* p) {
-  Pair v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-void storePair(double* p, Pair v) {
-  std::memcpy(p, &v, sizeof v);
-}
+#define MARKERLAB_LOAD(L, p) (*reinterpret_cast<const typename Lanes<L>::Unaligned*>(p))
+#define MARKERLAB_STORE(L, p) (*reinterpret_cast<typename Lanes<L>::Unaligned*>(p))
 
 // The distances of every point to centroids c0 and c1 (c1 < 0: c0 alone), each kMeansFrom's
-// (|x|^2 + |c|^2) - 2 x.c with x.c summed over the dimensions in order, eight points at a
-// time: the lanes are points, so the sums are independent and keep the adder busy.
-// pointsT: dims x np, the points transposed (np a multiple of 8, zeros past the last point).
+// (|x|^2 + |c|^2) - 2 x.c with x.c summed over the dimensions in order, 4 L points at a time:
+// the lanes are points, so the sums are independent and keep the adder busy.
+// pointsT: dims x np, the points transposed (np a multiple of 16, zeros past the last point).
+// centroids: column-major, centroid c's dimension p at centroids[c + p * stride].
 // Dims > 0: the number of dimensions known at compile time (the loops unrolled), else `dims`.
-template <int Dims>
-void centroidDistances(const double* pointsT, int np, int runtimeDims, const double* pointNorms,
-                       const Eigen::MatrixXd& centroids, const double* centroidNorms, int c0,
-                       int c1, double* distances) {
+template <int L, int Dims>
+[[gnu::always_inline]] inline void centroidDistancesOf(const double* pointsT, int np,
+                                                       int runtimeDims, const double* pointNorms,
+                                                       const double* centroids, int stride,
+                                                       const double* centroidNorms, int c0, int c1,
+                                                       double* distances) {
+  using Vec = typename Lanes<L>::Vec;
   const int dims = Dims > 0 ? Dims : runtimeDims;
   double* column0 = distances + static_cast<std::ptrdiff_t>(c0) * np;
   if (c1 < 0) {
-    for (int i = 0; i < np; i += 8) {
-      Pair a0 = {0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
+    for (int i = 0; i < np; i += 4 * L) {
+      Vec a0 = {}, a1 = a0, a2 = a0, a3 = a0;
       for (int p = 0; p < dims; ++p) {
         const double* xp = pointsT + static_cast<std::ptrdiff_t>(p) * np + i;
-        const double y = centroids(c0, p);
-        a0 += loadPair(xp) * y, a1 += loadPair(xp + 2) * y;
-        a2 += loadPair(xp + 4) * y, a3 += loadPair(xp + 6) * y;
+        const double y = centroids[c0 + static_cast<std::ptrdiff_t>(p) * stride];
+        a0 += MARKERLAB_LOAD(L, xp) * y, a1 += MARKERLAB_LOAD(L, xp + L) * y;
+        a2 += MARKERLAB_LOAD(L, xp + 2 * L) * y, a3 += MARKERLAB_LOAD(L, xp + 3 * L) * y;
       }
       const double cn = centroidNorms[c0];
       const double* pn = pointNorms + i;
-      storePair(column0 + i, (loadPair(pn) + cn) - 2.0 * a0);
-      storePair(column0 + i + 2, (loadPair(pn + 2) + cn) - 2.0 * a1);
-      storePair(column0 + i + 4, (loadPair(pn + 4) + cn) - 2.0 * a2);
-      storePair(column0 + i + 6, (loadPair(pn + 6) + cn) - 2.0 * a3);
+      MARKERLAB_STORE(L, column0 + i) = (MARKERLAB_LOAD(L, pn) + cn) - 2.0 * a0;
+      MARKERLAB_STORE(L, column0 + i + L) = (MARKERLAB_LOAD(L, pn + L) + cn) - 2.0 * a1;
+      MARKERLAB_STORE(L, column0 + i + 2 * L) = (MARKERLAB_LOAD(L, pn + 2 * L) + cn) - 2.0 * a2;
+      MARKERLAB_STORE(L, column0 + i + 3 * L) = (MARKERLAB_LOAD(L, pn + 3 * L) + cn) - 2.0 * a3;
     }
     return;
   }
   double* column1 = distances + static_cast<std::ptrdiff_t>(c1) * np;
-  for (int i = 0; i < np; i += 4) {
-    Pair a0 = {0.0, 0.0}, a1 = a0, b0 = a0, b1 = a0;
+  for (int i = 0; i < np; i += 2 * L) {
+    Vec a0 = {}, a1 = a0, b0 = a0, b1 = a0;
     for (int p = 0; p < dims; ++p) {
       const double* xp = pointsT + static_cast<std::ptrdiff_t>(p) * np + i;
-      const Pair x0 = loadPair(xp), x1 = loadPair(xp + 2);
-      const double y = centroids(c0, p), z = centroids(c1, p);
+      const Vec x0 = MARKERLAB_LOAD(L, xp), x1 = MARKERLAB_LOAD(L, xp + L);
+      const double y = centroids[c0 + static_cast<std::ptrdiff_t>(p) * stride];
+      const double z = centroids[c1 + static_cast<std::ptrdiff_t>(p) * stride];
       a0 += x0 * y, a1 += x1 * y;
       b0 += x0 * z, b1 += x1 * z;
     }
-    const Pair n0 = loadPair(pointNorms + i), n1 = loadPair(pointNorms + i + 2);
-    storePair(column0 + i, (n0 + centroidNorms[c0]) - 2.0 * a0);
-    storePair(column0 + i + 2, (n1 + centroidNorms[c0]) - 2.0 * a1);
-    storePair(column1 + i, (n0 + centroidNorms[c1]) - 2.0 * b0);
-    storePair(column1 + i + 2, (n1 + centroidNorms[c1]) - 2.0 * b1);
+    const Vec n0 = MARKERLAB_LOAD(L, pointNorms + i), n1 = MARKERLAB_LOAD(L, pointNorms + i + L);
+    MARKERLAB_STORE(L, column0 + i) = (n0 + centroidNorms[c0]) - 2.0 * a0;
+    MARKERLAB_STORE(L, column0 + i + L) = (n1 + centroidNorms[c0]) - 2.0 * a1;
+    MARKERLAB_STORE(L, column1 + i) = (n0 + centroidNorms[c1]) - 2.0 * b0;
+    MARKERLAB_STORE(L, column1 + i + L) = (n1 + centroidNorms[c1]) - 2.0 * b1;
   }
 }
 
-using DistanceKernel = void (*)(const double*, int, int, const double*, const Eigen::MatrixXd&,
+// kMeansFrom's argmin over every cluster, 4 L points at a time: the clusters in order, a
+// strictly smaller distance wins (ties to the lowest cluster index). Writes each point's
+// smallest distance to `first` and its cluster to `best` (np entries each).
+template <int L>
+[[gnu::always_inline]] inline void argminOf(const double* distances, int np, int k, double* first,
+                                            int* best) {
+  using Vec = typename Lanes<L>::Vec;
+  using Mask = typename Lanes<L>::Mask;
+  for (int i = 0; i < np; i += 4 * L) {
+    const Vec inf = Vec{} + std::numeric_limits<double>::infinity();
+    Vec smallest[4] = {inf, inf, inf, inf};
+    Mask index[4] = {};
+    for (int c = 0; c < k; ++c) {
+      const double* column = distances + static_cast<std::ptrdiff_t>(c) * np + i;
+      const Mask cc = Mask{} + static_cast<long long>(c);
+      for (int t = 0; t < 4; ++t) {
+        const Vec d = MARKERLAB_LOAD(L, column + L * t);
+        const Mask smaller = d < smallest[t];
+        smallest[t] = smaller ? d : smallest[t];
+        index[t] = smaller ? cc : index[t];
+      }
+    }
+    for (int t = 0; t < 4; ++t) {
+      MARKERLAB_STORE(L, first + i + L * t) = smallest[t];
+      for (int l = 0; l < L; ++l) best[i + L * t + l] = static_cast<int>(index[t][l]);
+    }
+  }
+}
+
+#undef MARKERLAB_LOAD
+#undef MARKERLAB_STORE
+
+using DistanceKernel = void (*)(const double*, int, int, const double*, const double*, int,
                                 const double*, int, int, double*);
+using ArgminKernel = void (*)(const double*, int, int, double*, int*);
+
+template <int Dims>
+void distancesSse2(const double* pointsT, int np, int dims, const double* pointNorms,
+                   const double* centroids, int stride, const double* centroidNorms, int c0, int c1,
+                   double* distances) {
+  centroidDistancesOf<2, Dims>(pointsT, np, dims, pointNorms, centroids, stride, centroidNorms, c0,
+                               c1, distances);
+}
+
+void argminSse2(const double* distances, int np, int k, double* first, int* best) {
+  argminOf<2>(distances, np, k, first, best);
+}
+
+// The same templates compiled for AVX2 (and not FMA: a multiply and an add stay two
+// roundings). Called only where avx2Supported().
+#if defined(__x86_64__) && defined(__GNUC__)
+#define MARKERLAB_HAVE_AVX2_KERNELS 1
+template <int Dims>
+__attribute__((target("avx2"))) void distancesAvx2(const double* pointsT, int np, int dims,
+                                                   const double* pointNorms,
+                                                   const double* centroids, int stride,
+                                                   const double* centroidNorms, int c0, int c1,
+                                                   double* distances) {
+  centroidDistancesOf<4, Dims>(pointsT, np, dims, pointNorms, centroids, stride, centroidNorms, c0,
+                               c1, distances);
+}
+
+__attribute__((target("avx2"))) void argminAvx2(const double* distances, int np, int k,
+                                                double* first, int* best) {
+  argminOf<4>(distances, np, k, first, best);
+}
+#endif
 
 // The kernel for `dims`: unrolled for the few dimensions PCA keeps (the virtual actors keep 4,
 // the demo and Facial-Sing 9 to 11), the general loop beyond. The same sums either way.
-DistanceKernel distanceKernel(int dims) {
+template <template <int> class Kernel>
+DistanceKernel distanceKernelOf(int dims) {
   switch (dims) {
     case 1:
-      return centroidDistances<1>;
+      return Kernel<1>::run;
     case 2:
-      return centroidDistances<2>;
+      return Kernel<2>::run;
     case 3:
-      return centroidDistances<3>;
+      return Kernel<3>::run;
     case 4:
-      return centroidDistances<4>;
+      return Kernel<4>::run;
     case 5:
-      return centroidDistances<5>;
+      return Kernel<5>::run;
     case 6:
-      return centroidDistances<6>;
+      return Kernel<6>::run;
     case 7:
-      return centroidDistances<7>;
+      return Kernel<7>::run;
     case 8:
-      return centroidDistances<8>;
+      return Kernel<8>::run;
     case 9:
-      return centroidDistances<9>;
+      return Kernel<9>::run;
     case 10:
-      return centroidDistances<10>;
+      return Kernel<10>::run;
     case 11:
-      return centroidDistances<11>;
+      return Kernel<11>::run;
     case 12:
-      return centroidDistances<12>;
+      return Kernel<12>::run;
     default:
-      return centroidDistances<0>;
+      return Kernel<0>::run;
   }
+}
+
+template <int Dims>
+struct Sse2Distances {
+  static constexpr DistanceKernel run = distancesSse2<Dims>;
+};
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+template <int Dims>
+struct Avx2Distances {
+  static constexpr DistanceKernel run = distancesAvx2<Dims>;
+};
+#endif
+
+struct Kernels {
+  DistanceKernel distances;
+  ArgminKernel argmin;
+};
+
+Kernels kernelsFor(int dims) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (simdPath() == SimdPath::Avx2) return {distanceKernelOf<Avx2Distances>(dims), argminAvx2};
+#endif
+  return {distanceKernelOf<Sse2Distances>(dims), argminSse2};
 }
 
 }  // namespace
@@ -264,7 +367,7 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   const int n = static_cast<int>(points.rows());
   const int dims = static_cast<int>(points.cols());
   if (k < 1 || k > n) throw InputError("k-means: k must be in 1.." + std::to_string(n));
-  const int np = (n + 7) & ~7;  // points padded to whole blocks of eight
+  const int np = (n + 15) & ~15;  // points padded to whole blocks of sixteen
   r.centroids.resize(k, dims);
   for (int c = 0; c < k; ++c) r.centroids.row(c) = points.row(initialRows[c]);
   r.assignment.assign(n, -1);
@@ -284,7 +387,7 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   ws.distanceToOwn.resize(np);
   ws.best.resize(np);
   double* first = ws.distanceToOwn.data();
-  const DistanceKernel kernel = distanceKernel(dims);
+  const Kernels kernels = kernelsFor(dims);
   for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
     // A centroid whose members did not change is the same mean, bit for bit, and so are its
     // distances: only the columns of centroids whose bits changed are computed again.
@@ -304,33 +407,13 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
     }
     const int movedCount = static_cast<int>(ws.moved.size());
     for (int e = 0; e < movedCount; e += 2)
-      kernel(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids, ws.centroidNorms.data(),
-             ws.moved[e], e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
+      kernels.distances(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids.data(), k,
+                        ws.centroidNorms.data(), ws.moved[e],
+                        e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
     bool changed = false;
     if (2 * movedCount > k) {
-      // Most distances are new: kMeansFrom's argmin over every cluster, eight points at a
-      // time: the clusters in order, a strictly smaller distance wins (ties to the lowest
-      // cluster index).
-      for (int i = 0; i < np; i += 8) {
-        const double inf = std::numeric_limits<double>::infinity();
-        Pair best[4] = {{inf, inf}, {inf, inf}, {inf, inf}, {inf, inf}};
-        PairMask index[4] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
-        for (int c = 0; c < k; ++c) {
-          const double* column = ws.distances.data() + static_cast<std::ptrdiff_t>(c) * np + i;
-          const PairMask cc = {c, c};
-          for (int t = 0; t < 4; ++t) {
-            const Pair d = loadPair(column + 2 * t);
-            const PairMask smaller = d < best[t];
-            best[t] = smaller ? d : best[t];
-            index[t] = smaller ? cc : index[t];
-          }
-        }
-        for (int t = 0; t < 4; ++t) {
-          storePair(first + i + 2 * t, best[t]);
-          ws.best[i + 2 * t] = static_cast<int>(index[t][0]);
-          ws.best[i + 2 * t + 1] = static_cast<int>(index[t][1]);
-        }
-      }
+      // Most distances are new: kMeansFrom's argmin over every cluster.
+      kernels.argmin(ws.distances.data(), np, k, first, ws.best.data());
     } else {
       // A point whose cluster did not move keeps its distance to it, and every other
       // unmoved distance is as before: at least that one, and larger where the index is

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/analysis.h"
+#include "core/simd.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
 #include "test_data.h"
@@ -113,6 +114,23 @@ TEST(VirtualActors, AnalysisGivesThePostersCurveAndIsIndependentOfThreads) {
                 actor.name.c_str(), actor.q, actor.sweep.size(), actor.sweep[actor.best].k,
                 actor.sweep[actor.best].faceMarkers.size(), actor.sweep[actor.best].error);
   }
+}
+
+// The SSE2 and AVX2 kernels give the same results.json, byte for byte: the output does not
+// depend on the CPU it was computed on. Skipped where the CPU has no AVX2.
+TEST(VirtualActors, AnalysisIsTheSameOnEverySimdPath) {
+  MARKERLAB_REQUIRE_DATA(data);
+  if (!avx2Supported()) GTEST_SKIP() << "this CPU has no AVX2: only the SSE2 path runs";
+  const Study& study = virtualStudy(data);
+  AnalysisParameters p;
+  p.pfa.restarts = 20;
+  p.pfa.kMax = 24;
+  std::string json[2];
+  for (SimdPath path : {SimdPath::Sse2, SimdPath::Avx2}) {
+    const ScopedSimdPath scoped(path);
+    json[path == SimdPath::Avx2] = resultsToJson(analyzeStudy(study, p), "test");
+  }
+  EXPECT_EQ(json[0], json[1]);
 }
 
 // The evaluation's set solver (cached free-set factors, gap Grams kept across frames) against a

@@ -1,11 +1,15 @@
 // The fast paths against the straightforward implementations they replace: the same results,
-// bit for bit, for many seeds, sizes and k, including data made of exact ties.
+// bit for bit, for many seeds, sizes and k, including data made of exact ties. And the SSE2
+// and AVX2 kernels against each other on the same inputs, so that the output never depends on
+// the CPU it was computed on (skipped where the CPU has no AVX2: only SSE2 runs there).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "core/kmeans.h"
 #include "core/random.h"
+#include "core/simd.h"
 
 using namespace markerlab;
 
@@ -46,8 +50,10 @@ void expectSame(const KMeansResult& a, const KMeansResult& b, const std::string&
   ASSERT_EQ(a.iterations, b.iterations) << what;
   ASSERT_EQ(a.converged, b.converged) << what;
   ASSERT_EQ(a.centroids.rows(), b.centroids.rows()) << what;
-  for (Eigen::Index i = 0; i < a.centroids.size(); ++i)
-    ASSERT_EQ(a.centroids.data()[i], b.centroids.data()[i]) << what;  // bit for bit
+  ASSERT_EQ(a.centroids.cols(), b.centroids.cols()) << what;
+  for (Eigen::Index i = 0; i < a.centroids.size(); ++i)  // bit for bit
+    ASSERT_EQ(std::memcmp(&a.centroids.data()[i], &b.centroids.data()[i], sizeof(double)), 0)
+        << what << " centroid entry " << i;
 }
 
 void compareMany(const PointMatrix& points, const std::vector<int>& ks, int seeds,
@@ -65,6 +71,33 @@ void compareMany(const PointMatrix& points, const std::vector<int>& ks, int seed
     }
   }
 }
+
+void compareOnBothPaths(const PointMatrix& points, const std::vector<int>& ks, int seeds,
+                        const std::string& what) {
+  KMeansWorkspace sse2Workspace, avx2Workspace;  // reused across runs, as in PFA
+  KMeansResult sse2, avx2;
+  for (int k : ks) {
+    if (k > points.rows()) continue;
+    for (int s = 0; s < seeds; ++s) {
+      Random random(7, static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(s));
+      const std::vector<int> start = drawDistinct(static_cast<int>(points.rows()), k, random);
+      {
+        ScopedSimdPath path(SimdPath::Sse2);
+        kMeansFastFrom(points, start.data(), k, {}, sse2Workspace, sse2);
+      }
+      {
+        ScopedSimdPath path(SimdPath::Avx2);
+        kMeansFastFrom(points, start.data(), k, {}, avx2Workspace, avx2);
+      }
+      const std::string where = what + " k=" + std::to_string(k) + " seed=" + std::to_string(s);
+      expectSame(avx2, sse2, where);
+      expectSame(sse2, kMeansFrom(points, start), where + " (Lloyd)");
+    }
+  }
+}
+
+#define MARKERLAB_REQUIRE_AVX2() \
+  if (!avx2Supported()) GTEST_SKIP() << "this CPU has no AVX2: only the SSE2 path runs"
 
 }  // namespace
 
@@ -115,4 +148,34 @@ TEST(KMeansFast, SameAsLloydForEveryUnrolledDimension) {
   for (int q = 1; q <= 13; ++q)
     compareMany(eigenvectorRows(45, q, 300 + q), {2, 5, 13, 45}, 6,
                 "unrolled q=" + std::to_string(q));
+}
+
+TEST(SimdPaths, NamesAndForcing) {
+  EXPECT_EQ(toString(SimdPath::Sse2), "sse2");
+  EXPECT_EQ(toString(SimdPath::Avx2), "avx2");
+  {
+    ScopedSimdPath path(SimdPath::Sse2);
+    EXPECT_EQ(simdPath(), SimdPath::Sse2);
+  }
+  if (!avx2Supported()) {
+    EXPECT_THROW(setSimdPath(SimdPath::Avx2), std::exception);
+  }
+}
+
+TEST(SimdPaths, KMeansSameOnEigenvectorRows) {
+  MARKERLAB_REQUIRE_AVX2();
+  // n around and off the blocks of 4, 8 and 16 points; q of the unrolled kernels and beyond.
+  for (int n : {17, 45, 120, 198, 210})
+    for (int q : {1, 3, 4, 9, 10, 11, 13, 30})
+      if (q < n)
+        compareOnBothPaths(eigenvectorRows(n, q, 1000 + 31 * n + q), {1, 2, 5, 10, 20, 40, 100}, 6,
+                           "eigenvectors n=" + std::to_string(n) + " q=" + std::to_string(q));
+}
+
+TEST(SimdPaths, KMeansSameOnExactTies) {
+  MARKERLAB_REQUIRE_AVX2();
+  for (int values : {2, 3, 5})
+    for (int q : {1, 2, 4})
+      compareOnBothPaths(latticeRows(40, q, values, 10 * values + q), {2, 3, 4, 8, 16, 40}, 12,
+                         "lattice values=" + std::to_string(values) + " q=" + std::to_string(q));
 }
