@@ -176,6 +176,12 @@ void weightSolve(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(toString(mode));
+  state.counters["avx2_x"] = avx2OverSse2([&] {
+    for (int g = 0; g < frames; ++g) {
+      set.solve(displacements[g].data(), w.data());
+      benchmark::DoNotOptimize(w.data());
+    }
+  });
   // The ratio against the straightforward solve of the same frames in the same run (thread
   // CPU time): B^T d by Eigen's row products, a fresh factorisation at every step
   // (BoxQpSolver without a cache), the warm start carried from frame to frame. The set

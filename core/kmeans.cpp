@@ -9,6 +9,7 @@
 
 #include "error.h"
 #include "simd.h"
+#include "simd_lanes.h"
 
 namespace markerlab {
 
@@ -160,28 +161,7 @@ KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initi
 
 namespace {
 
-// L lanes of plain IEEE operations: SSE2 registers for L = 2, AVX2 registers for L = 4 (the
-// latter only inside functions compiled for AVX2, below). Every lane is rounded exactly as the
-// scalar expression it stands for, whatever the width: a wider path computes the same numbers.
-// Loads and stores go through unaligned, may_alias vector types, so that no function takes or
-// returns a vector (whose calling convention would differ between the two).
-template <int L>
-struct Lanes;
-template <>
-struct Lanes<2> {
-  using Vec = double __attribute__((vector_size(16)));
-  using Mask = long long __attribute__((vector_size(16)));
-  using Unaligned = double __attribute__((vector_size(16), aligned(8), may_alias));
-};
-template <>
-struct Lanes<4> {
-  using Vec = double __attribute__((vector_size(32)));
-  using Mask = long long __attribute__((vector_size(32)));
-  using Unaligned = double __attribute__((vector_size(32), aligned(8), may_alias));
-};
-
-#define MARKERLAB_LOAD(L, p) (*reinterpret_cast<const typename Lanes<L>::Unaligned*>(p))
-#define MARKERLAB_STORE(L, p) (*reinterpret_cast<typename Lanes<L>::Unaligned*>(p))
+using simd::Lanes;
 
 // The distances of every point to centroids c0 and c1 (c1 < 0: c0 alone), each kMeansFrom's
 // (|x|^2 + |c|^2) - 2 x.c with x.c summed over the dimensions in order, 4 L points at a time:
@@ -264,9 +244,6 @@ template <int L>
   }
 }
 
-#undef MARKERLAB_LOAD
-#undef MARKERLAB_STORE
-
 using DistanceKernel = void (*)(const double*, int, int, const double*, const double*, int,
                                 const double*, int, int, double*);
 using ArgminKernel = void (*)(const double*, int, int, double*, int*);
@@ -283,22 +260,19 @@ void argminSse2(const double* distances, int np, int k, double* first, int* best
   argminOf<2>(distances, np, k, first, best);
 }
 
-// The same templates compiled for AVX2 (and not FMA: a multiply and an add stay two
-// roundings). Called only where avx2Supported().
-#if defined(__x86_64__) && defined(__GNUC__)
-#define MARKERLAB_HAVE_AVX2_KERNELS 1
+// The same templates compiled for AVX2. Called only where avx2Supported().
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
 template <int Dims>
-__attribute__((target("avx2"))) void distancesAvx2(const double* pointsT, int np, int dims,
-                                                   const double* pointNorms,
-                                                   const double* centroids, int stride,
-                                                   const double* centroidNorms, int c0, int c1,
-                                                   double* distances) {
+MARKERLAB_TARGET_AVX2 void distancesAvx2(const double* pointsT, int np, int dims,
+                                         const double* pointNorms, const double* centroids,
+                                         int stride, const double* centroidNorms, int c0, int c1,
+                                         double* distances) {
   centroidDistancesOf<4, Dims>(pointsT, np, dims, pointNorms, centroids, stride, centroidNorms, c0,
                                c1, distances);
 }
 
-__attribute__((target("avx2"))) void argminAvx2(const double* distances, int np, int k,
-                                                double* first, int* best) {
+MARKERLAB_TARGET_AVX2 void argminAvx2(const double* distances, int np, int k, double* first,
+                                      int* best) {
   argminOf<4>(distances, np, k, first, best);
 }
 #endif

@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
 #include "error.h"
+#include "simd.h"
+#include "simd_lanes.h"
 
 namespace markerlab {
 
@@ -62,12 +65,52 @@ void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b) {
   }
 }
 
+namespace {
+
+// The element-wise kernels of the solver, L lanes at a time and the rest one by one: every
+// element gets one multiply and one add or subtract, rounded as Eigen's scalar and SSE2
+// packet expressions they replace (y - a x, y + x a, y + |x| a; no FMA anywhere).
+template <int L>
+[[gnu::always_inline]] inline void subtractScaled(double* y, const double* x, double a, int n) {
+  int i = 0;
+  for (; i + L <= n; i += L)
+    MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) - a * MARKERLAB_LOAD(L, x + i);
+  for (; i < n; ++i) y[i] -= a * x[i];
+}
+
+template <int L>
+[[gnu::always_inline]] inline void addScaled(double* y, const double* x, double a, int n) {
+  int i = 0;
+  for (; i + L <= n; i += L)
+    MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) + MARKERLAB_LOAD(L, x + i) * a;
+  for (; i < n; ++i) y[i] += x[i] * a;
+}
+
+// y += |x| a (a >= 0): the absolute value by clearing the sign bit, as std::abs.
+template <int L>
+[[gnu::always_inline]] inline void addAbsScaled(double* y, const double* x, double a, int n) {
+  using Vec = typename simd::Lanes<L>::Vec;
+  using Mask = typename simd::Lanes<L>::Mask;
+  const Mask magnitude = Mask{} + 0x7fffffffffffffffLL;
+  int i = 0;
+  for (; i + L <= n; i += L) {
+    Vec v = MARKERLAB_LOAD(L, x + i);
+    Mask bits;
+    std::memcpy(&bits, &v, sizeof v);
+    bits &= magnitude;
+    std::memcpy(&v, &bits, sizeof v);
+    MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) + v * a;
+  }
+  for (; i < n; ++i) y[i] += std::abs(x[i]) * a;
+}
+
 // The factor as rows of U: u[k * n + i] = U(k, i) for i >= k. Row k of U is then contiguous,
 // and choleskyInPlace's sums can run across i instead of along k: every entry still receives
 // its terms one at a time in the order k = 0, 1, ..., so it is rounded exactly as there, but
-// the entries of a row are independent and go through the vector unit two at a time.
-bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u) {
-  using Row = Eigen::Map<Eigen::VectorXd>;
+// the entries of a row are independent and go through the vector unit L at a time.
+template <int L>
+[[gnu::always_inline]] inline bool choleskyRowsImpl(const Eigen::MatrixXd& a, const int* indices,
+                                                    int n, double* u) {
   for (int j = 0; j < n; ++j) {
     double* uj = u + static_cast<std::ptrdiff_t>(j) * n;
     // The upper triangle, as choleskyInPlace reads it (a need not be exactly symmetric).
@@ -81,23 +124,20 @@ bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double*
     const double root = std::sqrt(d);
     uk[k] = root;
     for (int i = k + 1; i < n; ++i) uk[i] /= root;
-    for (int j = k + 1; j < n; ++j) {
-      double* uj = u + static_cast<std::ptrdiff_t>(j) * n;
-      Row(uj + j, n - j) -= uk[j] * Row(uk + j, n - j);
-    }
+    for (int j = k + 1; j < n; ++j)
+      subtractScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, uk + j, uk[j], n - j);
   }
   return true;
 }
 
-void choleskySolveRows(const double* u, int n, double* b) {
-  using Row = Eigen::Map<Eigen::VectorXd>;
-  using ConstRow = Eigen::Map<const Eigen::VectorXd>;
+template <int L>
+[[gnu::always_inline]] inline void choleskySolveRowsImpl(const double* u, int n, double* b) {
   // U^T y = b: y_i = (b_i - sum_{k<i} U(k, i) y_k) / U(i, i), the terms of each b_i subtracted
   // in the order k = 0, 1, ... as in choleskySolveInPlace, as soon as y_k is known.
   for (int k = 0; k < n; ++k) {
     const double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
     b[k] /= uk[k];
-    Row(b + k + 1, n - k - 1) -= b[k] * ConstRow(uk + k + 1, n - k - 1);
+    subtractScaled<L>(b + k + 1, uk + k + 1, b[k], n - k - 1);
   }
   // U x = y: x_i = (y_i - sum_{k>i} U(i, k) x_k) / U(i, i), along row i as there.
   for (int i = n - 1; i >= 0; --i) {
@@ -107,6 +147,106 @@ void choleskySolveRows(const double* u, int n, double* b) {
     b[i] = s / ui[i];
   }
 }
+
+// g = sum_j H(., j) z_j and e = sum_j |H(., j)| |z_j| over the j with z_j != 0, column by
+// column across the rows (H column-major, n x n), g and e from +0.
+template <int L>
+[[gnu::always_inline]] inline void gradientSumsImpl(const double* h, const double* z, int n,
+                                                    double* g, double* e) {
+  for (int i = 0; i < n; ++i) g[i] = 0.0, e[i] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double zj = z[j];
+    if (zj == 0.0) continue;
+    const double* column = h + static_cast<std::ptrdiff_t>(j) * n;
+    addScaled<L>(g, column, zj, n);
+    addAbsScaled<L>(e, column, std::abs(zj), n);
+  }
+}
+
+bool choleskyRowsSse2(const Eigen::MatrixXd& a, const int* indices, int n, double* u) {
+  return choleskyRowsImpl<2>(a, indices, n, u);
+}
+void choleskySolveRowsSse2(const double* u, int n, double* b) {
+  choleskySolveRowsImpl<2>(u, n, b);
+}
+void gradientSumsSse2(const double* h, const double* z, int n, double* g, double* e) {
+  gradientSumsImpl<2>(h, z, n, g, e);
+}
+void subtractScaledSse2(double* y, const double* x, double a, int n) {
+  subtractScaled<2>(y, x, a, n);
+}
+void addScaledSse2(double* y, const double* x, double a, int n) {
+  addScaled<2>(y, x, a, n);
+}
+
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+MARKERLAB_TARGET_AVX2 bool choleskyRowsAvx2(const Eigen::MatrixXd& a, const int* indices, int n,
+                                            double* u) {
+  return choleskyRowsImpl<4>(a, indices, n, u);
+}
+MARKERLAB_TARGET_AVX2 void choleskySolveRowsAvx2(const double* u, int n, double* b) {
+  choleskySolveRowsImpl<4>(u, n, b);
+}
+MARKERLAB_TARGET_AVX2 void gradientSumsAvx2(const double* h, const double* z, int n, double* g,
+                                            double* e) {
+  gradientSumsImpl<4>(h, z, n, g, e);
+}
+MARKERLAB_TARGET_AVX2 void subtractScaledAvx2(double* y, const double* x, double a, int n) {
+  subtractScaled<4>(y, x, a, n);
+}
+MARKERLAB_TARGET_AVX2 void addScaledAvx2(double* y, const double* x, double a, int n) {
+  addScaled<4>(y, x, a, n);
+}
+#endif
+
+bool useAvx2() {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  return simdPath() == SimdPath::Avx2;
+#else
+  return false;
+#endif
+}
+
+}  // namespace
+
+bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx2()) return choleskyRowsAvx2(a, indices, n, u);
+#endif
+  return choleskyRowsSse2(a, indices, n, u);
+}
+
+void choleskySolveRows(const double* u, int n, double* b) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx2()) return choleskySolveRowsAvx2(u, n, b);
+#endif
+  choleskySolveRowsSse2(u, n, b);
+}
+
+namespace {
+
+void gradientSums(const double* h, const double* z, int n, double* g, double* e) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx2()) return gradientSumsAvx2(h, z, n, g, e);
+#endif
+  gradientSumsSse2(h, z, n, g, e);
+}
+
+void subtractScaledAny(double* y, const double* x, double a, int n) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx2()) return subtractScaledAvx2(y, x, a, n);
+#endif
+  subtractScaledSse2(y, x, a, n);
+}
+
+void addScaledAny(double* y, const double* x, double a, int n) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx2()) return addScaledAvx2(y, x, a, n);
+#endif
+  addScaledSse2(y, x, a, n);
+}
+
+}  // namespace
 
 const double* FreeSetFactorCache::find(std::uint64_t freeSet) const {
   const auto it = entries_.find(freeSet);
@@ -188,7 +328,7 @@ bool BoxQpSolver::solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* 
       free_.push_back(j);
       freeSet |= std::uint64_t{1} << j;
     } else if (w[j] != 0.0) {
-      gradient_.noalias() -= H.col(j) * w[j];
+      subtractScaledAny(gradient_.data(), &H(0, j), w[j], n);
     }
   }
   const int nf = static_cast<int>(free_.size());
@@ -221,14 +361,7 @@ bool BoxQpSolver::solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* 
 void BoxQpSolver::boundGradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c) {
   const int n = static_cast<int>(c.size());
   const double scale = 4.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon();
-  gradient_.setZero();
-  gradientError_.setZero();
-  for (int j = 0; j < n; ++j) {
-    const double zj = z_[j];
-    if (zj == 0.0) continue;
-    gradient_.noalias() += H.col(j) * zj;
-    gradientError_.noalias() += H.col(j).cwiseAbs() * std::abs(zj);
-  }
+  gradientSums(H.data(), z_.data(), n, gradient_.data(), gradientError_.data());
   gradient_ -= c;
   gradientError_ = scale * (gradientError_ + c.cwiseAbs());
 }
@@ -459,8 +592,7 @@ void SetWeightSolver::solve(const double* displacementMm, double* weights) {
       continue;
     }
     // c += B_r^T d_r, element by element as B^T d over rows in order, from contiguous rows.
-    for (int a = 0; a < 3; ++a)
-      c_.noalias() += Eigen::Map<const Eigen::VectorXd>(&basis(3 * m + a, 0), n) * d[a];
+    for (int a = 0; a < 3; ++a) addScaledAny(c_.data(), &basis(3 * m + a, 0), d[a], n);
   }
   const Eigen::MatrixXd* h = &gramOfSet_;
   FreeSetFactorCache* cache = cached_ ? &factorCache_ : nullptr;

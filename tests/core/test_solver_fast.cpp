@@ -1,16 +1,26 @@
 // The set solver (precomputed Gram of the set, gap markers subtracted, warm start) against the
-// straightforward solve of each frame: the same weights, bit for bit.
+// straightforward solve of each frame: the same weights, bit for bit. Every test runs on the
+// SSE2 kernels and, where the CPU has it, on the AVX2 ones: the straightforward solve uses
+// neither, so both paths give the same bits.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "core/random.h"
+#include "core/simd.h"
 #include "core/weight_solver.h"
 
 using namespace markerlab;
 
 namespace {
+
+// The kernel paths this CPU runs.
+std::vector<SimdPath> paths() {
+  std::vector<SimdPath> all = {SimdPath::Sse2};
+  if (avx2Supported()) all.push_back(SimdPath::Avx2);
+  return all;
+}
 
 Eigen::MatrixXd randomBasis(int markers, int shapes, Random& random) {
   Eigen::MatrixXd basis(3 * markers, shapes);
@@ -38,30 +48,34 @@ Eigen::VectorXd straightforwardSystem(const WeightSolver& solver, const std::vec
 }  // namespace
 
 TEST(SolverFast, SetSolverMatchesTheStraightforwardSolvePerFrameWithGaps) {
-  Random random(12);
-  const int markers = 20, shapes = 25;
-  const WeightSolver solver(randomBasis(markers, shapes, random), SolverMode::Bounded);
-  const std::vector<int> set = {0, 2, 3, 7, 11, 12, 19};
-  SetWeightSolver sequence(solver, set);
-  // The straightforward version: B^T d by Eigen's row products, the Gram matrix rebuilt per
-  // frame, a fresh factorisation every time (matrix version 0), the same warm start carried.
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
-  for (int m : set) gram += solver.markerGram(m);
-  Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes);
-  std::vector<signed char> stateRef(shapes, -1);
-  Eigen::VectorXd w(shapes);
-  for (int f = 0; f < 200; ++f) {
-    Eigen::VectorXd truth(shapes);
-    for (int s = 0; s < shapes; ++s) truth[s] = 0.5 + 0.5 * std::sin(0.05 * f + s);
-    Eigen::VectorXd d = solver.basis() * truth;
-    for (int i = 0; i < d.size(); ++i) d[i] += 0.2 * random.normal();
-    if (f % 7 == 3) d.segment<3>(3 * 7).setConstant(std::numeric_limits<double>::quiet_NaN());
-    sequence.solve(d.data(), w.data());
-    Eigen::MatrixXd h = gram;
-    const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
-    BoxQpSolver fresh(shapes);
-    fresh.solve(h, c, 0.0, 1.0, wRef, stateRef);
-    for (int s = 0; s < shapes; ++s) ASSERT_EQ(w[s], wRef[s]) << "frame " << f << " shape " << s;
+  for (SimdPath path : paths()) {
+    const ScopedSimdPath scoped(path);
+    SCOPED_TRACE(toString(path));
+    Random random(12);
+    const int markers = 20, shapes = 25;
+    const WeightSolver solver(randomBasis(markers, shapes, random), SolverMode::Bounded);
+    const std::vector<int> set = {0, 2, 3, 7, 11, 12, 19};
+    SetWeightSolver sequence(solver, set);
+    // The straightforward version: B^T d by Eigen's row products, the Gram matrix rebuilt per
+    // frame, a fresh factorisation every time (matrix version 0), the same warm start carried.
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
+    for (int m : set) gram += solver.markerGram(m);
+    Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes);
+    std::vector<signed char> stateRef(shapes, -1);
+    Eigen::VectorXd w(shapes);
+    for (int f = 0; f < 200; ++f) {
+      Eigen::VectorXd truth(shapes);
+      for (int s = 0; s < shapes; ++s) truth[s] = 0.5 + 0.5 * std::sin(0.05 * f + s);
+      Eigen::VectorXd d = solver.basis() * truth;
+      for (int i = 0; i < d.size(); ++i) d[i] += 0.2 * random.normal();
+      if (f % 7 == 3) d.segment<3>(3 * 7).setConstant(std::numeric_limits<double>::quiet_NaN());
+      sequence.solve(d.data(), w.data());
+      Eigen::MatrixXd h = gram;
+      const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
+      BoxQpSolver fresh(shapes);
+      fresh.solve(h, c, 0.0, 1.0, wRef, stateRef);
+      for (int s = 0; s < shapes; ++s) ASSERT_EQ(w[s], wRef[s]) << "frame " << f << " shape " << s;
+    }
   }
 }
 
@@ -80,112 +94,124 @@ Eigen::MatrixXd randomGram(int n, int rows, Random& random) {
 }  // namespace
 
 TEST(SolverFast, RowFactorAndSolveEqualTheStraightforwardOnesBitForBit) {
-  Random random(31);
-  for (int n : {1, 2, 3, 7, 16, 33, 50, 64}) {
-    const Eigen::MatrixXd h = randomGram(n, n + 5, random);
-    // A submatrix too: every other variable.
-    for (int stride : {1, 2}) {
-      std::vector<int> indices;
-      for (int i = 0; i < n; i += stride) indices.push_back(i);
-      const int nf = static_cast<int>(indices.size());
-      Eigen::MatrixXd sub(nf, nf);
-      for (int a = 0; a < nf; ++a)
-        for (int b = 0; b < nf; ++b) sub(a, b) = h(indices[a], indices[b]);
-      Eigen::MatrixXd plain = sub;
-      ASSERT_TRUE(choleskyInPlace(plain, nf));
-      std::vector<double> rows(static_cast<std::size_t>(nf) * nf);
-      ASSERT_TRUE(choleskyRowsOf(h, indices.data(), nf, rows.data()));
-      for (int k = 0; k < nf; ++k)
-        for (int i = k; i < nf; ++i)
-          ASSERT_EQ(rows[static_cast<std::size_t>(k) * nf + i], plain(k, i))
-              << n << " " << k << " " << i;
-      Eigen::VectorXd b(nf);
-      for (int a = 0; a < nf; ++a) b[a] = random.normal();
-      Eigen::VectorXd x = b, y = b;
-      choleskySolveInPlace(plain, nf, x.data());
-      choleskySolveRows(rows.data(), nf, y.data());
-      for (int a = 0; a < nf; ++a) ASSERT_EQ(x[a], y[a]) << n << " " << a;
+  for (SimdPath path : paths()) {
+    const ScopedSimdPath scoped(path);
+    SCOPED_TRACE(toString(path));
+    Random random(31);
+    for (int n : {1, 2, 3, 7, 16, 33, 50, 64}) {
+      const Eigen::MatrixXd h = randomGram(n, n + 5, random);
+      // A submatrix too: every other variable.
+      for (int stride : {1, 2}) {
+        std::vector<int> indices;
+        for (int i = 0; i < n; i += stride) indices.push_back(i);
+        const int nf = static_cast<int>(indices.size());
+        Eigen::MatrixXd sub(nf, nf);
+        for (int a = 0; a < nf; ++a)
+          for (int b = 0; b < nf; ++b) sub(a, b) = h(indices[a], indices[b]);
+        Eigen::MatrixXd plain = sub;
+        ASSERT_TRUE(choleskyInPlace(plain, nf));
+        std::vector<double> rows(static_cast<std::size_t>(nf) * nf);
+        ASSERT_TRUE(choleskyRowsOf(h, indices.data(), nf, rows.data()));
+        for (int k = 0; k < nf; ++k)
+          for (int i = k; i < nf; ++i)
+            ASSERT_EQ(rows[static_cast<std::size_t>(k) * nf + i], plain(k, i))
+                << n << " " << k << " " << i;
+        Eigen::VectorXd b(nf);
+        for (int a = 0; a < nf; ++a) b[a] = random.normal();
+        Eigen::VectorXd x = b, y = b;
+        choleskySolveInPlace(plain, nf, x.data());
+        choleskySolveRows(rows.data(), nf, y.data());
+        for (int a = 0; a < nf; ++a) ASSERT_EQ(x[a], y[a]) << n << " " << a;
+      }
     }
+    Eigen::MatrixXd notDefinite = Eigen::MatrixXd::Identity(3, 3);
+    notDefinite(2, 2) = -1.0;
+    std::vector<double> rows(9);
+    const int all[] = {0, 1, 2};
+    EXPECT_FALSE(choleskyRowsOf(notDefinite, all, 3, rows.data()));
   }
-  Eigen::MatrixXd notDefinite = Eigen::MatrixXd::Identity(3, 3);
-  notDefinite(2, 2) = -1.0;
-  std::vector<double> rows(9);
-  const int all[] = {0, 1, 2};
-  EXPECT_FALSE(choleskyRowsOf(notDefinite, all, 3, rows.data()));
 }
 
 TEST(SolverFast, CachedBoxQpMatchesTheStraightforwardOneOnRandomSequences) {
-  Random random(77);
-  const double inf = std::numeric_limits<double>::infinity();
-  long long hits = 0;
-  for (int n : {1, 4, 12, 30, 50, 64}) {
-    for (int rows : {n / 3 + 1, 3 * n}) {  // under- and overdetermined
-      const Eigen::MatrixXd h = randomGram(n, rows, random);
-      for (double upper : {1.0, inf}) {
-        for (bool useCache : {true, false}) {
-          FreeSetFactorCache cache(useCache ? 512 : 1);
-          BoxQpSolver fast(n), plain(n);
-          Eigen::VectorXd wFast = Eigen::VectorXd::Zero(n), wPlain = wFast;
-          std::vector<signed char> sFast(n, -1), sPlain(n, -1);
-          Eigen::VectorXd truth(n);
-          for (int frame = 0; frame < 60; ++frame) {
-            // A smooth sequence of answers with a few weights at or beyond the bounds.
-            for (int s = 0; s < n; ++s) truth[s] = 0.6 * std::sin(0.1 * frame + s) + 0.3;
-            Eigen::VectorXd c = h * truth;
-            for (int s = 0; s < n; ++s) c[s] += 0.05 * random.normal() * std::sqrt(h(s, s));
-            const int a = fast.solve(h, &cache, c, 0.0, upper, wFast, sFast);
-            const int b = plain.solve(h, c, 0.0, upper, wPlain, sPlain);
-            ASSERT_EQ(a, b) << "n " << n << " frame " << frame;
-            ASSERT_EQ(sFast, sPlain) << "n " << n << " frame " << frame;
-            for (int s = 0; s < n; ++s)
-              ASSERT_EQ(wFast[s], wPlain[s]) << "n " << n << " frame " << frame << " shape " << s;
+  for (SimdPath path : paths()) {
+    const ScopedSimdPath scoped(path);
+    SCOPED_TRACE(toString(path));
+    Random random(77);
+    const double inf = std::numeric_limits<double>::infinity();
+    long long hits = 0;
+    for (int n : {1, 4, 12, 30, 50, 64}) {
+      for (int rows : {n / 3 + 1, 3 * n}) {  // under- and overdetermined
+        const Eigen::MatrixXd h = randomGram(n, rows, random);
+        for (double upper : {1.0, inf}) {
+          for (bool useCache : {true, false}) {
+            FreeSetFactorCache cache(useCache ? 512 : 1);
+            BoxQpSolver fast(n), plain(n);
+            Eigen::VectorXd wFast = Eigen::VectorXd::Zero(n), wPlain = wFast;
+            std::vector<signed char> sFast(n, -1), sPlain(n, -1);
+            Eigen::VectorXd truth(n);
+            for (int frame = 0; frame < 60; ++frame) {
+              // A smooth sequence of answers with a few weights at or beyond the bounds.
+              for (int s = 0; s < n; ++s) truth[s] = 0.6 * std::sin(0.1 * frame + s) + 0.3;
+              Eigen::VectorXd c = h * truth;
+              for (int s = 0; s < n; ++s) c[s] += 0.05 * random.normal() * std::sqrt(h(s, s));
+              const int a = fast.solve(h, &cache, c, 0.0, upper, wFast, sFast);
+              const int b = plain.solve(h, c, 0.0, upper, wPlain, sPlain);
+              ASSERT_EQ(a, b) << "n " << n << " frame " << frame;
+              ASSERT_EQ(sFast, sPlain) << "n " << n << " frame " << frame;
+              for (int s = 0; s < n; ++s)
+                ASSERT_EQ(wFast[s], wPlain[s]) << "n " << n << " frame " << frame << " shape " << s;
+            }
+            hits += cache.hits();
           }
-          hits += cache.hits();
         }
       }
     }
+    EXPECT_GT(hits, 0);  // the cache was used, not only filled
   }
-  EXPECT_GT(hits, 0);  // the cache was used, not only filled
 }
 
 // Every mode, 50 shapes, runs of frames sharing their gaps (the gap Gram and its cache are
 // kept from frame to frame) and runs with changing gaps, against a fresh solve per frame.
 TEST(SolverFast, SetSolverMatchesFreshSolvesInEveryModeWithGapRuns) {
-  Random random(5);
-  const int markers = 30, shapes = 50;
-  const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
-  for (SolverMode mode :
-       {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
-    const WeightSolver solver(basis, mode);
-    std::vector<int> set;
-    for (int m = 0; m < markers; m += 2) set.push_back(m);
-    SetWeightSolver sequence(solver, set);
-    Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes);
-    std::vector<signed char> stateRef(shapes, mode == SolverMode::Unconstrained ? 0 : -1);
-    Eigen::VectorXd w(shapes);
-    for (int f = 0; f < 240; ++f) {
-      Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
-      for (int s = 0; s < shapes; s += 3) truth[s] = 0.5 + 0.6 * std::sin(0.04 * f + s);
-      Eigen::VectorXd d = solver.basis() * truth;
-      for (int i = 0; i < d.size(); ++i) d[i] += 0.1 * random.normal();
-      const double nan = std::numeric_limits<double>::quiet_NaN();
-      if (f >= 40 && f < 90) d.segment<3>(3 * 4).setConstant(nan);        // a long gap
-      if (f >= 60 && f < 70) d.segment<3>(3 * 10).setConstant(nan);       // overlapping it
-      if (f % 11 == 5) d.segment<3>(3 * (f % markers)).setConstant(nan);  // isolated gaps
-      sequence.solve(d.data(), w.data());
-      Eigen::MatrixXd h = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
-      for (int m : set) h += solver.markerGram(m);
-      const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
-      if (mode == SolverMode::Unconstrained) {
-        ASSERT_TRUE(choleskyInPlace(h, shapes));
-        wRef = c;
-        choleskySolveInPlace(h, shapes, wRef.data());
-      } else {
-        BoxQpSolver fresh(shapes);
-        fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef);
+  for (SimdPath path : paths()) {
+    const ScopedSimdPath scoped(path);
+    SCOPED_TRACE(toString(path));
+    Random random(5);
+    const int markers = 30, shapes = 50;
+    const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
+    for (SolverMode mode :
+         {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
+      const WeightSolver solver(basis, mode);
+      std::vector<int> set;
+      for (int m = 0; m < markers; m += 2) set.push_back(m);
+      SetWeightSolver sequence(solver, set);
+      Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes);
+      std::vector<signed char> stateRef(shapes, mode == SolverMode::Unconstrained ? 0 : -1);
+      Eigen::VectorXd w(shapes);
+      for (int f = 0; f < 240; ++f) {
+        Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
+        for (int s = 0; s < shapes; s += 3) truth[s] = 0.5 + 0.6 * std::sin(0.04 * f + s);
+        Eigen::VectorXd d = solver.basis() * truth;
+        for (int i = 0; i < d.size(); ++i) d[i] += 0.1 * random.normal();
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        if (f >= 40 && f < 90) d.segment<3>(3 * 4).setConstant(nan);        // a long gap
+        if (f >= 60 && f < 70) d.segment<3>(3 * 10).setConstant(nan);       // overlapping it
+        if (f % 11 == 5) d.segment<3>(3 * (f % markers)).setConstant(nan);  // isolated gaps
+        sequence.solve(d.data(), w.data());
+        Eigen::MatrixXd h = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
+        for (int m : set) h += solver.markerGram(m);
+        const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
+        if (mode == SolverMode::Unconstrained) {
+          ASSERT_TRUE(choleskyInPlace(h, shapes));
+          wRef = c;
+          choleskySolveInPlace(h, shapes, wRef.data());
+        } else {
+          BoxQpSolver fresh(shapes);
+          fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef);
+        }
+        for (int s = 0; s < shapes; ++s)
+          ASSERT_EQ(w[s], wRef[s]) << toString(mode) << " frame " << f << " shape " << s;
       }
-      for (int s = 0; s < shapes; ++s)
-        ASSERT_EQ(w[s], wRef[s]) << toString(mode) << " frame " << f << " shape " << s;
     }
   }
 }

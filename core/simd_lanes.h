@@ -1,0 +1,40 @@
+#pragma once
+// Internal to core: vector types for the kernels that are compiled twice, with two lanes for
+// SSE2 and with four inside functions marked MARKERLAB_TARGET_AVX2 (simd.h picks one at run
+// time). Plain IEEE operations per lane, no FMA: a lane is rounded exactly as the scalar
+// expression it stands for, whatever the width, so a wider path computes the same numbers.
+// Loads and stores go through unaligned, may_alias types (MARKERLAB_LOAD/STORE), so that no
+// function takes or returns a vector, whose calling convention differs between the two.
+// The kernels themselves are [[gnu::always_inline]] templates on the lane count, inlined into
+// an SSE2 and an AVX2 entry point.
+
+namespace markerlab::simd {
+
+template <int L>
+struct Lanes;
+template <>
+struct Lanes<2> {
+  using Vec = double __attribute__((vector_size(16)));
+  using Mask = long long __attribute__((vector_size(16)));
+  using Unaligned = double __attribute__((vector_size(16), aligned(8), may_alias));
+};
+template <>
+struct Lanes<4> {
+  using Vec = double __attribute__((vector_size(32)));
+  using Mask = long long __attribute__((vector_size(32)));
+  using Unaligned = double __attribute__((vector_size(32), aligned(8), may_alias));
+};
+
+}  // namespace markerlab::simd
+
+// The L lanes at p, as an lvalue (store) or a value (load).
+#define MARKERLAB_LOAD(L, p) \
+  (*reinterpret_cast<const typename ::markerlab::simd::Lanes<L>::Unaligned*>(p))
+#define MARKERLAB_STORE(L, p) \
+  (*reinterpret_cast<typename ::markerlab::simd::Lanes<L>::Unaligned*>(p))
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define MARKERLAB_HAVE_AVX2_KERNELS 1
+// AVX2 and what it implies, not FMA: a multiply and an add stay two roundings.
+#define MARKERLAB_TARGET_AVX2 __attribute__((target("avx2")))
+#endif
