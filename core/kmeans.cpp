@@ -385,8 +385,11 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
                         ws.centroidNorms.data(), ws.moved[e],
                         e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
     bool changed = false;
-    if (2 * movedCount > k) {
-      // Most distances are new: kMeansFrom's argmin over every cluster.
+    if (4 * movedCount > k) {
+      // kMeansFrom's argmin over every cluster, always exact (every column is current). The
+      // vector scan of all clusters beats the scalar scan of the moved ones below until
+      // fewer than a quarter of the centroids moved (measured: at half, as before, PFA
+      // restarts were 4-8 % slower at k = 5 to 60).
       kernels.argmin(ws.distances.data(), np, k, first, ws.best.data());
     } else {
       // A point whose cluster did not move keeps its distance to it, and every other
