@@ -29,4 +29,5 @@ markerlab_test(markerlab_analysis_tests LIBS markerlab_io LABELS analysis SOURCE
 markerlab_test(markerlab_cli_tests LIBS markerlab_core LABELS cli SOURCES cli/test_cli.cpp
   cli/test_take_commands.cpp)
 add_dependencies(markerlab_cli_tests markerlab-cli)
-target_compile_definitions(markerlab_cli_tests PRIVATE MARKERLAB_CLI="$<TARGET_FILE:markerlab-cli>")
+target_compile_definitions(markerlab_cli_tests PRIVATE MARKERLAB_CLI="$<TARGET_FILE:markerlab-cli>"
+                           MARKERLAB_CLI_HAS_GUI=$<BOOL:${MARKERLAB_BUILD_GUI}>)

@@ -217,7 +217,12 @@ bool haveDisplay() {
 
 }  // namespace
 
+// --figures exists only in a markerlab-cli built with the GUI (MARKERLAB_BUILD_GUI=ON).
+#define MARKERLAB_REQUIRE_CLI_FIGURES() \
+  if (!MARKERLAB_CLI_HAS_GUI) GTEST_SKIP() << "markerlab-cli built without the GUI: no --figures"
+
 TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
+  MARKERLAB_REQUIRE_CLI_FIGURES();
   if (!haveDisplay()) GTEST_SKIP() << "no X display: run the tests under xvfb-run";
   const fs::path out = dir_ / "figures";
   const CliRun r = run("demo --out " + out.string() + " --restarts 5 --quiet --figures");
@@ -248,6 +253,7 @@ TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
 }
 
 TEST_F(Cli, FiguresWithoutADisplayAreRefusedBeforeTheRun) {
+  MARKERLAB_REQUIRE_CLI_FIGURES();
   const fs::path out = dir_ / "nodisplay";
   const CliRun r = markerlab::test::runCli(
       "demo --out " + out.string() + " --restarts 5 --quiet --figures", "env -u DISPLAY");
