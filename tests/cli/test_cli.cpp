@@ -14,6 +14,10 @@
 
 namespace fs = std::filesystem;
 
+// --figures exists only in a markerlab-cli built with the GUI (MARKERLAB_BUILD_GUI=ON).
+#define MARKERLAB_REQUIRE_CLI_FIGURES() \
+  if (!MARKERLAB_CLI_HAS_GUI) GTEST_SKIP() << "markerlab-cli built without the GUI: no --figures"
+
 namespace {
 
 using markerlab::test::CliRun;
@@ -216,10 +220,6 @@ bool haveDisplay() {
 }
 
 }  // namespace
-
-// --figures exists only in a markerlab-cli built with the GUI (MARKERLAB_BUILD_GUI=ON).
-#define MARKERLAB_REQUIRE_CLI_FIGURES() \
-  if (!MARKERLAB_CLI_HAS_GUI) GTEST_SKIP() << "markerlab-cli built without the GUI: no --figures"
 
 TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
   MARKERLAB_REQUIRE_CLI_FIGURES();
