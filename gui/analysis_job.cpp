@@ -15,20 +15,24 @@ AnalysisWorker::AnalysisWorker()
         emit this->progress(QString::fromStdString(s.stage), s.fraction);
       }) {}
 
+std::shared_ptr<LoadedStudy> AnalysisWorker::readLoadedStudy(const QString& path) {
+  auto loaded = std::make_shared<LoadedStudy>();
+  if (path.isEmpty()) {
+    emit this->progress("building the demo study", 0.0);
+    loaded->source = "built-in demo study";
+    loaded->study = makeDemoStudy();
+  } else {
+    loaded->source = path;
+    loaded->study = readStudy(path.toStdString(), &progress_);
+  }
+  for (const Actor& actor : loaded->study.actors) loaded->heads.push_back(makeHeadModel(actor));
+  return loaded;
+}
+
 void AnalysisWorker::loadStudy(const QString& path) {
   progress_.resetCancel();
   try {
-    auto loaded = std::make_shared<LoadedStudy>();
-    if (path.isEmpty()) {
-      emit this->progress("building the demo study", 0.0);
-      loaded->source = "built-in demo study";
-      loaded->study = makeDemoStudy();
-    } else {
-      loaded->source = path;
-      loaded->study = readStudy(path.toStdString(), &progress_);
-    }
-    for (const Actor& actor : loaded->study.actors) loaded->heads.push_back(makeHeadModel(actor));
-    emit studyLoaded(loaded);
+    emit studyLoaded(readLoadedStudy(path));
   } catch (const std::exception& e) {
     emit failed(QString::fromStdString(e.what()));
   }
@@ -77,20 +81,12 @@ void AnalysisWorker::loadResults(const QString& path, std::shared_ptr<const Load
       if (results.study.empty())
         throw FileError(file, "study",
                         "the file names no study: open the study it was computed from first");
-      auto loaded = std::make_shared<LoadedStudy>();
-      if (results.study == kBuiltinDemoStudy) {
-        loaded->source = "built-in demo study";
-        loaded->study = makeDemoStudy();
-      } else {
-        if (!std::filesystem::exists(results.study))
-          throw FileError(
-              file, "study",
-              "its study " + results.study + " is not there any more (moved or deleted?)");
-        loaded->source = QString::fromStdString(results.study);
-        loaded->study = readStudy(results.study, &progress_);
-      }
-      for (const Actor& actor : loaded->study.actors) loaded->heads.push_back(makeHeadModel(actor));
-      study = std::move(loaded);
+      const bool demo = results.study == kBuiltinDemoStudy;
+      if (!demo && !std::filesystem::exists(results.study))
+        throw FileError(
+            file, "study",
+            "its study " + results.study + " is not there any more (moved or deleted?)");
+      study = readLoadedStudy(demo ? QString() : QString::fromStdString(results.study));
     }
     emit this->progress("preparing the actors of " + path, 0.5);
     StudyAnalysis joined = resultsForStudy(results, file, study->study, &progress_);

@@ -43,6 +43,8 @@ class AnalysisWorker : public QObject {
   void failed(const QString& message);  // names the file and the fault
 
  private:
+  // A study file, or the built-in demo study for an empty path, with the head of every actor.
+  std::shared_ptr<LoadedStudy> readLoadedStudy(const QString& path);
   Progress progress_;
 };
 

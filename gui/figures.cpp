@@ -29,18 +29,6 @@ std::string fileStem(const std::string& actor) {
   return out.empty() ? "actor" : out;
 }
 
-const char* const kChartSuffixes[] = {".curve.svg", ".curve.pdf", ".curve.png"};
-
-std::vector<fs::path> pathsFor(const std::vector<std::string>& actors, const fs::path& folder) {
-  std::vector<fs::path> out;
-  for (const std::string& a : actors) {
-    for (const char* suffix : kChartSuffixes) out.push_back(folder / (fileStem(a) + suffix));
-    out.push_back(folder / (fileStem(a) + ".head.png"));
-  }
-  for (const char* name : {"curves.svg", "curves.pdf", "curves.png"}) out.push_back(folder / name);
-  return out;
-}
-
 void writeChart(CurveChart& chart, const fs::path& stem, const QString& title,
                 std::vector<fs::path>& written) {
   const QString base = QString::fromStdString(stem.string());
@@ -65,14 +53,7 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
   window->AddRenderer(renderer);
   HeadScene scene(renderer);
   scene.setModel(model, layout);
-  if (analysis && point) {
-    std::vector<double> frequency(layout.markers.size(), 0.0);
-    std::vector<char> selected(frequency.size(), 0);
-    for (std::size_t i = 0; i < analysis->faceMarkerLayoutIndex.size(); ++i)
-      frequency[analysis->faceMarkerLayoutIndex[i]] = point->frequency[i];
-    for (int m : point->faceMarkers) selected[analysis->faceMarkerLayoutIndex[m]] = 1;
-    scene.setSelection(frequency, selected);
-  }
+  if (analysis && point) scene.setSelection(*analysis, *point);
   scene.setScalarBarVisible(scalarBar);
   scene.setScalarBarFontSize(std::max(12, height / 45));
   if (camera) renderer->GetActiveCamera()->DeepCopy(camera);
@@ -100,16 +81,14 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
   }
 }
 
-std::vector<fs::path> figurePaths(const StudyAnalysis& analysis, const fs::path& folder) {
-  std::vector<std::string> names;
-  for (const ActorAnalysis& a : analysis.actors) names.push_back(a.name);
-  return pathsFor(names, folder);
-}
-
 std::vector<fs::path> figurePaths(const Study& study, const fs::path& folder) {
-  std::vector<std::string> names;
-  for (const Actor& a : study.actors) names.push_back(a.name);
-  return pathsFor(names, folder);
+  std::vector<fs::path> out;
+  for (const Actor& a : study.actors) {
+    for (const char* suffix : {".curve.svg", ".curve.pdf", ".curve.png", ".head.png"})
+      out.push_back(folder / (fileStem(a.name) + suffix));
+  }
+  for (const char* name : {"curves.svg", "curves.pdf", "curves.png"}) out.push_back(folder / name);
+  return out;
 }
 
 std::string figuresUnavailableReason() {
@@ -140,9 +119,10 @@ std::vector<fs::path> writeFigures(const Study& study, const StudyAnalysis& anal
     for (const Actor& candidate : study.actors)
       if (candidate.name == a.name) actor = &candidate;
     if (!actor) throw std::runtime_error("no actor '" + a.name + "' in the study for its figures");
+    const ActorCurve curve = curveFromAnalysis(a);
     CurveChart one;
-    one.setCurve(curveFromAnalysis(a));
-    all.setCurve(curveFromAnalysis(a));
+    one.setCurve(curve);
+    all.setCurve(curve);
     writeChart(one, folder / (fileStem(a.name) + ".curve"), QString::fromStdString(a.name),
                written);
     const HeadModel head = makeHeadModel(*actor);

@@ -25,8 +25,6 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
 // What writeFigures writes into `folder`: per actor <actor>.curve.svg, .pdf, .png and
 // <actor>.head.png (the best set), and curves.svg, .pdf, .png with every actor. For the check
 // before a run that nothing would be overwritten.
-std::vector<std::filesystem::path> figurePaths(const StudyAnalysis& analysis,
-                                               const std::filesystem::path& folder);
 std::vector<std::filesystem::path> figurePaths(const Study& study,
                                                const std::filesystem::path& folder);
 

@@ -292,6 +292,15 @@ void HeadScene::setMeshPoints(const VertexMatrix& vertices) {
   rebuildMarkers();
 }
 
+void HeadScene::setSelection(const ActorAnalysis& analysis, const SweepPoint& point) {
+  std::vector<double> frequency(layout_.markers.size(), 0.0);
+  std::vector<char> selected(layout_.markers.size(), 0);
+  for (std::size_t i = 0; i < analysis.faceMarkerLayoutIndex.size(); ++i)
+    frequency[analysis.faceMarkerLayoutIndex[i]] = point.frequency[i];
+  for (int m : point.faceMarkers) selected[analysis.faceMarkerLayoutIndex[m]] = 1;
+  setSelection(frequency, selected);
+}
+
 void HeadScene::setScalarBarFontSize(int pixels) {
   scalarBar_->GetTitleTextProperty()->SetFontSize(pixels);
   scalarBar_->GetLabelTextProperty()->SetFontSize(std::max(6, pixels * 9 / 10));

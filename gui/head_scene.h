@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/analysis.h"
 #include "core/head_model.h"
 #include "core/layout.h"
 
@@ -32,6 +33,9 @@ class HeadScene {
   // Per layout marker: frequency in [0, 1] for face markers (ignored for head markers);
   // `selected`: the most stable set at the chosen k.
   void setSelection(const std::vector<double>& frequency, const std::vector<char>& selected);
+  // The same from an analysis: the frequencies and the stable set of one sweep point, its
+  // face-marker indices mapped to the layout's.
+  void setSelection(const ActorAnalysis& analysis, const SweepPoint& point);
   void clearSelection();
   // Morphed vertex positions (same count as the neutral); marker glyphs on vertices follow.
   void setMeshPoints(const VertexMatrix& vertices);

@@ -626,14 +626,8 @@ void MainWindow::selectK(int k) {
 void MainWindow::refreshHead() {
   auto r = result(currentActor_);
   const SweepPoint* p = currentPoint();
-  const Actor* actor = actorNamed(currentActor_);
-  if (!r || !p || !actor) return;
-  std::vector<double> frequency(actor->layout.markers.size(), 0.0);
-  std::vector<char> selected(actor->layout.markers.size(), 0);
-  for (std::size_t i = 0; i < r->faceMarkerLayoutIndex.size(); ++i)
-    frequency[r->faceMarkerLayoutIndex[i]] = p->frequency[i];
-  for (int m : p->faceMarkers) selected[r->faceMarkerLayoutIndex[m]] = 1;
-  headScene_->setSelection(frequency, selected);
+  if (!r || !p || !actorNamed(currentActor_)) return;
+  headScene_->setSelection(*r, *p);
   headView_->requestRender();
 }
 

@@ -92,9 +92,7 @@ void VtkView::releaseGraphics() {
 void VtkView::initializeGL() {
   connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &VtkView::releaseGraphics,
           Qt::UniqueConnection);
-  const qreal ratio = devicePixelRatioF();
-  window_->SetSize(std::max(1, static_cast<int>(width() * ratio)),
-                   std::max(1, static_cast<int>(height() * ratio)));
+  resizeGL(width(), height());
   window_->SetReadyForRendering(true);
   // The whole initialisation, not OpenGLInitContext alone: that leaves VTK's texture units
   // uncounted (zero), and VTK's framebuffers then lack their attachments.

@@ -51,6 +51,18 @@ Json takeJson(const TakeSummary& t, const std::vector<std::string>& layoutNames)
   return j;
 }
 
+// What a sweep entry and the best set share: k, the face markers by name, and the error.
+Json setJson(const ActorAnalysis& a, const SweepPoint& s) {
+  Json j;
+  j["k"] = s.k;
+  Json names = Json::array();
+  for (int m : s.faceMarkers) names.push_back(a.faceMarkerNames[m]);
+  j["markers"] = std::move(names);
+  // A plain capture has no weights: its error is a distance, under its own name.
+  j[a.metric == ErrorMetric::WeightMse ? "mse" : "reconstruction_mm"] = number(s.error);
+  return j;
+}
+
 }  // namespace
 
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
@@ -118,16 +130,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
     o["sweep_complete"] = a.sweepComplete;
     o["sweep"] = Json::array();
     for (const SweepPoint& s : a.sweep) {
-      Json e;
-      e["k"] = s.k;
-      Json names = Json::array();
-      for (int m : s.faceMarkers) names.push_back(a.faceMarkerNames[m]);
-      e["markers"] = std::move(names);
-      // A plain capture has no weights: its error is a distance, under its own name.
-      if (a.metric == ErrorMetric::WeightMse)
-        e["mse"] = number(s.error);
-      else
-        e["reconstruction_mm"] = number(s.error);
+      Json e = setJson(a, s);
       Json freq = Json::object();
       for (std::size_t m = 0; m < s.frequency.size(); ++m)
         freq[a.faceMarkerNames[m]] = s.frequency[m];
@@ -137,16 +140,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
       o["sweep"].push_back(std::move(e));
     }
     if (a.best >= 0) {
-      const SweepPoint& b = a.sweep[a.best];
-      Json best;
-      best["k"] = b.k;
-      Json names = Json::array();
-      for (int m : b.faceMarkers) names.push_back(a.faceMarkerNames[m]);
-      best["markers"] = std::move(names);
-      if (a.metric == ErrorMetric::WeightMse)
-        best["mse"] = number(b.error);
-      else
-        best["reconstruction_mm"] = number(b.error);
+      Json best = setJson(a, a.sweep[a.best]);
       best["rule"] = a.bestRule;
       if (!a.bestThresholdMet) best["threshold_met"] = false;
       o["best"] = std::move(best);
