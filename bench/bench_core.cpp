@@ -42,27 +42,32 @@ double threadSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// The CPU-time ratio of `run` on the SSE2 path against the AVX2 path, the fastest of three
-// alternating passes each, in this run (0 where the CPU has no AVX2). The benchmark itself
-// runs on the default path (AVX2 where supported).
+// The CPU-time ratio of `run` on the `slower` path against the `faster` one, the fastest of
+// three alternating passes each, in this run (0 where the CPU lacks either). The benchmark
+// itself runs on the default path (the widest the CPU has).
 template <typename Run>
-double avx2OverSse2(Run run) {
-  if (!avx2Supported()) return 0.0;
+double pathSpeedup(SimdPath slower, SimdPath faster, Run run) {
+  if (!simdSupported(slower) || !simdSupported(faster)) return 0.0;
   const SimdPath before = simdPath();
-  double sse2 = 1e300, avx2 = 1e300;
+  double slow = 1e300, fast = 1e300;
   for (int pass = 0; pass < 3; ++pass) {
-    setSimdPath(SimdPath::Sse2);
+    setSimdPath(slower);
     const double t0 = threadSeconds();
     run();
     const double t1 = threadSeconds();
-    setSimdPath(SimdPath::Avx2);
+    setSimdPath(faster);
     run();
     const double t2 = threadSeconds();
-    sse2 = std::min(sse2, t1 - t0);
-    avx2 = std::min(avx2, t2 - t1);
+    slow = std::min(slow, t1 - t0);
+    fast = std::min(fast, t2 - t1);
   }
   setSimdPath(before);
-  return sse2 / avx2;
+  return slow / fast;
+}
+
+template <typename Run>
+double avx2OverSse2(Run run) {
+  return pathSpeedup(SimdPath::Sse2, SimdPath::Avx2, run);
 }
 
 std::vector<int> startOf(int n, int k, int restart) {
@@ -106,13 +111,15 @@ void kMeansFast(benchmark::State& state) {
   }
   const double t2 = threadSeconds();
   state.counters["x_vs_lloyd"] = (t1 - t0) / (t2 - t1);
-  state.counters["avx2_x"] = avx2OverSse2([&] {
+  auto fastRuns = [&] {
     for (int r = 0; r < runs; ++r) {
       const std::vector<int> start = startOf(n, k, r);
       kMeansFastFrom(rows, start.data(), k, {}, workspace, result);
       benchmark::DoNotOptimize(result.representatives.data());
     }
-  });
+  };
+  state.counters["avx2_x"] = avx2OverSse2(fastRuns);
+  state.counters["avx512_x"] = pathSpeedup(SimdPath::Avx2, SimdPath::Avx512, fastRuns);
 }
 
 void kMeansArgs(benchmark::internal::Benchmark* b) {
@@ -135,9 +142,11 @@ void pfaRestartBench(benchmark::State& state) {
   int restart = 0;
   for (auto _ : state) benchmark::DoNotOptimize(pfaRestart(rows, groups, k, 1, restart++, 300));
   state.SetItemsProcessed(state.iterations());
-  state.counters["avx2_x"] = avx2OverSse2([&] {
+  auto restarts = [&] {
     for (int r = 0; r < 100; ++r) benchmark::DoNotOptimize(pfaRestart(rows, groups, k, 1, r, 300));
-  });
+  };
+  state.counters["avx2_x"] = avx2OverSse2(restarts);
+  state.counters["avx512_x"] = pathSpeedup(SimdPath::Avx2, SimdPath::Avx512, restarts);
 }
 BENCHMARK(pfaRestartBench)
     ->ArgNames({"q", "k"})

@@ -6,3 +6,8 @@ add_library(markerlab_core
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(markerlab_core PRIVATE ${MARKERLAB_WARNINGS})
+# The SIMD kernels must give the same bits on every path (simd.h): a multiply and an add are
+# never fused into an FMA, even inside functions compiled for a CPU that has one.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(markerlab_core PRIVATE -ffp-contract=off)
+endif()

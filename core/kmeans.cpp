@@ -44,26 +44,6 @@ void meansOf(const PointMatrix& points, const std::vector<int>& assignment, int 
     if (counts[c] > 0) centroids.row(c) /= counts[c];
 }
 
-// meansOf's numbers (each sum from zero over the points in order, then divided by the
-// count), summed in a contiguous row per cluster instead of a strided centroid row.
-void meansInto(const PointMatrix& points, const std::vector<int>& assignment, int k,
-               Eigen::MatrixXd& centroids, std::vector<int>& counts, std::vector<double>& sums) {
-  const int dims = static_cast<int>(points.cols());
-  sums.assign(static_cast<std::size_t>(k) * dims, 0.0);
-  std::fill(counts.begin(), counts.end(), 0);
-  for (int i = 0; i < static_cast<int>(points.rows()); ++i) {
-    double* sum = sums.data() + static_cast<std::ptrdiff_t>(assignment[i]) * dims;
-    const double* x = &points(i, 0);
-    for (int p = 0; p < dims; ++p) sum[p] += x[p];
-    ++counts[assignment[i]];
-  }
-  for (int c = 0; c < k; ++c) {
-    const double* sum = sums.data() + static_cast<std::ptrdiff_t>(c) * dims;
-    const double count = counts[c];
-    for (int p = 0; p < dims; ++p) centroids(c, p) = counts[c] > 0 ? sum[p] / count : sum[p];
-  }
-}
-
 // Empty clusters, after every mean is final: each takes over the point worst served by its
 // cluster, from a cluster that keeps at least one other point, and that donor's mean
 // loses the point. A point already on its centroid (distance 0: duplicate rows, k above
@@ -98,9 +78,11 @@ void reseedEmpty(const PointMatrix& points, int k, KMeansResult& r, std::vector<
 // cluster's mean (the poster's "cluster means correspond to the most uncorrelated features";
 // a mean is not a feature, its nearest member is). A cluster without members (possible only
 // at the iteration cap) has none: -1.
+// meansAreCurrent: the centroids are already meansOf(assignment), bit for bit (the caller
+// knows: no re-seed or iteration cap since they were last computed from their members).
 void finish(const PointMatrix& points, int k, KMeansResult& r, std::vector<int>& counts,
-            Eigen::VectorXd& bestDistance) {
-  meansOf(points, r.assignment, k, r.centroids, counts);
+            Eigen::VectorXd& bestDistance, bool meansAreCurrent = false) {
+  if (!meansAreCurrent) meansOf(points, r.assignment, k, r.centroids, counts);
   r.representatives.assign(k, -1);
   bestDistance.setConstant(k, std::numeric_limits<double>::infinity());
   for (int i = 0; i < static_cast<int>(points.rows()); ++i) {
@@ -166,7 +148,7 @@ using simd::Lanes;
 // The distances of every point to centroids c0 and c1 (c1 < 0: c0 alone), each kMeansFrom's
 // (|x|^2 + |c|^2) - 2 x.c with x.c summed over the dimensions in order, 4 L points at a time:
 // the lanes are points, so the sums are independent and keep the adder busy.
-// pointsT: dims x np, the points transposed (np a multiple of 16, zeros past the last point).
+// pointsT: dims x np, the points transposed (np a multiple of 4 L, zeros past the last point).
 // centroids: column-major, centroid c's dimension p at centroids[c + p * stride].
 // Dims > 0: the number of dimensions known at compile time (the loops unrolled), else `dims`.
 template <int L, int Dims>
@@ -244,9 +226,48 @@ template <int L>
   }
 }
 
+// meansOf's numbers: each cluster's sums from +0 over its points in point order, then divided
+// by the count (a cluster without points keeps the +0 sums), L dimensions of a point at a
+// time: every element still gets its own additions in the same order and one division.
+// points: n x dims, row-major; centroids: k x dims, column-major (Eigen's MatrixXd).
+template <int L, int Dims>
+[[gnu::always_inline]] inline void meansOfRows(const double* points, const int* assignment, int n,
+                                               int runtimeDims, int k, double* centroids,
+                                               int* counts, double* sums) {
+  using Vec = typename Lanes<L>::Vec;
+  const int dims = Dims > 0 ? Dims : runtimeDims;
+  std::fill_n(sums, static_cast<std::ptrdiff_t>(k) * dims, 0.0);
+  std::fill_n(counts, k, 0);
+  for (int i = 0; i < n; ++i) {
+    double* sum = sums + static_cast<std::ptrdiff_t>(assignment[i]) * dims;
+    const double* x = points + static_cast<std::ptrdiff_t>(i) * dims;
+    int p = 0;
+    for (; p + L <= dims; p += L)
+      MARKERLAB_STORE(L, sum + p) = MARKERLAB_LOAD(L, sum + p) + MARKERLAB_LOAD(L, x + p);
+    for (; p < dims; ++p) sum[p] += x[p];
+    ++counts[assignment[i]];
+  }
+  for (int c = 0; c < k; ++c) {
+    const double* sum = sums + static_cast<std::ptrdiff_t>(c) * dims;
+    double* centroid = centroids + c;
+    if (counts[c] == 0) {
+      for (int p = 0; p < dims; ++p) centroid[static_cast<std::ptrdiff_t>(p) * k] = sum[p];
+      continue;
+    }
+    const double count = counts[c];
+    int p = 0;
+    for (; p + L <= dims; p += L) {
+      const Vec mean = MARKERLAB_LOAD(L, sum + p) / count;
+      for (int l = 0; l < L; ++l) centroid[static_cast<std::ptrdiff_t>(p + l) * k] = mean[l];
+    }
+    for (; p < dims; ++p) centroid[static_cast<std::ptrdiff_t>(p) * k] = sum[p] / count;
+  }
+}
+
 using DistanceKernel = void (*)(const double*, int, int, const double*, const double*, int,
                                 const double*, int, int, double*);
 using ArgminKernel = void (*)(const double*, int, int, double*, int*);
+using MeansKernel = void (*)(const double*, const int*, int, int, int, double*, int*, double*);
 
 template <int Dims>
 void distancesSse2(const double* pointsT, int np, int dims, const double* pointNorms,
@@ -258,6 +279,12 @@ void distancesSse2(const double* pointsT, int np, int dims, const double* pointN
 
 void argminSse2(const double* distances, int np, int k, double* first, int* best) {
   argminOf<2>(distances, np, k, first, best);
+}
+
+template <int Dims>
+void meansSse2(const double* points, const int* assignment, int n, int dims, int k,
+               double* centroids, int* counts, double* sums) {
+  meansOfRows<2, Dims>(points, assignment, n, dims, k, centroids, counts, sums);
 }
 
 // The same templates compiled for AVX2. Called only where avx2Supported().
@@ -275,12 +302,34 @@ MARKERLAB_TARGET_AVX2 void argminAvx2(const double* distances, int np, int k, do
                                       int* best) {
   argminOf<4>(distances, np, k, first, best);
 }
+
+// (The AVX-512 path uses these means too: a point's few dimensions fill four lanes at most.)
+template <int Dims>
+MARKERLAB_TARGET_AVX2 void meansAvx2(const double* points, const int* assignment, int n, int dims,
+                                     int k, double* centroids, int* counts, double* sums) {
+  meansOfRows<4, Dims>(points, assignment, n, dims, k, centroids, counts, sums);
+}
+
+// And for AVX-512: eight lanes, so the blocks are of 32 points (single centroid, argmin).
+template <int Dims>
+MARKERLAB_TARGET_AVX512 void distancesAvx512(const double* pointsT, int np, int dims,
+                                             const double* pointNorms, const double* centroids,
+                                             int stride, const double* centroidNorms, int c0,
+                                             int c1, double* distances) {
+  centroidDistancesOf<8, Dims>(pointsT, np, dims, pointNorms, centroids, stride, centroidNorms, c0,
+                               c1, distances);
+}
+
+MARKERLAB_TARGET_AVX512 void argminAvx512(const double* distances, int np, int k, double* first,
+                                          int* best) {
+  argminOf<8>(distances, np, k, first, best);
+}
 #endif
 
 // The kernel for `dims`: unrolled for the few dimensions PCA keeps (the virtual actors keep 4,
 // the demo and Facial-Sing 9 to 11), the general loop beyond. The same sums either way.
 template <template <int> class Kernel>
-DistanceKernel distanceKernelOf(int dims) {
+decltype(Kernel<0>::run) kernelOf(int dims) {
   switch (dims) {
     case 1:
       return Kernel<1>::run;
@@ -315,23 +364,45 @@ template <int Dims>
 struct Sse2Distances {
   static constexpr DistanceKernel run = distancesSse2<Dims>;
 };
+template <int Dims>
+struct Sse2Means {
+  static constexpr MeansKernel run = meansSse2<Dims>;
+};
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
 template <int Dims>
 struct Avx2Distances {
   static constexpr DistanceKernel run = distancesAvx2<Dims>;
+};
+template <int Dims>
+struct Avx2Means {
+  static constexpr MeansKernel run = meansAvx2<Dims>;
+};
+template <int Dims>
+struct Avx512Distances {
+  static constexpr DistanceKernel run = distancesAvx512<Dims>;
 };
 #endif
 
 struct Kernels {
   DistanceKernel distances;
   ArgminKernel argmin;
+  MeansKernel means;
+  int block;  // the points are padded to a multiple of this (4 L, the widest loop)
+  // The vector argmin over every cluster is used while more than k / fullArgminShare of the
+  // centroids moved, the scalar scan of the moved ones below that (0: the vector argmin
+  // always). Measured on the virtual actors' PFA sweep: a quarter on SSE2 and AVX2; on
+  // AVX-512 the vector argmin of all clusters beats the scalar scan at any share.
+  int fullArgminShare;
 };
 
 Kernels kernelsFor(int dims) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
-  if (simdPath() == SimdPath::Avx2) return {distanceKernelOf<Avx2Distances>(dims), argminAvx2};
+  if (simdPath() == SimdPath::Avx512)
+    return {kernelOf<Avx512Distances>(dims), argminAvx512, kernelOf<Avx2Means>(dims), 32, 0};
+  if (simdPath() == SimdPath::Avx2)
+    return {kernelOf<Avx2Distances>(dims), argminAvx2, kernelOf<Avx2Means>(dims), 16, 4};
 #endif
-  return {distanceKernelOf<Sse2Distances>(dims), argminSse2};
+  return {kernelOf<Sse2Distances>(dims), argminSse2, kernelOf<Sse2Means>(dims), 16, 4};
 }
 
 }  // namespace
@@ -341,12 +412,14 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   const int n = static_cast<int>(points.rows());
   const int dims = static_cast<int>(points.cols());
   if (k < 1 || k > n) throw InputError("k-means: k must be in 1.." + std::to_string(n));
-  const int np = (n + 15) & ~15;  // points padded to whole blocks of sixteen
+  const Kernels kernels = kernelsFor(dims);
+  const int np = (n + kernels.block - 1) / kernels.block * kernels.block;  // whole blocks
   r.centroids.resize(k, dims);
   for (int c = 0; c < k; ++c) r.centroids.row(c) = points.row(initialRows[c]);
   r.assignment.assign(n, -1);
   r.converged = false;
   ws.counts.assign(k, 0);
+  ws.sums.resize(static_cast<std::size_t>(k) * dims);
   ws.pointNorms = points.rowwise().squaredNorm();  // as kMeansFrom computes them
   ws.pointsT.assign(static_cast<std::size_t>(dims) * np, 0.0);
   ws.norms.assign(np, 0.0);
@@ -358,10 +431,10 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   ws.seen.assign(static_cast<std::size_t>(k) * dims, 0.0);
   ws.current.assign(k, 0);  // whether `seen` holds centroid c's distances: none at first
   ws.isMoved.assign(k, 0);
+  bool meansCurrent = false;  // whether the centroids are meansOf(assignment), bit for bit
   ws.distanceToOwn.resize(np);
   ws.best.resize(np);
   double* first = ws.distanceToOwn.data();
-  const Kernels kernels = kernelsFor(dims);
   for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
     // A centroid whose members did not change is the same mean, bit for bit, and so are its
     // distances: only the columns of centroids whose bits changed are computed again.
@@ -385,11 +458,11 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
                         ws.centroidNorms.data(), ws.moved[e],
                         e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
     bool changed = false;
-    if (4 * movedCount > k) {
-      // kMeansFrom's argmin over every cluster, always exact (every column is current). The
-      // vector scan of all clusters beats the scalar scan of the moved ones below until
-      // fewer than a quarter of the centroids moved (measured: at half, as before, PFA
-      // restarts were 4-8 % slower at k = 5 to 60).
+    if (kernels.fullArgminShare * movedCount > k || kernels.fullArgminShare == 0) {
+      // kMeansFrom's argmin over every cluster, always exact (every column is current). On
+      // SSE2 and AVX2 the vector scan of all clusters beats the scalar scan of the moved ones
+      // below until fewer than a quarter of the centroids moved (measured: at half, as
+      // before, PFA restarts were 4-8 % slower at k = 5 to 60); on AVX-512 always.
       kernels.argmin(ws.distances.data(), np, k, first, ws.best.data());
     } else {
       // A point whose cluster did not move keeps its distance to it, and every other
@@ -420,22 +493,32 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
         ws.best[i] = b;
       }
     }
-    for (int i = 0; i < n; ++i)
-      if (r.assignment[i] != ws.best[i]) r.assignment[i] = ws.best[i], changed = true;
+    // Compared and copied whole (both vectorised by the library) instead of point by point.
+    const std::size_t bytes = sizeof(int) * static_cast<std::size_t>(n);
+    if (std::memcmp(r.assignment.data(), ws.best.data(), bytes) != 0) {
+      std::memcpy(r.assignment.data(), ws.best.data(), bytes);
+      changed = true;
+    }
     if (!changed) {
       r.converged = true;
       break;
     }
-    meansInto(points, r.assignment, k, r.centroids, ws.counts, ws.sums);
+    kernels.means(points.data(), r.assignment.data(), n, dims, k, r.centroids.data(),
+                  ws.counts.data(), ws.sums.data());
+    meansCurrent = true;
     // A re-seeded point's distance to its new cluster is set to 0 above, not computed: both
-    // clusters are recomputed, so that the point takes the full argmin next time.
+    // clusters are recomputed, so that the point takes the full argmin next time. The donor's
+    // centroid is then reseedEmpty's update, not a sum over its members.
     reseedEmpty(points, k, r, ws.counts, first, [&](int point, int donor) {
       ws.current[donor] = 0;
       ws.current[r.assignment[point]] = 0;
+      meansCurrent = false;
     });
   }
   if (r.iterations > options.maxIterations) r.iterations = options.maxIterations;
-  finish(points, k, r, ws.counts, ws.distance);
+  // Converged, the centroids are the means of the final assignment unless a re-seed came
+  // after them; at the iteration cap the last assignment has not been averaged.
+  finish(points, k, r, ws.counts, ws.distance, r.converged && meansCurrent);
 }
 
 KMeansResult kMeansFastFrom(const PointMatrix& points, const std::vector<int>& initialRows,

@@ -1,24 +1,31 @@
 #pragma once
-// Which vector unit the hot kernels use: SSE2 (every x86-64) or AVX2, chosen at run time.
-// Both paths do the same IEEE operations in the same order per lane (AVX2 only has more
-// lanes, and no FMA is used anywhere), so the results are bit for bit the same on either:
-// the choice is a matter of speed only.
+// Which vector unit the hot kernels use: SSE2 (every x86-64), AVX2 or AVX-512, chosen at run
+// time. Every path does the same IEEE operations in the same order per lane (the wider ones
+// only have more lanes, and no FMA is used anywhere), so the results are bit for bit the same
+// on any of them: the choice is a matter of speed only.
 #include <string>
+#include <vector>
 
 namespace markerlab {
 
-enum class SimdPath { Sse2, Avx2 };
+// Ordered by width: a path implies the ones before it.
+enum class SimdPath { Sse2, Avx2, Avx512 };
 
-// Whether this CPU and operating system run AVX2 code.
+// Whether this CPU and operating system run AVX2 code; AVX-512 code (F and DQ, with the
+// ZMM state saved by the operating system).
 bool avx2Supported();
+bool avx512Supported();
+bool simdSupported(SimdPath path);
+// Every path this CPU runs, narrowest first (tests compare them all).
+std::vector<SimdPath> supportedSimdPaths();
 
-// The path the kernels take: AVX2 where it is supported, else SSE2. The environment variable
-// MARKERLAB_SIMD=sse2 forces SSE2; MARKERLAB_SIMD=avx2 asks for AVX2 (SSE2 where the CPU does
-// not have it). Read once, at the first call.
+// The path the kernels take: the widest the CPU supports. The environment variable
+// MARKERLAB_SIMD=sse2 or =avx2 caps it at that width (MARKERLAB_SIMD=avx512 is the default
+// where the CPU has it). Read once, at the first call.
 SimdPath simdPath();
 
-// Forces a path (tests, benchmarks) and returns the previous one. Asking for AVX2 on a CPU
-// without it throws InputError. Not meant to be changed while kernels run on other threads.
+// Forces a path (tests, benchmarks) and returns the previous one. Asking for a path the CPU
+// does not have throws InputError. Not meant to be changed while kernels run on other threads.
 SimdPath setSimdPath(SimdPath path);
 
 std::string toString(SimdPath path);

@@ -1,12 +1,12 @@
 #pragma once
-// Internal to core: vector types for the kernels that are compiled twice, with two lanes for
-// SSE2 and with four inside functions marked MARKERLAB_TARGET_AVX2 (simd.h picks one at run
-// time). Plain IEEE operations per lane, no FMA: a lane is rounded exactly as the scalar
-// expression it stands for, whatever the width, so a wider path computes the same numbers.
-// Loads and stores go through unaligned, may_alias types (MARKERLAB_LOAD/STORE), so that no
-// function takes or returns a vector, whose calling convention differs between the two.
-// The kernels themselves are [[gnu::always_inline]] templates on the lane count, inlined into
-// an SSE2 and an AVX2 entry point.
+// Internal to core: vector types for the kernels that are compiled three times, with two
+// lanes for SSE2, four inside functions marked MARKERLAB_TARGET_AVX2 and eight inside those
+// marked MARKERLAB_TARGET_AVX512 (simd.h picks one at run time). Plain IEEE operations per lane, no
+// FMA: a lane is rounded exactly as the scalar expression it stands for, whatever the width, so a
+// wider path computes the same numbers. Loads and stores go through unaligned, may_alias types
+// (MARKERLAB_LOAD/STORE), so that no function takes or returns a vector, whose calling convention
+// differs between the paths. The kernels themselves are [[gnu::always_inline]] templates on the
+// lane count, inlined into an entry point per path.
 
 namespace markerlab::simd {
 
@@ -24,6 +24,12 @@ struct Lanes<4> {
   using Mask = long long __attribute__((vector_size(32)));
   using Unaligned = double __attribute__((vector_size(32), aligned(8), may_alias));
 };
+template <>
+struct Lanes<8> {
+  using Vec = double __attribute__((vector_size(64)));
+  using Mask = long long __attribute__((vector_size(64)));
+  using Unaligned = double __attribute__((vector_size(64), aligned(8), may_alias));
+};
 
 }  // namespace markerlab::simd
 
@@ -37,4 +43,7 @@ struct Lanes<4> {
 #define MARKERLAB_HAVE_AVX2_KERNELS 1
 // AVX2 and what it implies, not FMA: a multiply and an add stay two roundings.
 #define MARKERLAB_TARGET_AVX2 __attribute__((target("avx2")))
+// AVX-512 F and DQ (DQ for the 64-bit integer lanes of the masks), again without FMA. The
+// project is compiled with -ffp-contract=off besides, so that no multiply and add are fused.
+#define MARKERLAB_TARGET_AVX512 __attribute__((target("avx512f,avx512dq")))
 #endif

@@ -199,9 +199,11 @@ MARKERLAB_TARGET_AVX2 void addScaledAvx2(double* y, const double* x, double a, i
 }
 #endif
 
+// The AVX-512 path runs the solver's AVX2 kernels: its vectors are short (free sets of about
+// 27 variables), so eight lanes would mostly be the scalar tail.
 bool useAvx2() {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
-  return simdPath() == SimdPath::Avx2;
+  return simdPath() != SimdPath::Sse2;
 #else
   return false;
 #endif

@@ -116,8 +116,8 @@ TEST(VirtualActors, AnalysisGivesThePostersCurveAndIsIndependentOfThreads) {
   }
 }
 
-// The SSE2 and AVX2 kernels give the same results.json, byte for byte: the output does not
-// depend on the CPU it was computed on. Skipped where the CPU has no AVX2.
+// The SSE2, AVX2 and AVX-512 kernels give the same results.json, byte for byte: the output
+// does not depend on the CPU it was computed on. Skipped where the CPU has no AVX2.
 TEST(VirtualActors, AnalysisIsTheSameOnEverySimdPath) {
   MARKERLAB_REQUIRE_DATA(data);
   if (!avx2Supported()) GTEST_SKIP() << "this CPU has no AVX2: only the SSE2 path runs";
@@ -125,12 +125,15 @@ TEST(VirtualActors, AnalysisIsTheSameOnEverySimdPath) {
   AnalysisParameters p;
   p.pfa.restarts = 20;
   p.pfa.kMax = 24;
-  std::string json[2];
-  for (SimdPath path : {SimdPath::Sse2, SimdPath::Avx2}) {
+  std::string sse2;
+  for (SimdPath path : supportedSimdPaths()) {
     const ScopedSimdPath scoped(path);
-    json[path == SimdPath::Avx2] = resultsToJson(analyzeStudy(study, p), "test");
+    const std::string json = resultsToJson(analyzeStudy(study, p), "test");
+    if (path == SimdPath::Sse2)
+      sse2 = json;
+    else
+      EXPECT_EQ(json, sse2) << toString(path);
   }
-  EXPECT_EQ(json[0], json[1]);
 }
 
 // The evaluation's set solver (cached free-set factors, gap Grams kept across frames) against a

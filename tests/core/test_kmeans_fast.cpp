@@ -1,10 +1,12 @@
 // The fast paths against the straightforward implementations they replace: the same results,
-// bit for bit, for many seeds, sizes and k, including data made of exact ties. And the SSE2
-// and AVX2 kernels against each other on the same inputs, so that the output never depends on
-// the CPU it was computed on (skipped where the CPU has no AVX2: only SSE2 runs there).
+// bit for bit, for many seeds, sizes and k, including data made of exact ties. And the SSE2,
+// AVX2 and AVX-512 kernels against each other on the same inputs, so that the output never
+// depends on the CPU it was computed on (a path the CPU lacks is left out: with no AVX2 the
+// comparisons of paths are skipped, only SSE2 runs there).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "core/kmeans.h"
@@ -72,26 +74,25 @@ void compareMany(const PointMatrix& points, const std::vector<int>& ks, int seed
   }
 }
 
+// Every SIMD path this CPU has (SSE2, AVX2, AVX-512) against SSE2 and SSE2 against Lloyd.
 void compareOnBothPaths(const PointMatrix& points, const std::vector<int>& ks, int seeds,
                         const std::string& what) {
-  KMeansWorkspace sse2Workspace, avx2Workspace;  // reused across runs, as in PFA
-  KMeansResult sse2, avx2;
+  const std::vector<SimdPath> paths = supportedSimdPaths();
+  KMeansWorkspace workspaces[3];  // one per path, reused across runs as in PFA
+  KMeansResult results[3];
   for (int k : ks) {
     if (k > points.rows()) continue;
     for (int s = 0; s < seeds; ++s) {
       Random random(7, static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(s));
       const std::vector<int> start = drawDistinct(static_cast<int>(points.rows()), k, random);
-      {
-        ScopedSimdPath path(SimdPath::Sse2);
-        kMeansFastFrom(points, start.data(), k, {}, sse2Workspace, sse2);
-      }
-      {
-        ScopedSimdPath path(SimdPath::Avx2);
-        kMeansFastFrom(points, start.data(), k, {}, avx2Workspace, avx2);
+      for (std::size_t p = 0; p < paths.size(); ++p) {
+        ScopedSimdPath path(paths[p]);
+        kMeansFastFrom(points, start.data(), k, {}, workspaces[p], results[p]);
       }
       const std::string where = what + " k=" + std::to_string(k) + " seed=" + std::to_string(s);
-      expectSame(avx2, sse2, where);
-      expectSame(sse2, kMeansFrom(points, start), where + " (Lloyd)");
+      for (std::size_t p = 1; p < paths.size(); ++p)
+        expectSame(results[p], results[0], where + " (" + toString(paths[p]) + ")");
+      expectSame(results[0], kMeansFrom(points, start), where + " (Lloyd)");
     }
   }
 }
@@ -153,12 +154,24 @@ TEST(KMeansFast, SameAsLloydForEveryUnrolledDimension) {
 TEST(SimdPaths, NamesAndForcing) {
   EXPECT_EQ(toString(SimdPath::Sse2), "sse2");
   EXPECT_EQ(toString(SimdPath::Avx2), "avx2");
+  EXPECT_EQ(toString(SimdPath::Avx512), "avx512");
   {
     ScopedSimdPath path(SimdPath::Sse2);
     EXPECT_EQ(simdPath(), SimdPath::Sse2);
   }
-  if (!avx2Supported()) {
-    EXPECT_THROW(setSimdPath(SimdPath::Avx2), std::exception);
+  // A wider path implies the narrower ones, and the default is the widest there is.
+  const std::vector<SimdPath> paths = supportedSimdPaths();
+  ASSERT_FALSE(paths.empty());
+  EXPECT_EQ(paths.front(), SimdPath::Sse2);
+  EXPECT_EQ(avx2Supported(), paths.size() >= 2);
+  EXPECT_EQ(avx512Supported(), paths.size() == 3);
+  if (!std::getenv("MARKERLAB_SIMD")) {
+    EXPECT_EQ(simdPath(), paths.back());
+  }
+  for (SimdPath path : {SimdPath::Avx2, SimdPath::Avx512}) {
+    if (!simdSupported(path)) {
+      EXPECT_THROW(setSimdPath(path), std::exception);
+    }
   }
 }
 

@@ -17,9 +17,7 @@ namespace {
 
 // The kernel paths this CPU runs.
 std::vector<SimdPath> paths() {
-  std::vector<SimdPath> all = {SimdPath::Sse2};
-  if (avx2Supported()) all.push_back(SimdPath::Avx2);
-  return all;
+  return supportedSimdPaths();
 }
 
 Eigen::MatrixXd randomBasis(int markers, int shapes, Random& random) {
