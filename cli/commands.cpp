@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "core/analysis.h"
@@ -395,19 +396,52 @@ int infoCommand(const std::vector<std::string>& args) {
           "' (expected .c3d, .csv, .obj, .ply, .off, .stl, .layout.json or .study.json)");
 }
 
+namespace {
+
+// The take played forward, backward, forward... until it has `frames` frames: a longer
+// performance with the same motion and no jump at the seams (for how cost grows with frames).
+void extendTake(Take& take, int frames) {
+  const int original = take.frameCount();
+  if (original < 1) return;
+  FrameMatrix extended(frames, take.positionsMm.cols());
+  for (int f = 0; f < frames; ++f) {
+    const int period = original > 1 ? 2 * (original - 1) : 1;
+    const int phase = f % period;
+    extended.row(f) = take.positionsMm.row(phase < original ? phase : period - phase);
+  }
+  take.positionsMm = std::move(extended);
+}
+
+}  // namespace
+
 int benchCommand(std::vector<std::string> args) {
   const bool quiet = !takeFlag(args, "--progress");
+  std::optional<int> frames;
+  if (auto v = takeOption(args, "--frames"))
+    frames = static_cast<int>(parseInteger("--frames", *v, 1, 100000000));
   AnalysisParameters parameters = parseParameters(args);
   if (args.size() > 1) usageError("unexpected argument '" + args[1] + "'");
   using Clock = std::chrono::steady_clock;
   const auto loadStarted = Clock::now();
-  const Study study = args.empty() ? makeDemoStudy() : readStudy(args[0]);
+  Study study = args.empty() ? makeDemoStudy() : readStudy(args[0]);
   const double loadSeconds = std::chrono::duration<double>(Clock::now() - loadStarted).count();
+  long long performanceFrames = 0;
+  for (Actor& actor : study.actors) {
+    for (std::size_t t = 0; t < actor.takes.size(); ++t) {
+      if (frames) {
+        extendTake(actor.takes[t], *frames);
+        if (t < actor.truth.size()) actor.truth[t].reset();  // its frames no longer match
+      }
+      performanceFrames += actor.takes[t].frameCount();
+    }
+  }
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
   std::cout << "bench: " << (args.empty() ? std::string("built-in demo study") : args[0]) << ", "
             << parameters.pfa.restarts << " restarts, threads "
             << resolveThreadCount(parameters.pfa.threads) << ", simd " << toString(simdPath())
+            << ", " << performanceFrames << " performance frames"
+            << (frames ? " (each take extended to " + std::to_string(*frames) + ")" : "")
             << "; loading took " << std::fixed << std::setprecision(3) << loadSeconds << " s\n";
   std::cout
       << "actor        total s   prepare s   PFA s   evaluate s   k values   k-means runs/s\n";

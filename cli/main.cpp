@@ -28,7 +28,7 @@ Usage:
   markerlab-cli info FILE
   markerlab-cli export-take TAKE [--layout LAYOUT.json] -o OUT.c3d|.trc|.csv [--force]
   markerlab-cli layout-from TAKE [--head NAME]... [-o LAYOUT.json] [--force]
-  markerlab-cli bench [STUDY.json] [--restarts N] [--threads T]
+  markerlab-cli bench [STUDY.json] [--frames N] [options]
   markerlab-cli --help | --version
 
 analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sweep and the
@@ -44,7 +44,9 @@ layout-from  Proposes a layout for a take: the --head markers (at least 3) remov
          motion; left/right pairs come from the names and are confirmed by mirror symmetry
          (or from symmetry alone when the names carry no side). The layout goes to stdout
          (or -o); unpaired and left-out markers, with the reason, to stderr.
-bench    Times the full default analysis (of STUDY.json, else the demo study).
+bench    Times the full default analysis (of STUDY.json, else the demo study): seconds per
+         actor and stage, k-means runs per second. --frames N plays every performance take
+         forward and back until it has N frames (how cost grows with frames).
 
 Options of analyze and demo:
   --restarts N        k-means restarts per k (default 1000)

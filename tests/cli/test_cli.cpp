@@ -291,3 +291,15 @@ TEST_F(Cli, FiguresWithoutADisplayAreRefusedBeforeTheRun) {
   EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out / "results.json"));  // refused before any work
 }
+
+// bench --frames: every performance take (one per demo actor) is played forward and back to
+// the asked length, and the analysis runs on that.
+TEST_F(Cli, BenchExtendsEveryPerformanceTakeToTheFramesAsked) {
+  const CliRun r = run("bench --restarts 2 --k-max 3 --threads 1 --frames 250");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("750 performance frames (each take extended to 250)"), std::string::npos)
+      << r.output;
+  for (const char* actor : {"Ada", "Ben", "Cleo"})
+    EXPECT_NE(r.output.find(std::string("\n") + actor + " "), std::string::npos) << r.output;
+  EXPECT_EQ(run("bench --frames 0").status, 1);
+}
