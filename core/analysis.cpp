@@ -66,26 +66,34 @@ Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<i
 
 namespace {
 
-FrameMatrix faceColumns(const FrameMatrix& positions, const std::vector<int>& face) {
-  FrameMatrix out(positions.rows(), 3 * static_cast<int>(face.size()));
-  for (std::size_t i = 0; i < face.size(); ++i)
-    out.middleCols(3 * static_cast<int>(i), 3) = positions.middleCols(3 * face[i], 3);
-  return out;
-}
-
 struct PreparedTake {
-  StabilisedTake stabilised;
-  FrameMatrix face;  // stabilised face markers, gaps NaN
+  StabilisedTake stabilised;  // positionsMm moved to `face`
+  FrameMatrix face;           // stabilised face markers, gaps NaN
   TakeSummary summary;
 };
 
+// The take's markers picked by layout index (`markers`), as indices into the take.
+std::vector<int> inTake(const std::vector<int>& layoutInTake, const std::vector<int>& markers) {
+  std::vector<int> out;
+  out.reserve(markers.size());
+  for (int m : markers) out.push_back(layoutInTake[m]);
+  return out;
+}
+
+// Stabilises straight from the take's own columns: re-ordering the whole take to the layout
+// first would copy (and fault in) every marker of every frame only to pick the head and face
+// markers out of it again. The numbers are those of the layout-ordered copy: the same samples
+// in the same order.
 PreparedTake prepareTake(const Take& take, const Layout& layout, const std::vector<int>& head,
-                         const std::vector<int>& face, const Eigen::Matrix3Xd& reference) {
+                         const std::vector<int>& face, const Eigen::Matrix3Xd& reference,
+                         int threads) {
   PreparedTake p;
-  FrameMatrix ordered = inLayoutOrder(take, layout, &p.summary.ignoredMarkers);
-  p.summary.gaps = gapReport(ordered);
-  p.stabilised = stabilise(ordered, head, reference);
-  p.face = faceColumns(p.stabilised.positionsMm, face);
+  const std::vector<int> columns = layoutMarkersInTake(take, layout, &p.summary.ignoredMarkers);
+  const std::vector<GapReport> gaps = gapReport(take.positionsMm);
+  for (int m : columns) p.summary.gaps.push_back(gaps[m]);
+  p.stabilised =
+      stabilise(take.positionsMm, inTake(columns, head), reference, inTake(columns, face), threads);
+  p.face = std::move(p.stabilised.positionsMm);
   p.summary.source = take.source;
   p.summary.frames = take.frameCount();
   p.summary.rateHz = take.rateHz;
@@ -167,22 +175,21 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
 
   // One reference pose for all takes of the actor, so that every take and the basis share
   // one head frame.
-  Eigen::Matrix3Xd reference;
-  if (!actor.isPlainCapture()) {
-    reference = referenceHead(inLayoutOrder(*actor.basisTake, layout), head,
-                              actor.basis->neutralFrame, "basis take " + actor.basisTake->source);
-  } else {
-    reference = referenceHead(inLayoutOrder(actor.takes.front(), layout), head, -1,
-                              "take " + actor.takes.front().source);
-  }
+  const int threads = parameters.pfa.threads;
+  const Take& referenceTake = actor.isPlainCapture() ? actor.takes.front() : *actor.basisTake;
+  const Eigen::Matrix3Xd reference = referenceHead(
+      referenceTake.positionsMm, inTake(layoutMarkersInTake(referenceTake, layout), head),
+      actor.isPlainCapture() ? -1 : actor.basis->neutralFrame,
+      (actor.isPlainCapture() ? "take " : "basis take ") + referenceTake.source);
 
+  // Frames are stabilised in parallel within each take (the takes one after the other).
   for (const Take& take : actor.takes)
-    takes.push_back(prepareTake(take, layout, head, face, reference));
+    takes.push_back(prepareTake(take, layout, head, face, reference, threads));
 
   // The basis and the complete set's weights (the reference the MSE is measured against).
   if (!actor.isPlainCapture()) {
     report("building the basis", 0.04);
-    PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference);
+    PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference, threads);
     try {
       out.basis = buildBasis(basisTake.face, actor.basisTake->rateHz, actor.basis->neutralFrame,
                              actor.basis->shapeFrames, parameters.basisWindow, out.faceMarkerNames);
@@ -193,18 +200,25 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
     solver.emplace(out.basis->shapesMm, parameters.solver);
     std::vector<int> all(faceCount);
     std::iota(all.begin(), all.end(), 0);
-    for (std::size_t t = 0; t < takes.size(); ++t) {
+    // Each take's solve is its own (a SetWeightSolver per call, warm-started frame after frame
+    // within the take), so the takes can be solved in parallel.
+    const std::size_t solvedTakes = takes.size();
+    out.referenceWeights.resize(solvedTakes);
+    out.displacementsMm.resize(solvedTakes);
+    out.frameUsed.resize(solvedTakes);
+    std::vector<int> notConverged(solvedTakes, 0);
+    parallelFor(0, static_cast<int>(solvedTakes), threads, [&](int t) {
       // A frame without a single valid face marker has no weights to compare: it is left out
       // like a frame that could not be stabilised, not counted as a perfect match.
+      std::vector<char>& valid = takes[t].stabilised.frameValid;
       for (int f = 0; f < takes[t].face.rows(); ++f)
-        if (takes[t].stabilised.frameValid[f] && !takes[t].face.row(f).array().isFinite().any())
-          takes[t].stabilised.frameValid[f] = 0;
-      FrameMatrix d = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
-      out.referenceWeights.push_back(solveTakeWeights(*solver, d, takes[t].stabilised.frameValid,
-                                                      all, &out.solverNotConverged));
-      out.frameUsed.push_back(takes[t].stabilised.frameValid);
-      out.displacementsMm.push_back(std::move(d));
-    }
+        if (valid[f] && !takes[t].face.row(f).array().isFinite().any()) valid[f] = 0;
+      out.displacementsMm[t] = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
+      out.referenceWeights[t] =
+          solveTakeWeights(*solver, out.displacementsMm[t], valid, all, &notConverged[t]);
+      out.frameUsed[t] = valid;
+    });
+    for (int n : notConverged) out.solverNotConverged += n;
     // Ground truth, where the study has it (test data): how well the complete set does.
     double squared = 0.0;
     long count = 0;

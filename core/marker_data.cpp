@@ -8,19 +8,39 @@ namespace markerlab {
 
 FrameMatrix inLayoutOrder(const Take& take, const Layout& layout,
                           std::vector<std::string>* ignored) {
-  const int frames = take.frameCount();
-  FrameMatrix out(frames, 3 * static_cast<int>(layout.markers.size()));
+  return markerBlocks(take.positionsMm, layoutMarkersInTake(take, layout, ignored));
+}
+
+std::vector<int> layoutMarkersInTake(const Take& take, const Layout& layout,
+                                     std::vector<std::string>* ignored) {
+  std::vector<int> sources(layout.markers.size());
   for (std::size_t m = 0; m < layout.markers.size(); ++m) {
-    const int source = take.markerIndex(layout.markers[m].name);
-    if (source < 0)
+    sources[m] = take.markerIndex(layout.markers[m].name);
+    if (sources[m] < 0)
       throw InputError("layout marker '" + layout.markers[m].name + "' is missing from take " +
                        take.source);
-    out.middleCols(3 * static_cast<int>(m), 3) = take.positionsMm.middleCols(3 * source, 3);
   }
   if (ignored) {
     ignored->clear();
     for (const auto& name : take.markerNames)
       if (layout.indexOf(name) < 0) ignored->push_back(name);
+  }
+  return sources;
+}
+
+FrameMatrix markerBlocks(const FrameMatrix& positions, const std::vector<int>& markers) {
+  const Eigen::Index frames = positions.rows();
+  const auto count = static_cast<Eigen::Index>(markers.size());
+  FrameMatrix out(frames, 3 * count);
+  for (Eigen::Index f = 0; f < frames; ++f) {
+    const double* from = positions.row(f).data();
+    double* to = out.row(f).data();
+    for (Eigen::Index i = 0; i < count; ++i) {
+      const double* p = from + 3 * static_cast<Eigen::Index>(markers[i]);
+      to[3 * i] = p[0];
+      to[3 * i + 1] = p[1];
+      to[3 * i + 2] = p[2];
+    }
   }
   return out;
 }

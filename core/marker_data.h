@@ -14,6 +14,16 @@ namespace markerlab {
 FrameMatrix inLayoutOrder(const Take& take, const Layout& layout,
                           std::vector<std::string>* ignored = nullptr);
 
+// Where each layout marker is in the take (marker m of the layout is marker result[m] of
+// take.positionsMm), with `ignored` and the InputError of inLayoutOrder.
+std::vector<int> layoutMarkersInTake(const Take& take, const Layout& layout,
+                                     std::vector<std::string>* ignored = nullptr);
+
+// The x y z columns of the given markers (indices into `positions`' marker blocks), in that
+// order: column block i of the result is marker markers[i]. Copied frame by frame (one pass
+// over the rows of both row-major matrices, not one strided pass per marker).
+FrameMatrix markerBlocks(const FrameMatrix& positions, const std::vector<int>& markers);
+
 // Per marker: number of invalid frames, number of gap runs and the longest run.
 struct GapReport {
   int invalidFrames = 0;

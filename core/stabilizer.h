@@ -25,7 +25,7 @@ RigidTransform fitRigid(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to
 bool collinear(const Eigen::Matrix3Xd& points);
 
 struct StabilisedTake {
-  FrameMatrix positionsMm;         // every marker of the input, in the reference frame
+  FrameMatrix positionsMm;         // every (output) marker, in the reference frame
   std::vector<char> frameValid;    // 0 where the frame could not be stabilised (all NaN)
   int framesSkipped = 0;           // fewer than 3 valid head markers, or all of them on a line
   double headResidualRmsMm = 0.0;  // RMS distance of aligned head markers from the reference
@@ -38,6 +38,14 @@ struct StabilisedTake {
 // and in the reference.
 StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& headMarkers,
                          const Eigen::Matrix3Xd& reference);
+
+// The same fit, with only `outputMarkers` (indices into `positions`) kept: column block i of
+// positionsMm is marker outputMarkers[i], so the caller does not copy every marker of a take
+// to keep a few. The frames are fitted on up to `threads` threads (<= 0: all hardware
+// threads); the result is the same bit for bit whatever the thread count.
+StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& headMarkers,
+                         const Eigen::Matrix3Xd& reference, const std::vector<int>& outputMarkers,
+                         int threads);
 
 // The positions of `markers` in `frame`, as columns (NaN kept).
 Eigen::Matrix3Xd markerColumns(const FrameMatrix& positions, int frame,

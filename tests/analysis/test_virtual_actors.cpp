@@ -7,9 +7,12 @@
 #include <sstream>
 
 #include "core/analysis.h"
+#include "core/marker_data.h"
 #include "core/simd.h"
+#include "core/stabilizer.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
+#include "same_bits.h"
 #include "test_data.h"
 
 using namespace markerlab;
@@ -191,5 +194,58 @@ TEST(VirtualActors, CompleteSetSolvesToTheReferenceWeightsBitForBit) {
       const double x = w.data()[i], y = a.referenceWeights[t].data()[i];
       ASSERT_TRUE(std::isnan(x) ? std::isnan(y) : x == y) << "take " << t << " entry " << i;
     }
+  }
+}
+
+using markerlab::test::sameBits;
+
+// The preparation stabilises straight from the take's columns, fits frames and solves takes
+// in parallel: its output is the layout-ordered route's (every marker re-ordered, stabilised,
+// the face picked), bit for bit, for any thread count.
+TEST(VirtualActors, PreparationIsTheLayoutOrderedRouteBitForBitOnAnyThreadCount) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const Actor& actor = virtualStudy(data).actors.at(2);
+  AnalysisParameters p;
+  p.pfa.threads = 1;
+  const ActorAnalysis one = prepareActor(actor, p);
+
+  const std::vector<int> head = actor.layout.headMarkers(), face = actor.layout.faceMarkers();
+  const Eigen::Matrix3Xd reference =
+      referenceHead(inLayoutOrder(*actor.basisTake, actor.layout), head, actor.basis->neutralFrame,
+                    "basis take " + actor.basisTake->source);
+  ASSERT_EQ(one.displacementsMm.size(), actor.takes.size());
+  for (std::size_t t = 0; t < actor.takes.size(); ++t) {
+    const FrameMatrix ordered = inLayoutOrder(actor.takes[t], actor.layout);
+    const StabilisedTake s = stabilise(ordered, head, reference);
+    const FrameMatrix d =
+        markerBlocks(s.positionsMm, face).rowwise() - one.basis->neutralMm.transpose();
+    EXPECT_TRUE(sameBits(d, one.displacementsMm[t])) << t;
+    EXPECT_TRUE(sameBits(s.headResidualRmsMm, one.takes[t].headResidualRmsMm));
+    const std::vector<GapReport> gaps = gapReport(ordered);
+    ASSERT_EQ(gaps.size(), one.takes[t].gaps.size());
+    for (std::size_t m = 0; m < gaps.size(); ++m) {
+      EXPECT_EQ(gaps[m].invalidFrames, one.takes[t].gaps[m].invalidFrames);
+      EXPECT_EQ(gaps[m].runs, one.takes[t].gaps[m].runs);
+      EXPECT_EQ(gaps[m].longestRun, one.takes[t].gaps[m].longestRun);
+    }
+  }
+
+  for (int threads : {2, 3}) {
+    p.pfa.threads = threads;
+    const ActorAnalysis many = prepareActor(actor, p);
+    ASSERT_EQ(many.referenceWeights.size(), one.referenceWeights.size());
+    for (std::size_t t = 0; t < one.referenceWeights.size(); ++t) {
+      EXPECT_TRUE(sameBits(many.referenceWeights[t], one.referenceWeights[t])) << threads;
+      EXPECT_TRUE(sameBits(many.displacementsMm[t], one.displacementsMm[t])) << threads;
+      EXPECT_EQ(many.frameUsed[t], one.frameUsed[t]) << threads;
+    }
+    EXPECT_TRUE(sameBits(many.basis->shapesMm, one.basis->shapesMm)) << threads;
+    EXPECT_TRUE(sameBits(many.basis->neutralMm, one.basis->neutralMm)) << threads;
+    EXPECT_EQ(many.solverNotConverged, one.solverNotConverged);
+    EXPECT_EQ(many.truthRmse, one.truthRmse);
+    StudyAnalysis a, b;
+    a.actors = {one};
+    b.actors = {many};
+    EXPECT_EQ(resultsToJson(a, "test"), resultsToJson(b, "test")) << threads;
   }
 }

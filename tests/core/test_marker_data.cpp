@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.h"
 #include "core/marker_data.h"
+#include "same_bits.h"
 
 using namespace markerlab;
 
@@ -41,6 +43,41 @@ TEST(GapReport, CountsInvalidFramesRunsAndTheLongestRun) {
   EXPECT_EQ(report[1].invalidFrames, 1);
   EXPECT_EQ(report[1].runs, 1);
   EXPECT_EQ(report[1].longestRun, 1);
+}
+
+// Picking marker blocks frame by frame gives what the column blocks hold, and a take in
+// layout order is its markers picked at their layout positions.
+TEST(MarkerBlocks, PicksTheColumnBlocksOfTheGivenMarkersInTheirOrder) {
+  FrameMatrix p = lines();
+  gap(p, 1, 3, 4);
+  const FrameMatrix picked = markerBlocks(p, {1, 0, 1});
+  ASSERT_EQ(picked.rows(), p.rows());
+  ASSERT_EQ(picked.cols(), 9);
+  for (int f = 0; f < p.rows(); ++f)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_TRUE(test::sameBits(picked(f, a), p(f, 3 + a)));  // NaN too
+      EXPECT_EQ(picked(f, 3 + a), p(f, a));
+      EXPECT_TRUE(test::sameBits(picked(f, 6 + a), p(f, 3 + a)));
+    }
+  EXPECT_EQ(markerBlocks(p, {}).cols(), 0);
+
+  Take take;
+  take.source = "t.c3d";
+  take.markerNames = {"b", "extra", "a"};
+  take.positionsMm = FrameMatrix(12, 9);
+  take.positionsMm << p.middleCols(3, 3), FrameMatrix::Constant(12, 3, 5.0), p.leftCols(3);
+  Layout layout;
+  layout.markers.resize(2);
+  layout.markers[0].name = "a";
+  layout.markers[1].name = "b";
+  std::vector<std::string> ignored;
+  EXPECT_EQ(layoutMarkersInTake(take, layout, &ignored), (std::vector<int>{2, 0}));
+  EXPECT_EQ(ignored, std::vector<std::string>{"extra"});
+  const FrameMatrix ordered = inLayoutOrder(take, layout);
+  ASSERT_EQ(ordered.cols(), 6);
+  EXPECT_TRUE(test::sameBits(ordered, p));
+  layout.markers[1].name = "c";
+  EXPECT_THROW(layoutMarkersInTake(take, layout), InputError);
 }
 
 TEST(FillShortGaps, InterpolatesGapsUpToTheLimitAndNothingElse) {

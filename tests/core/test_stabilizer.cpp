@@ -8,6 +8,7 @@
 #include "core/marker_data.h"
 #include "core/random.h"
 #include "core/stabilizer.h"
+#include "same_bits.h"
 
 using namespace markerlab;
 
@@ -189,5 +190,43 @@ TEST(Stabilizer, ReferencePoseOfAPlainCaptureIsTheFirstFrameWithEveryHeadMarker)
     EXPECT_NE(std::string(e.what()).find("take t.c3d: no frame has 3 valid head markers"),
               std::string::npos)
         << e.what();
+  }
+}
+
+using markerlab::test::sameBits;
+
+// Chosen output markers and frames fitted on several threads give the numbers of the plain
+// stabilisation of every marker, bit for bit: the same columns, the same skipped frames, the
+// same residual sums (added in frame order whatever the split of the frames).
+TEST(Stabilizer, OutputMarkersAndThreadsDoNotChangeABit) {
+  Random random(11);
+  Eigen::Matrix3Xd rest(3, 8);
+  for (int m = 0; m < 8; ++m)
+    rest.col(m) << 100 * random.uniform(), 100 * random.uniform(), 100 * random.uniform();
+  const int frames = 1000;  // several blocks of frames
+  FrameMatrix positions(frames, 24);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Matrix3d r = rotationAbout({1.0, 0.01 * f, -0.5}, 0.001 * f);
+    const Eigen::Vector3d t(0.3 * f, -0.2 * f, 700.0);
+    for (int m = 0; m < 8; ++m) {
+      const Eigen::Vector3d noise(random.uniform(), random.uniform(), random.uniform());
+      positions.block<1, 3>(f, 3 * m) = (r * rest.col(m) + t + 0.1 * noise).transpose();
+    }
+    if (f % 7 == 0) positions.block<1, 3>(f, 3 * (f % 4)).setConstant(std::nan(""));
+    if (f % 13 == 0) positions.block<1, 3>(f, 3 * 6).setConstant(std::nan(""));
+    if (f >= 300 && f < 320) positions.block<1, 9>(f, 0).setConstant(std::nan(""));  // skipped
+  }
+  const std::vector<int> head = {3, 0, 2, 1};
+  const Eigen::Matrix3Xd reference = markerColumns(positions, 1, head);
+  const StabilisedTake all = stabilise(positions, head, reference);
+  ASSERT_EQ(all.framesSkipped, 20);
+  const std::vector<int> output = {6, 4, 7, 1};
+  for (int threads : {1, 2, 3, 8}) {
+    const StabilisedTake s = stabilise(positions, head, reference, output, threads);
+    EXPECT_TRUE(sameBits(s.positionsMm, markerBlocks(all.positionsMm, output))) << threads;
+    EXPECT_EQ(s.frameValid, all.frameValid) << threads;
+    EXPECT_EQ(s.framesSkipped, all.framesSkipped) << threads;
+    EXPECT_TRUE(sameBits(s.headResidualRmsMm, all.headResidualRmsMm)) << threads;
+    EXPECT_TRUE(sameBits(s.headResidualMaxMm, all.headResidualMaxMm)) << threads;
   }
 }
