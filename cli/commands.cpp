@@ -239,7 +239,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
   if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
-  const Study study = readStudy(studyPath, &progress);
+  const Study study = readStudy(studyPath, &progress, parameters.pfa.threads);
 #ifdef MARKERLAB_HAVE_FIGURES
   if (figures && !force)
     for (const fs::path& p : gui::figurePaths(study, out))
@@ -401,7 +401,8 @@ int benchCommand(std::vector<std::string> args) {
   if (args.size() > 1) usageError("unexpected argument '" + args[1] + "'");
   using Clock = std::chrono::steady_clock;
   const auto loadStarted = Clock::now();
-  const Study study = args.empty() ? makeDemoStudy() : readStudy(args[0]);
+  const Study study =
+      args.empty() ? makeDemoStudy() : readStudy(args[0], nullptr, parameters.pfa.threads);
   const double loadSeconds = std::chrono::duration<double>(Clock::now() - loadStarted).count();
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <unordered_map>
@@ -21,7 +22,20 @@ namespace markerlab {
 namespace {
 
 namespace fs = std::filesystem;
-using Bytes = std::vector<unsigned char>;
+// The file's bytes overwrite a new buffer at once: this allocator leaves it uninitialised
+// instead of zeroing it first (a pass over megabytes, and the pages faulted in by the memset).
+template <typename T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialised: left as it is for a byte
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using Bytes = std::vector<unsigned char, UninitialisedAllocator<unsigned char>>;
 
 constexpr std::size_t kBlock = 512;
 
@@ -414,7 +428,8 @@ long decodePoints(const unsigned char* data, std::size_t frameBytes, [[maybe_unu
 template <Processor P>
 long decodePoints(bool floatStorage, const unsigned char* data, std::size_t frameBytes, float scale,
                   double factor, Take& take, Eigen::MatrixXf* residualWords) {
-  if (floatStorage) return decodePoints<P, true>(data, frameBytes, scale, factor, take, residualWords);
+  if (floatStorage)
+    return decodePoints<P, true>(data, frameBytes, scale, factor, take, residualWords);
   return decodePoints<P, false>(data, frameBytes, scale, factor, take, residualWords);
 }
 
@@ -656,16 +671,16 @@ Take readC3d(const fs::path& path, C3dInfo* info, Eigen::MatrixXf* residualWords
   long nonFinite = 0;
   switch (dec.processor) {
     case Processor::Intel:
-      nonFinite = decodePoints<Processor::Intel>(floatStorage, data, frameBytes, absScale, unitFactor, take,
-                                     residualWords);
+      nonFinite = decodePoints<Processor::Intel>(floatStorage, data, frameBytes, absScale,
+                                                 unitFactor, take, residualWords);
       break;
     case Processor::Dec:
-      nonFinite = decodePoints<Processor::Dec>(floatStorage, data, frameBytes, absScale, unitFactor, take,
-                                   residualWords);
+      nonFinite = decodePoints<Processor::Dec>(floatStorage, data, frameBytes, absScale, unitFactor,
+                                               take, residualWords);
       break;
     case Processor::Mips:
-      nonFinite = decodePoints<Processor::Mips>(floatStorage, data, frameBytes, absScale, unitFactor, take,
-                                    residualWords);
+      nonFinite = decodePoints<Processor::Mips>(floatStorage, data, frameBytes, absScale,
+                                                unitFactor, take, residualWords);
       break;
   }
 

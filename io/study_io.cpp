@@ -1,9 +1,16 @@
 #include "study_io.h"
 
+#include <algorithm>
+#include <exception>
+#include <map>
 #include <set>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 #include "atomic_file.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "csv_take.h"
 #include "file_error.h"
 #include "json_util.h"
@@ -24,26 +31,149 @@ fs::path resolve(const fs::path& studyPath, const std::string& relative) {
   return p.is_absolute() ? p : studyPath.parent_path() / p;
 }
 
-// Reads a file the study points to; a fault in it keeps its own file name, and the study's
-// field that named it is added so the researcher sees both.
-template <typename Read>
+// The takes, scans and truth tables a study names, read ahead of the study itself: each
+// distinct file once (actors often share their scans), on several threads. readActor then
+// walks the study exactly as it would without the cache and takes each file's result from
+// it, so every check runs in the same order and the first fault in study order is reported,
+// with its own message, whatever the thread count and whichever read finished first.
+class FileCache {
+ public:
+  // Reads every file `study` names (a lenient walk: whatever the study gets wrong is left for
+  // readActor to report) on up to `threads` threads.
+  FileCache(const Json& study, const fs::path& studyPath, int threads, const Progress* progress) {
+    if (study.is_object() && study.contains("actors") && study["actors"].is_array())
+      for (const Json& actor : study["actors"]) collect(actor, studyPath);
+    if (progress) progress->report("reading " + std::to_string(files_.size()) + " files", 0.0);
+    parallelFor(0, static_cast<int>(files_.size()), threads, [&](int i) {
+      if (progress) progress->throwIfCancelled();
+      File& file = files_[static_cast<std::size_t>(i)];
+      std::error_code ec;
+      if (!fs::exists(file.path, ec)) return;  // readReferenced says so, naming the study
+      try {
+        switch (file.kind) {
+          case Kind::Take:
+            file.content = readTake(file.path);
+            break;
+          case Kind::Scan:
+            file.content = readScan(file.path);
+            break;
+          case Kind::Weights:
+            file.content = readWeightsCsv(file.path);
+            break;
+        }
+      } catch (...) {
+        file.error = std::current_exception();
+      }
+    });
+  }
+
+  // What reading `path` gave, or the part of it that `select` picks: a copy while another
+  // place of the study still needs the file, else the result itself; the reader's exception
+  // as it threw it. A file not read ahead (a layout) is read now.
+  template <typename T, typename Select>
+  auto take(const fs::path& path, T (*read)(const fs::path&), Select select)
+      -> std::remove_cvref_t<decltype(select(std::declval<T&>()))> {
+    T* content = nullptr;
+    File* file = nullptr;
+    if constexpr (std::is_same_v<T, Take> || std::is_same_v<T, ScanMesh> ||
+                  std::is_same_v<T, WeightTable>) {
+      if (const auto it = index_.find({kindOf<T>(), path.string()}); it != index_.end()) {
+        file = &files_[it->second];
+        if (file->error) std::rethrow_exception(file->error);
+        content = std::get_if<T>(&file->content);
+      }
+    }
+    if (!content) {
+      T fresh = read(path);
+      return std::move(select(fresh));
+    }
+    if (--file->uses > 0) return select(*content);
+    auto last = std::move(select(*content));
+    file->content = std::monostate{};  // a later request (none is expected) reads again
+    return last;
+  }
+  template <typename T>
+  T take(const fs::path& path, T (*read)(const fs::path&)) {
+    return take(path, read, [](T& whole) -> T& { return whole; });
+  }
+
+ private:
+  enum class Kind { Take, Scan, Weights };
+  struct File {
+    Kind kind;
+    fs::path path;
+    int uses = 0;  // places of the study that name it
+    std::variant<std::monostate, Take, ScanMesh, WeightTable> content;
+    std::exception_ptr error;
+  };
+
+  template <typename T>
+  static Kind kindOf() {
+    if constexpr (std::is_same_v<T, Take>)
+      return Kind::Take;
+    else if constexpr (std::is_same_v<T, ScanMesh>)
+      return Kind::Scan;
+    else
+      return Kind::Weights;
+  }
+
+  void add(Kind kind, const fs::path& studyPath, const Json& relative) {
+    if (!relative.is_string()) return;
+    const fs::path path = resolve(studyPath, relative.get<std::string>());
+    const auto [it, added] = index_.emplace(std::pair{kind, path.string()}, files_.size());
+    if (added) files_.push_back({kind, path, 0, {}, nullptr});
+    ++files_[it->second].uses;
+  }
+
+  // The files readActor reads, in its order (and only those: truth of a take the actor does
+  // not analyse is not read).
+  void collect(const Json& a, const fs::path& studyPath) {
+    if (!a.is_object()) return;
+    std::vector<std::string> takeNames;
+    if (a.contains("takes") && a["takes"].is_array())
+      for (const Json& t : a["takes"]) {
+        add(Kind::Take, studyPath, t);
+        if (t.is_string()) takeNames.push_back(t.get<std::string>());
+      }
+    if (a.contains("basis") && a["basis"].is_object() && a["basis"].contains("take"))
+      add(Kind::Take, studyPath, a["basis"]["take"]);
+    if (a.contains("scans") && a["scans"].is_object()) {
+      const Json& scans = a["scans"];
+      if (scans.contains("neutral")) add(Kind::Scan, studyPath, scans["neutral"]);
+      if (scans.contains("shapes") && scans["shapes"].is_object())
+        for (const Json& shape : scans["shapes"]) add(Kind::Scan, studyPath, shape);
+    }
+    if (a.contains("truth") && a["truth"].is_object())
+      for (auto it = a["truth"].begin(); it != a["truth"].end(); ++it)
+        if (std::find(takeNames.begin(), takeNames.end(), it.key()) != takeNames.end())
+          add(Kind::Weights, studyPath, it.value());
+  }
+
+  std::vector<File> files_;  // in study order
+  std::map<std::pair<Kind, std::string>, std::size_t> index_;
+};
+
+// Reads a file the study points to (through the cache, and `select...` picks the part
+// wanted); a fault in it keeps its own file name, and the study's field that named it is
+// added so the researcher sees both.
+template <typename T, typename... Select>
 auto readReferenced(const fs::path& study, const std::string& place, const fs::path& file,
-                    Read read) {
+                    FileCache& files, T (*read)(const fs::path&), Select... select) {
   std::error_code ec;
   if (!fs::exists(file, ec))
     throw FileError(study, place, "names " + file.string() + ", which does not exist");
-  return read(file);
+  return files.take(file, read, select...);
 }
 
-Actor readActor(const Json& a, const fs::path& path, const std::string& place,
+Actor readActor(const Json& a, const fs::path& path, const std::string& place, FileCache& files,
                 const Progress* progress) {
   Actor actor;
   actor.name = json_util::stringField(a, "name", path, place);
   const std::string where = place + " ('" + actor.name + "')";
   if (progress) progress->report("loading actor " + actor.name, 0.0);
-  actor.layout =
-      readReferenced(path, where + ".layout",
-                     resolve(path, json_util::stringField(a, "layout", path, place)), readLayout);
+  actor.layout = readReferenced(path, where + ".layout",
+                                resolve(path, json_util::stringField(a, "layout", path, place)),
+                                files, readLayout);
 
   const Json& takes = json_util::field(a, "takes", path, place);
   if (!takes.is_array() || takes.empty())
@@ -55,7 +185,7 @@ Actor readActor(const Json& a, const fs::path& path, const std::string& place,
     takeNames.push_back(takes[t].get<std::string>());
     if (progress) progress->throwIfCancelled();
     actor.takes.push_back(readReferenced(path, where + ".takes[" + std::to_string(t) + "]",
-                                         resolve(path, takeNames.back()), readTake));
+                                         resolve(path, takeNames.back()), files, readTake));
   }
 
   const bool hasScans = a.contains("scans") && !a["scans"].is_null();
@@ -83,16 +213,16 @@ Actor readActor(const Json& a, const fs::path& path, const std::string& place,
                                                    it.value().get<long long>(), -1, 1LL << 30)));
     }
     actor.basis = basis;
-    // The basis take is often one of the takes; reading it once more is cheap and keeps the
-    // two independent.
-    actor.basisTake = readReferenced(path, bp + ".take", resolve(path, basisTake), readTake);
+    // The basis take is often one of the takes: the file is read once, and each gets its own
+    // copy, which keeps the two independent.
+    actor.basisTake = readReferenced(path, bp + ".take", resolve(path, basisTake), files, readTake);
   }
   if (hasScans) {
     const Json& s = a["scans"];
     const std::string sp = where + ".scans";
     Scans scans;
     const fs::path neutral = resolve(path, json_util::stringField(s, "neutral", path, sp));
-    ScanMesh mesh = readReferenced(path, sp + ".neutral", neutral, readScan);
+    ScanMesh mesh = readReferenced(path, sp + ".neutral", neutral, files, readScan);
     scans.neutralSource = neutral.string();
     scans.neutral = std::move(mesh.vertices);
     scans.triangles = std::move(mesh.triangles);
@@ -110,10 +240,13 @@ Actor readActor(const Json& a, const fs::path& path, const std::string& place,
       const Json& file = shapes[name];
       if (!file.is_string())
         throw FileError(path, sp + ".shapes." + name, "expected a path string");
-      ScanMesh shape = readReferenced(path, sp + ".shapes." + name,
-                                      resolve(path, file.get<std::string>()), readScan);
+      // Only the vertices: the neutral's triangles are the actor's (validateActor checks
+      // the counts), so the shapes' are not copied.
+      VertexMatrix shape = readReferenced(
+          path, sp + ".shapes." + name, resolve(path, file.get<std::string>()), files, readScan,
+          [](ScanMesh& scan) -> VertexMatrix& { return scan.vertices; });
       scans.shapeNames.push_back(name);
-      scans.shapes.push_back(std::move(shape.vertices));
+      scans.shapes.push_back(std::move(shape));
     }
     actor.scans = std::move(scans);
   }
@@ -131,7 +264,7 @@ Actor readActor(const Json& a, const fs::path& path, const std::string& place,
         continue;  // truth of a take that is not analysed (e.g. the basis take)
       actor.truth[t - takeNames.begin()] =
           readReferenced(path, where + ".truth." + it.key(),
-                         resolve(path, it.value().get<std::string>()), readWeightsCsv);
+                         resolve(path, it.value().get<std::string>()), files, readWeightsCsv);
     }
   }
 
@@ -145,9 +278,10 @@ Actor readActor(const Json& a, const fs::path& path, const std::string& place,
 
 }  // namespace
 
-Study readStudy(const fs::path& path, const Progress* progress) {
+Study readStudy(const fs::path& path, const Progress* progress, int threads) {
   const Json j = json_util::readJsonFile(path);
   json_util::requireFormat(j, path, "markerlab-study");
+  FileCache files(j, path, threads, progress);
   const Json& actors = json_util::field(j, "actors", path, "");
   if (!actors.is_array() || actors.empty())
     throw FileError(path, "actors", "expected a non-empty array of actors");
@@ -157,7 +291,7 @@ Study readStudy(const fs::path& path, const Progress* progress) {
   for (std::size_t i = 0; i < actors.size(); ++i) {
     const std::string place = "actors[" + std::to_string(i) + "]";
     if (!actors[i].is_object()) throw FileError(path, place, "expected an object");
-    study.actors.push_back(readActor(actors[i], path, place, progress));
+    study.actors.push_back(readActor(actors[i], path, place, files, progress));
     if (!names.insert(study.actors.back().name).second)
       throw FileError(path, place, "actor name '" + study.actors.back().name + "' appears twice");
   }

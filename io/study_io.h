@@ -11,8 +11,11 @@ namespace markerlab {
 // Loads everything the study names and validates it (layout, basis frames inside the basis
 // take, scans matching basis shapes and the neutral's vertex count, layout markers in every
 // take). Faults are FileErrors naming the file (the study or the file it points to) and the
-// culprit.
-Study readStudy(const std::filesystem::path& path, const Progress* progress = nullptr);
+// culprit. The takes, scans and truth tables are read on up to `threads` threads (<= 0: all
+// hardware threads), each distinct file once however many actors name it; the study, and the
+// fault reported (the first in study order), are the same whatever the thread count.
+Study readStudy(const std::filesystem::path& path, const Progress* progress = nullptr,
+                int threads = 0);
 
 // Writes a study that lives in memory (the built-in demo) as files under `folder`:
 // folder/<study name>.study.json, and per actor <actor>/layout.json, <actor>/scans/*.obj,

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <system_error>
 
 #include "file_error.h"
@@ -20,7 +19,18 @@ std::string readTextFile(const fs::path& path, const std::string& kind) {
   if (fs::is_directory(path, ec)) throw FileError(path, "", "is a folder, not a " + kind + " file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // In one read where the size is known (a character at a time through an iterator costs
+  // more than parsing the text), then whatever is left: a file that grew, or one whose size
+  // the file system does not know.
+  std::string text;
+  if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > 0) {
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), static_cast<std::streamsize>(size));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  char buffer[1 << 14];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw FileError(path, "", "read failed");
   return text;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Bit-for-bit equality of doubles and Eigen matrices (NaN equal to the same NaN, 0 and -0
-// told apart): what "results never change" means in the tests of an optimisation.
+// Bit-for-bit equality of doubles and Eigen matrices of any scalar (NaN equal to the same NaN, 0
+// and -0 told apart): what "results never change" means in the tests of an optimisation.
 #include <cstring>
 
 namespace markerlab::test {
@@ -12,7 +12,7 @@ inline bool sameBits(double a, double b) {
 template <typename A, typename B>
 bool sameBits(const A& a, const B& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+         std::memcmp(a.data(), b.data(), sizeof(*a.data()) * a.size()) == 0;
 }
 
 }  // namespace markerlab::test

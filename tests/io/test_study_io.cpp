@@ -13,7 +13,9 @@
 #include "io/file_error.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
+#include "io/scan_io.h"
 #include "io/study_io.h"
+#include "same_bits.h"
 
 using namespace markerlab;
 namespace fs = std::filesystem;
@@ -163,6 +165,134 @@ TEST_F(StudyFiles, LayoutFaultsNameTheLayoutFileAndTheMarker) {
                          "\"face\", found \"eye\""))
         << e.what();
   }
+}
+
+namespace {
+
+// An actor's "scans" field; shared by all three actors with the defaults.
+std::string scans(const std::string& neutral = "neutral.obj",
+                  const std::string& open = R"("open.obj")",
+                  const std::string& smile = "smile.obj") {
+  return R"("scans": {"neutral": ")" + neutral + R"(", "shapes": {"open": )" + open +
+         R"(, "smile": ")" + smile + R"("}})";
+}
+const std::string kScans = scans();
+
+// Three actors naming the same scans, takes and truth (the virtual study shares its
+// ICT-FaceKit scans so): each file is read once and every actor gets the same data as a
+// study of its own would, on any thread count.
+class SharedStudyFiles : public StudyFiles {
+ protected:
+  // Actors A, B, C (the last two as given), or A alone.
+  fs::path sharedStudy(const std::string& actorB = kScans, const std::string& actorC = kScans,
+                       bool onlyA = false) {
+    const std::string rest = R"(, "layout": "a.layout.json",
+       "basis": {"take": "calibration.csv", "neutral_frame": 0, "frames": {"open": 3, "smile": 7}},
+       "takes": ["performance.csv"], "truth": {"performance.csv": "performance.weights.csv"}})";
+    std::string text = R"({"format": "markerlab-study", "version": 1, "actors": [)";
+    text += R"({"name": "A", )" + kScans + rest;
+    if (!onlyA) {
+      text += R"(, {"name": "B", )" + actorB + rest;
+      text += R"(, {"name": "C", )" + actorC + rest;
+    }
+    return write(onlyA ? "alone.study.json" : "shared.study.json", text + "]}");
+  }
+  void SetUp() override {
+    StudyFiles::SetUp();
+    write("smile.obj", "v 0 0 0\nv 1 0.5 0\nv 0 1 0.25\nv 0 0 1\nf 1 2 3\nf 1 3 4\n");
+    std::string weights = "frame,open,smile\n";
+    for (int f = 0; f < 10; ++f)
+      weights += std::to_string(f) + ",0.1,0." + std::to_string(f) + "\n";
+    write("performance.weights.csv", weights);
+  }
+  std::string errorOf(const fs::path& path, int threads) {
+    try {
+      readStudy(path, nullptr, threads);
+    } catch (const FileError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+using test::sameBits;
+
+void expectSameActor(const Actor& x, const Actor& y) {
+  ASSERT_TRUE(x.scans && y.scans && x.basisTake && y.basisTake);
+  EXPECT_TRUE(sameBits(x.scans->neutral, y.scans->neutral));
+  EXPECT_TRUE(sameBits(x.scans->triangles, y.scans->triangles));
+  EXPECT_EQ(x.scans->shapeNames, y.scans->shapeNames);
+  ASSERT_EQ(x.scans->shapes.size(), y.scans->shapes.size());
+  for (std::size_t s = 0; s < x.scans->shapes.size(); ++s)
+    EXPECT_TRUE(sameBits(x.scans->shapes[s], y.scans->shapes[s])) << s;
+  EXPECT_EQ(x.scans->neutralSource, y.scans->neutralSource);
+  EXPECT_TRUE(sameBits(x.basisTake->positionsMm, y.basisTake->positionsMm));
+  ASSERT_EQ(x.takes.size(), y.takes.size());
+  for (std::size_t t = 0; t < x.takes.size(); ++t) {
+    EXPECT_TRUE(sameBits(x.takes[t].positionsMm, y.takes[t].positionsMm));
+    EXPECT_EQ(x.takes[t].markerNames, y.takes[t].markerNames);
+    EXPECT_EQ(x.takes[t].source, y.takes[t].source);
+  }
+  ASSERT_EQ(x.truth.size(), y.truth.size());
+  for (std::size_t t = 0; t < x.truth.size(); ++t) {
+    ASSERT_EQ(x.truth[t].has_value(), y.truth[t].has_value());
+    if (x.truth[t]) {
+      EXPECT_TRUE(sameBits(x.truth[t]->values, y.truth[t]->values));
+    }
+  }
+}
+
+}  // namespace
+
+TEST_F(SharedStudyFiles, ActorsSharingFilesGetTheSameDataOnAnyThreadCount) {
+  const Study alone = readStudy(sharedStudy(kScans, kScans, true), nullptr, 1);
+  const ScanMesh smile = readScan(dir_ / "smile.obj");
+  for (int threads : {1, 2, 3, 8}) {
+    const Study s = readStudy(sharedStudy(), nullptr, threads);
+    ASSERT_EQ(s.actors.size(), 3u);
+    for (const Actor& a : s.actors) {
+      expectSameActor(a, alone.actors.at(0));
+      ASSERT_TRUE(a.truth.at(0).has_value());
+      EXPECT_EQ(a.truth[0]->frames.size(), 10u);
+      EXPECT_TRUE(sameBits(a.scans->shapes.at(1), smile.vertices));
+    }
+  }
+}
+
+TEST_F(SharedStudyFiles, TheFirstFaultInStudyOrderIsReportedOnAnyThreadCount) {
+  // B and C both name broken scans, C's read (and failing) first on a second thread perhaps:
+  // B's comes first in the study, so B's is the message.
+  write("bad_b.obj", "v 0 0 0\nv 1 0 x\n");
+  write("bad_c.obj", "v 0 0 0\nf 1 2 3\n");
+  const fs::path path =
+      sharedStudy(scans("neutral.obj", R"("open.obj")", "bad_b.obj"), scans("bad_c.obj"));
+  const std::string expected =
+      (dir_ / "bad_b.obj").string() + ": line 2: expected 'v x y z' with finite numbers, found 'x'";
+  for (int threads : {1, 2, 3, 8}) EXPECT_EQ(errorOf(path, threads), expected) << threads;
+
+  // A fault in the study itself before the broken file (B's shape path) still wins, even
+  // though the file was read (and failed) ahead of the study's checks.
+  const fs::path studyFirst = sharedStudy(scans("neutral.obj", "5"), scans("bad_c.obj"));
+  const std::string first = errorOf(studyFirst, 1);
+  EXPECT_EQ(first, (dir_ / "shared.study.json").string() +
+                       ": actors[1] ('B').scans.shapes.open: expected a path string");
+  for (int threads : {2, 8}) EXPECT_EQ(errorOf(studyFirst, threads), first) << threads;
+
+  // A broken file two actors share: the message of its first place.
+  write("smile.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 9\n");
+  const std::string shared = errorOf(sharedStudy(), 1);
+  EXPECT_EQ(shared, (dir_ / "smile.obj").string() +
+                        ": line 5: vertex index 9 out of range: the file has 4 vertices");
+  for (int threads : {2, 8}) EXPECT_EQ(errorOf(sharedStudy(), threads), shared) << threads;
+
+  // A missing file is named by the study's field, as without the reading ahead.
+  fs::remove(dir_ / "bad_c.obj");
+  write("smile.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n");
+  const fs::path missing = sharedStudy(kScans, scans("bad_c.obj"));
+  for (int threads : {1, 2})
+    EXPECT_NE(errorOf(missing, threads).find("actors[2] ('C').scans.neutral: names"),
+              std::string::npos)
+        << errorOf(missing, threads);
 }
 
 TEST(StudyRoundTrip, TheDemoStudyWrittenAndReadBackIsTheSameStudy) {
