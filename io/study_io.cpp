@@ -54,9 +54,14 @@ class FileCache {
           case Kind::Take:
             file.content = readTake(file.path);
             break;
-          case Kind::Scan:
-            file.content = readScan(file.path);
+          case Kind::Scan: {
+            ScanMesh scan = readScan(file.path);
+            // Only a neutral's triangles are kept (by the actor); a shape's go at once
+            // rather than wait, with the shape, for the last actor that names it.
+            if (!file.neutral) scan.triangles.resize(0, 3);
+            file.content = std::move(scan);
             break;
+          }
           case Kind::Weights:
             file.content = readWeightsCsv(file.path);
             break;
@@ -102,7 +107,8 @@ class FileCache {
   struct File {
     Kind kind;
     fs::path path;
-    int uses = 0;  // places of the study that name it
+    int uses = 0;          // places of the study that name it
+    bool neutral = false;  // a scan named as some actor's neutral
     std::variant<std::monostate, Take, ScanMesh, WeightTable> content;
     std::exception_ptr error;
   };
@@ -117,12 +123,13 @@ class FileCache {
       return Kind::Weights;
   }
 
-  void add(Kind kind, const fs::path& studyPath, const Json& relative) {
+  void add(Kind kind, const fs::path& studyPath, const Json& relative, bool neutral = false) {
     if (!relative.is_string()) return;
     const fs::path path = resolve(studyPath, relative.get<std::string>());
     const auto [it, added] = index_.emplace(std::pair{kind, path.string()}, files_.size());
-    if (added) files_.push_back({kind, path, 0, {}, nullptr});
+    if (added) files_.push_back({kind, path, 0, false, {}, nullptr});
     ++files_[it->second].uses;
+    files_[it->second].neutral |= neutral;
   }
 
   // The files readActor reads, in its order (and only those: truth of a take the actor does
@@ -139,7 +146,7 @@ class FileCache {
       add(Kind::Take, studyPath, a["basis"]["take"]);
     if (a.contains("scans") && a["scans"].is_object()) {
       const Json& scans = a["scans"];
-      if (scans.contains("neutral")) add(Kind::Scan, studyPath, scans["neutral"]);
+      if (scans.contains("neutral")) add(Kind::Scan, studyPath, scans["neutral"], true);
       if (scans.contains("shapes") && scans["shapes"].is_object())
         for (const Json& shape : scans["shapes"]) add(Kind::Scan, studyPath, shape);
     }

@@ -257,6 +257,14 @@ TEST_F(SharedStudyFiles, ActorsSharingFilesGetTheSameDataOnAnyThreadCount) {
       EXPECT_TRUE(sameBits(a.scans->shapes.at(1), smile.vertices));
     }
   }
+  // A file that is one actor's shape and another's neutral keeps its triangles for the latter.
+  write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 4\nf 2 3 4\nf 1 3 4\n");
+  const ScanMesh open = readScan(dir_ / "open.obj");
+  const Study s = readStudy(sharedStudy(kScans, scans("open.obj")), nullptr, 2);
+  EXPECT_TRUE(sameBits(s.actors.at(2).scans->triangles, open.triangles));
+  EXPECT_TRUE(sameBits(s.actors.at(2).scans->neutral, open.vertices));
+  EXPECT_TRUE(sameBits(s.actors.at(0).scans->shapes.at(0), open.vertices));
+  EXPECT_EQ(s.actors.at(0).scans->triangles.rows(), 2);
 }
 
 TEST_F(SharedStudyFiles, TheFirstFaultInStudyOrderIsReportedOnAnyThreadCount) {
