@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/random.h"
@@ -41,6 +42,48 @@ Eigen::VectorXd straightforwardSystem(const WeightSolver& solver, const std::vec
       c.noalias() += solver.basis().row(3 * m + a).transpose() * d[3 * m + a];
   }
   return c;
+}
+
+// The frame's weights the straightforward way, in `mode`: the set's Gram rebuilt, the system
+// of straightforwardSystem, a fresh factorisation (none) or a fresh BoxQpSolver carrying the
+// warm start wRef, stateRef (bounded, nonneg). False if the solve hit its iteration cap.
+bool straightforwardWeights(const WeightSolver& solver, const std::vector<int>& set,
+                            const Eigen::VectorXd& d, Eigen::VectorXd& wRef,
+                            std::vector<signed char>& stateRef) {
+  const int shapes = solver.shapeCount();
+  Eigen::MatrixXd h = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
+  for (int m : set) h += solver.markerGram(m);
+  const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
+  if (solver.mode() == SolverMode::Unconstrained) {
+    if (!choleskyInPlace(h, shapes)) return false;
+    wRef = c;
+    choleskySolveInPlace(h, shapes, wRef.data());
+    return true;
+  }
+  BoxQpSolver fresh(shapes);
+  return fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef) > 0;
+}
+
+// `frames` frames of displacements(f) through one SetWeightSolver (the warm start carried)
+// and straightforwardWeights, compared bit for bit; adds the set solver's iterations.
+void expectStraightforwardWeights(const WeightSolver& solver, const std::vector<int>& set,
+                                  int frames,
+                                  const std::function<Eigen::VectorXd(int)>& displacements,
+                                  long long* iterations = nullptr) {
+  const int shapes = solver.shapeCount();
+  SetWeightSolver sequence(solver, set);
+  Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes), w(shapes);
+  std::vector<signed char> stateRef(shapes, solver.mode() == SolverMode::Unconstrained ? 0 : -1);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::VectorXd d = displacements(f);
+    sequence.solve(d.data(), w.data());
+    ASSERT_TRUE(straightforwardWeights(solver, set, d, wRef, stateRef));
+    for (int s = 0; s < shapes; ++s)
+      ASSERT_EQ(w[s], wRef[s]) << toString(solver.mode()) << ", " << set.size()
+                               << " markers, frame " << f << " shape " << s;
+  }
+  EXPECT_EQ(sequence.nonConverged(), 0);
+  if (iterations) *iterations += sequence.iterations();
 }
 
 }  // namespace
@@ -182,11 +225,7 @@ TEST(SolverFast, SetSolverMatchesFreshSolvesInEveryModeWithGapRuns) {
       const WeightSolver solver(basis, mode);
       std::vector<int> set;
       for (int m = 0; m < markers; m += 2) set.push_back(m);
-      SetWeightSolver sequence(solver, set);
-      Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes);
-      std::vector<signed char> stateRef(shapes, mode == SolverMode::Unconstrained ? 0 : -1);
-      Eigen::VectorXd w(shapes);
-      for (int f = 0; f < 240; ++f) {
+      expectStraightforwardWeights(solver, set, 240, [&](int f) {
         Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
         for (int s = 0; s < shapes; s += 3) truth[s] = 0.5 + 0.6 * std::sin(0.04 * f + s);
         Eigen::VectorXd d = solver.basis() * truth;
@@ -195,20 +234,55 @@ TEST(SolverFast, SetSolverMatchesFreshSolvesInEveryModeWithGapRuns) {
         if (f >= 40 && f < 90) d.segment<3>(3 * 4).setConstant(nan);        // a long gap
         if (f >= 60 && f < 70) d.segment<3>(3 * 10).setConstant(nan);       // overlapping it
         if (f % 11 == 5) d.segment<3>(3 * (f % markers)).setConstant(nan);  // isolated gaps
-        sequence.solve(d.data(), w.data());
-        Eigen::MatrixXd h = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
-        for (int m : set) h += solver.markerGram(m);
-        const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
-        if (mode == SolverMode::Unconstrained) {
-          ASSERT_TRUE(choleskyInPlace(h, shapes));
-          wRef = c;
-          choleskySolveInPlace(h, shapes, wRef.data());
-        } else {
-          BoxQpSolver fresh(shapes);
-          fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef);
-        }
-        for (int s = 0; s < shapes; ++s)
-          ASSERT_EQ(w[s], wRef[s]) << toString(mode) << " frame " << f << " shape " << s;
+        return d;
+      });
+    }
+  }
+}
+
+// The small, nearly flat sets of the evaluation (4 to 7 markers: 12 to 21 equations against
+// 50 shapes, curvature the ridge alone in most directions), where block pivoting cycles and
+// the active-set method finishes (about one frame in seven here, as on the virtual study):
+// the set solver against a fresh straightforward solve per frame in every mode, with a run
+// of gaps, isolated gaps (together they leave 2 of 4 markers), and a jump in the performance
+// that changes many weights at once.
+TEST(SolverFast, SetSolverMatchesFreshSolvesOnNearlyFlatSmallSets) {
+  for (SimdPath path : paths()) {
+    const ScopedSimdPath scoped(path);
+    SCOPED_TRACE(toString(path));
+    Random random(23);
+    const int markers = 40, shapes = 50;
+    // Shapes in groups of close relatives (as left/right and neighbouring blendshapes are):
+    // few well-determined directions, many flat ones.
+    const Eigen::MatrixXd common = randomBasis(markers, 6, random);
+    Eigen::MatrixXd basis = 0.05 * randomBasis(markers, shapes, random);
+    for (int s = 0; s < shapes; ++s) basis.col(s) += common.col(s % 6);
+    const std::vector<std::vector<int>> sets = {
+        {3, 17, 29, 38}, {0, 9, 14, 22, 31}, {1, 5, 8, 19, 26, 33, 39}};
+    for (SolverMode mode :
+         {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
+      const WeightSolver solver(basis, mode);
+      long long iterations = 0, frames = 0;
+      for (const std::vector<int>& set : sets) {
+        expectStraightforwardWeights(
+            solver, set, 120,
+            [&](int f) {
+              Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
+              for (int s = 0; s < shapes; s += 2) truth[s] = 0.1 + 0.3 * std::sin(0.07 * f + s);
+              if (f >= 60 && f < 64) truth = truth.reverse().eval();  // a jump
+              Eigen::VectorXd d = solver.basis() * truth;
+              for (int i = 0; i < d.size(); ++i) d[i] += 0.1 * random.normal();
+              const double nan = std::numeric_limits<double>::quiet_NaN();
+              if (f >= 20 && f < 35) d.segment<3>(3 * set.front()).setConstant(nan);  // a run
+              if (f % 13 == 6) d.segment<3>(3 * set.back()).setConstant(nan);  // isolated gaps
+              return d;
+            },
+            &iterations);
+        frames += 120;
+      }
+      // Many steps per frame (pivoting alone ends most frames of a take in one or two).
+      if (mode != SolverMode::Unconstrained) {
+        EXPECT_GT(iterations, 3 * frames) << toString(mode);  // 9.8 bounded, 3.7 nonneg
       }
     }
   }
