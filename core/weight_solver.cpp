@@ -86,6 +86,14 @@ template <int L>
   for (; i < n; ++i) y[i] += x[i] * a;
 }
 
+// y /= a: a division is correctly rounded, so each lane is the scalar quotient.
+template <int L>
+[[gnu::always_inline]] inline void divideBy(double* y, double a, int n) {
+  int i = 0;
+  for (; i + L <= n; i += L) MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) / a;
+  for (; i < n; ++i) y[i] /= a;
+}
+
 // y += |x| a (a >= 0): the absolute value by clearing the sign bit, as std::abs.
 template <int L>
 [[gnu::always_inline]] inline void addAbsScaled(double* y, const double* x, double a, int n) {
@@ -123,7 +131,7 @@ template <int L>
     if (!(d > 0.0)) return false;
     const double root = std::sqrt(d);
     uk[k] = root;
-    for (int i = k + 1; i < n; ++i) uk[i] /= root;
+    divideBy<L>(uk + k + 1, root, n - k - 1);
     for (int j = k + 1; j < n; ++j)
       subtractScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, uk + j, uk[j], n - j);
   }
