@@ -116,9 +116,21 @@ template <int L>
 // and choleskyInPlace's sums can run across i instead of along k: every entry still receives
 // its terms one at a time in the order k = 0, 1, ..., so it is rounded exactly as there, but
 // the entries of a row are independent and go through the vector unit L at a time.
+// U^T y = b in place: y_k = (b_k - sum_{l<k} U(l, k) y_l) / U(k, k), the terms of each b_i
+// subtracted in the order l = 0, 1, ... as in choleskySolveInPlace, as soon as y_l is known.
+// Row k of U is all it reads, so it can run as soon as that row is final.
+template <int L>
+[[gnu::always_inline]] inline void forwardStep(const double* uk, int k, int n, double* b) {
+  b[k] /= uk[k];
+  subtractScaled<L>(b + k + 1, uk + k + 1, b[k], n - k - 1);
+}
+
+// With b (not null), the forward solve U^T y = b runs along: step k right after row k of U
+// is made, the same operations on b in the same order as choleskySolveRowsImpl's, so that
+// its dependency chain overlaps the factorisation's work.
 template <int L>
 [[gnu::always_inline]] inline bool choleskyRowsImpl(const Eigen::MatrixXd& a, const int* indices,
-                                                    int n, double* u) {
+                                                    int n, double* u, double* b) {
   for (int j = 0; j < n; ++j) {
     double* uj = u + static_cast<std::ptrdiff_t>(j) * n;
     // The upper triangle, as choleskyInPlace reads it (a need not be exactly symmetric).
@@ -132,28 +144,27 @@ template <int L>
     const double root = std::sqrt(d);
     uk[k] = root;
     divideBy<L>(uk + k + 1, root, n - k - 1);
+    if (b) forwardStep<L>(uk, k, n, b);
     for (int j = k + 1; j < n; ++j)
       subtractScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, uk + j, uk[j], n - j);
   }
   return true;
 }
 
-template <int L>
-[[gnu::always_inline]] inline void choleskySolveRowsImpl(const double* u, int n, double* b) {
-  // U^T y = b: y_i = (b_i - sum_{k<i} U(k, i) y_k) / U(i, i), the terms of each b_i subtracted
-  // in the order k = 0, 1, ... as in choleskySolveInPlace, as soon as y_k is known.
-  for (int k = 0; k < n; ++k) {
-    const double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
-    b[k] /= uk[k];
-    subtractScaled<L>(b + k + 1, uk + k + 1, b[k], n - k - 1);
-  }
-  // U x = y: x_i = (y_i - sum_{k>i} U(i, k) x_k) / U(i, i), along row i as there.
+// U x = y: x_i = (y_i - sum_{k>i} U(i, k) x_k) / U(i, i), along row i as there.
+inline void backwardSolveRows(const double* u, int n, double* b) {
   for (int i = n - 1; i >= 0; --i) {
     const double* ui = u + static_cast<std::ptrdiff_t>(i) * n;
     double s = b[i];
     for (int k = i + 1; k < n; ++k) s -= ui[k] * b[k];
     b[i] = s / ui[i];
   }
+}
+
+template <int L>
+[[gnu::always_inline]] inline void choleskySolveRowsImpl(const double* u, int n, double* b) {
+  for (int k = 0; k < n; ++k) forwardStep<L>(u + static_cast<std::ptrdiff_t>(k) * n, k, n, b);
+  backwardSolveRows(u, n, b);
 }
 
 // g = sum_j H(., j) z_j and e = sum_j |H(., j)| |z_j| over the j with z_j != 0, column by
@@ -171,8 +182,8 @@ template <int L>
   }
 }
 
-bool choleskyRowsSse2(const Eigen::MatrixXd& a, const int* indices, int n, double* u) {
-  return choleskyRowsImpl<2>(a, indices, n, u);
+bool choleskyRowsSse2(const Eigen::MatrixXd& a, const int* indices, int n, double* u, double* b) {
+  return choleskyRowsImpl<2>(a, indices, n, u, b);
 }
 void choleskySolveRowsSse2(const double* u, int n, double* b) {
   choleskySolveRowsImpl<2>(u, n, b);
@@ -189,8 +200,8 @@ void addScaledSse2(double* y, const double* x, double a, int n) {
 
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
 MARKERLAB_TARGET_AVX2 bool choleskyRowsAvx2(const Eigen::MatrixXd& a, const int* indices, int n,
-                                            double* u) {
-  return choleskyRowsImpl<4>(a, indices, n, u);
+                                            double* u, double* b) {
+  return choleskyRowsImpl<4>(a, indices, n, u, b);
 }
 MARKERLAB_TARGET_AVX2 void choleskySolveRowsAvx2(const double* u, int n, double* b) {
   choleskySolveRowsImpl<4>(u, n, b);
@@ -219,11 +230,21 @@ bool useAvx2() {
 
 }  // namespace
 
-bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u) {
+namespace {
+
+// choleskyRowsOf, and with b (not null) the forward half of choleskySolveRows on b.
+bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
+                         double* b) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
-  if (useAvx2()) return choleskyRowsAvx2(a, indices, n, u);
+  if (useAvx2()) return choleskyRowsAvx2(a, indices, n, u, b);
 #endif
-  return choleskyRowsSse2(a, indices, n, u);
+  return choleskyRowsSse2(a, indices, n, u, b);
+}
+
+}  // namespace
+
+bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u) {
+  return choleskyRowsForward(a, indices, n, u, nullptr);
 }
 
 void choleskySolveRows(const double* u, int n, double* b) {
@@ -354,13 +375,15 @@ bool BoxQpSolver::solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* 
       factorRows_.resize(static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf));
       entry = factorRows_.data();
     }
-    if (!choleskyRowsOf(H, free_.data(), nf, entry)) {
+    // The forward solve along with the factorisation, then the backward one.
+    if (!choleskyRowsForward(H, free_.data(), nf, entry, rhs_.data())) {
       if (cache) cache->clear();  // no half-made entry stays behind
       return false;
     }
-    factor = entry;
+    backwardSolveRows(entry, nf, rhs_.data());
+  } else {
+    choleskySolveRows(factor, nf, rhs_.data());
   }
-  choleskySolveRows(factor, nf, rhs_.data());
   for (int a = 0; a < nf; ++a) z_[free_[a]] = rhs_[a];
   return true;
 }
