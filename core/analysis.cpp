@@ -280,7 +280,10 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   std::vector<FrameMatrix> filled;
   long complete = 0;
   for (auto& t : takes) {
-    FrameMatrix f = t.face;
+    // The stabilised face block is not needed after this (the weights were solved from the
+    // displacements): the gaps are filled in it rather than in a copy, which at 100k frames
+    // is 160 MB per take.
+    FrameMatrix f = std::move(t.face);
     out.samplesFilled += fillShortGaps(f, parameters.maxGapFrames);
     for (int r = 0; r < f.rows(); ++r) {
       if (!t.stabilised.frameValid[r]) continue;
@@ -299,6 +302,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
         if (takes[t].stabilised.frameValid[r] && filled[t].row(r).allFinite())
           samples.row(row++) = filled[t].row(r);
   }
+  filled = {};
   out.framesUsed = static_cast<int>(complete);
   if (complete < 2)
     throw InputError("actor '" + actor.name + "': only " + std::to_string(complete) +
@@ -351,7 +355,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
       sets.push_back(&p.faceMarkers);
   std::vector<double> setError(sets.size());
   std::vector<int> setNotConverged(sets.size(), 0);
-  const FrameMatrix completeFace = samples;                  // for the reconstruction metric
+  const FrameMatrix& completeFace = samples;                 // for the reconstruction metric
   const int referenceNotConverged = out.solverNotConverged;  // the complete set's solves
   parallelFor(0, static_cast<int>(sets.size()), parameters.pfa.threads, [&](int s) {
     if (progress) progress->throwIfCancelled();
