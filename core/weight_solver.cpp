@@ -228,10 +228,6 @@ bool useAvx2() {
 #endif
 }
 
-}  // namespace
-
-namespace {
-
 // choleskyRowsOf, and with b (not null) the forward half of choleskySolveRows on b.
 bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
                          double* b) {
