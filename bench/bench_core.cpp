@@ -65,6 +65,23 @@ double pathSpeedup(SimdPath slower, SimdPath faster, Run run) {
   return slow / fast;
 }
 
+// The CPU-time ratio of `slower` against `faster` in this run, the fastest of five alternating
+// passes each.
+template <typename Slower, typename Faster>
+double speedup(Slower slower, Faster faster) {
+  double slow = 1e300, fast = 1e300;
+  for (int pass = 0; pass < 5; ++pass) {
+    const double t0 = threadSeconds();
+    slower();
+    const double t1 = threadSeconds();
+    faster();
+    const double t2 = threadSeconds();
+    slow = std::min(slow, t1 - t0);
+    fast = std::min(fast, t2 - t1);
+  }
+  return slow / fast;
+}
+
 template <typename Run>
 double avx2OverSse2(Run run) {
   return pathSpeedup(SimdPath::Sse2, SimdPath::Avx2, run);
@@ -153,8 +170,9 @@ BENCHMARK(pfaRestartBench)
     ->ArgsProduct({{4, 10}, {5, 20, 60}})
     ->Unit(benchmark::kMicrosecond);
 
-// One frame of `markers` markers x 50 shapes, per solver mode, solved in sequence as in a
-// take (warm start from the previous frame). Items = frames.
+// The frames of a take of `markers` markers x 50 shapes, per solver mode, solved as the
+// analysis solves them: SetWeightSolver::solveFrames over the take (warm start from frame to
+// frame, and from the last frame to the first of the next pass). Items = frames.
 void weightSolve(benchmark::State& state) {
   const auto mode = static_cast<SolverMode>(state.range(0));
   const int markers = static_cast<int>(state.range(1)), shapes = 50;
@@ -169,58 +187,61 @@ void weightSolve(benchmark::State& state) {
   // A smooth performance with a few active shapes and noise.
   const int frames = 256;
   std::vector<Eigen::VectorXd> displacements;
+  RowMajorMatrix take(frames, 3 * markers);
   for (int f = 0; f < frames; ++f) {
     Eigen::VectorXd w = Eigen::VectorXd::Zero(shapes);
     for (int s = 0; s < shapes; s += 7) w[s] = 0.5 + 0.5 * std::sin(0.05 * f + s);
     Eigen::VectorXd d = basis * w;
     for (int i = 0; i < d.size(); ++i) d[i] += 0.2 * random.normal();
     displacements.push_back(d);
+    take.row(f) = d.transpose();
   }
-  Eigen::VectorXd w(shapes);
-  int f = 0;
+  const std::vector<char> valid(frames, 1);
+  RowMajorMatrix weights;
   for (auto _ : state) {
-    set.solve(displacements[f].data(), w.data());
-    benchmark::DoNotOptimize(w.data());
-    f = (f + 1) % frames;
+    set.solveFrames(take, valid, weights);
+    benchmark::DoNotOptimize(weights.data());
   }
-  state.SetItemsProcessed(state.iterations());
+  state.SetItemsProcessed(state.iterations() * frames);
   state.SetLabel(toString(mode));
-  state.counters["avx2_x"] = avx2OverSse2([&] {
-    for (int g = 0; g < frames; ++g) {
-      set.solve(displacements[g].data(), w.data());
-      benchmark::DoNotOptimize(w.data());
-    }
-  });
-  // The ratio against the straightforward solve of the same frames in the same run (thread
-  // CPU time): B^T d by Eigen's row products, a fresh factorisation at every step
-  // (BoxQpSolver without a cache), the warm start carried from frame to frame. The set
-  // solver goes on from where the loop above left it, as in a long take.
+  auto take256 = [&] {
+    set.solveFrames(take, valid, weights);
+    benchmark::DoNotOptimize(weights.data());
+  };
+  state.counters["avx2_x"] = avx2OverSse2(take256);
+  state.counters["avx512_x"] = pathSpeedup(SimdPath::Avx2, SimdPath::Avx512, take256);
+  // The ratio against SetWeightSolver::solve frame by frame in the same run: what solving the
+  // frames in blocks buys.
+  Eigen::VectorXd w(shapes);
+  state.counters["x_vs_frame"] = speedup(
+      [&] {
+        for (int g = 0; g < frames; ++g) {
+          set.solve(displacements[g].data(), w.data());
+          benchmark::DoNotOptimize(w.data());
+        }
+      },
+      take256);
+  // The ratio against the straightforward solve of the same frames in the same run: B^T d by
+  // Eigen's row products, a fresh factorisation at every step (BoxQpSolver without a cache),
+  // the warm start carried from frame to frame. The set solver goes on from where the loop
+  // above left it, as in a long take.
   if (mode == SolverMode::Unconstrained) return;
   Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
   for (int m : all) gram += solver.markerGram(m);
   BoxQpSolver plain(shapes);
   Eigen::VectorXd wPlain = Eigen::VectorXd::Zero(shapes), c(shapes);
   std::vector<signed char> statePlain(shapes, -1);
-  double plainSeconds = 1e300, fastSeconds = 1e300;  // the fastest of alternating passes
-  for (int pass = 0; pass < 5; ++pass) {
-    const double t0 = threadSeconds();
-    for (int g = 0; g < frames; ++g) {
-      c.setZero();
-      for (int r = 0; r < basis.rows(); ++r)
-        c.noalias() += solver.basis().row(r).transpose() * displacements[g][r];
-      plain.solve(gram, c, solver.lowerBound(), solver.upperBound(), wPlain, statePlain);
-      benchmark::DoNotOptimize(wPlain.data());
-    }
-    const double t1 = threadSeconds();
-    for (int g = 0; g < frames; ++g) {
-      set.solve(displacements[g].data(), w.data());
-      benchmark::DoNotOptimize(w.data());
-    }
-    const double t2 = threadSeconds();
-    plainSeconds = std::min(plainSeconds, t1 - t0);
-    fastSeconds = std::min(fastSeconds, t2 - t1);
-  }
-  state.counters["x_vs_plain"] = plainSeconds / fastSeconds;
+  state.counters["x_vs_plain"] = speedup(
+      [&] {
+        for (int g = 0; g < frames; ++g) {
+          c.setZero();
+          for (int r = 0; r < basis.rows(); ++r)
+            c.noalias() += solver.basis().row(r).transpose() * displacements[g][r];
+          plain.solve(gram, c, solver.lowerBound(), solver.upperBound(), wPlain, statePlain);
+          benchmark::DoNotOptimize(wPlain.data());
+        }
+      },
+      take256);
 }
 BENCHMARK(weightSolve)
     ->ArgNames({"mode", "markers"})

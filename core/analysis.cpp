@@ -129,19 +129,10 @@ Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& 
                                  const std::vector<char>& frameValid,
                                  const std::vector<int>& faceMarkers, int* notConverged) {
   SetWeightSolver set(solver, faceMarkers);
-  const int frames = static_cast<int>(displacementsMm.rows());
-  Eigen::MatrixXd out(frames, solver.shapeCount());
-  Eigen::VectorXd w(solver.shapeCount());
-  for (int f = 0; f < frames; ++f) {
-    if (!frameValid[f]) {
-      out.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
-      continue;
-    }
-    set.solve(displacementsMm.row(f).data(), w.data());
-    out.row(f) = w.transpose();
-  }
+  RowMajorMatrix weights;
+  set.solveFrames(displacementsMm, frameValid, weights);
   if (notConverged) *notConverged += set.nonConverged();
-  return out;
+  return weights;
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #include "weight_solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -217,6 +218,149 @@ MARKERLAB_TARGET_AVX2 void addScaledAvx2(double* y, const double* x, double a, i
   addScaled<4>(y, x, a, n);
 }
 #endif
+
+// Frames solved together (SetWeightSolver::solveFrames): B_S^T d of kFrameBlock frames at a
+// time, and in mode none the triangular solves too, with the frames as the vector lanes.
+// Each lane does what the one-frame kernels do for its frame, the same operations in the same
+// order, so it gets the same bits; what changes is that the frames' independent chains fill
+// the vector unit (the backward solve of one frame is a chain of about n^2 / 2 dependent
+// subtractions) and no vector has a tail. Blocks are kFrameBlock x (rows or shapes), a
+// frame's value of row r at r * kFrameBlock + lane.
+constexpr int kFrameBlock = 16;
+
+// c(j, .) = sum over `rows` in order of B(r, j) d(r, .), from +0: addScaled's sums of
+// SetWeightSolver::solve, c_j + B(r, j) d_r, a shape at a time. S shapes share each load of
+// the frames' row (S accumulators of kFrameBlock lanes stay in registers).
+template <int L, int S>
+[[gnu::always_inline]] inline void blockRightHandSides(const double* basis,
+                                                       std::ptrdiff_t basisRows, int j,
+                                                       const int* rows, int rowCount,
+                                                       const double* d, double* c) {
+  using Vec = typename simd::Lanes<L>::Vec;
+  constexpr int V = kFrameBlock / L;
+  Vec acc[S][V];
+#pragma GCC unroll 16
+  for (int s = 0; s < S; ++s)
+#pragma GCC unroll 16
+    for (int v = 0; v < V; ++v) acc[s][v] = Vec{};
+  const double* column = basis + static_cast<std::ptrdiff_t>(j) * basisRows;
+  for (int r = 0; r < rowCount; ++r) {
+    const double* dr = d + static_cast<std::ptrdiff_t>(r) * kFrameBlock;
+#pragma GCC unroll 16
+    for (int s = 0; s < S; ++s) {
+      const double b = column[s * basisRows + rows[r]];
+#pragma GCC unroll 16
+      for (int v = 0; v < V; ++v) acc[s][v] = acc[s][v] + b * MARKERLAB_LOAD(L, dr + v * L);
+    }
+  }
+#pragma GCC unroll 16
+  for (int s = 0; s < S; ++s)
+#pragma GCC unroll 16
+    for (int v = 0; v < V; ++v)
+      MARKERLAB_STORE(L, c + static_cast<std::ptrdiff_t>(j + s) * kFrameBlock + v * L) = acc[s][v];
+}
+
+template <int L>
+[[gnu::always_inline]] inline void blockRightHandSidesImpl(const double* basis,
+                                                           std::ptrdiff_t basisRows, int n,
+                                                           const int* rows, int rowCount,
+                                                           const double* d, double* c) {
+  // As many accumulators as leave registers for the loads: 16 of 32 on AVX-512, 8 of 16
+  // otherwise.
+  constexpr int S = L == 8 ? 8 : L == 4 ? 2 : 1;
+  int j = 0;
+  for (; j + S <= n; j += S) blockRightHandSides<L, S>(basis, basisRows, j, rows, rowCount, d, c);
+  if constexpr (S > 2)
+    for (; j + 2 <= n; j += 2) blockRightHandSides<L, 2>(basis, basisRows, j, rows, rowCount, d, c);
+  for (; j < n; ++j) blockRightHandSides<L, 1>(basis, basisRows, j, rows, rowCount, d, c);
+}
+
+// choleskySolveRowsImpl on every lane of c (n x kFrameBlock): U^T y = c by forwardStep's
+// operations (c_k / U(k, k), then c_i - y_k U(k, i)), then U x = y by backwardSolveRows' (each
+// x_i from c_i, its terms U(i, k) x_k subtracted in ascending k, divided by U(i, i)).
+template <int L>
+[[gnu::always_inline]] inline void blockSolveRowsImpl(const double* u, int n, double* c) {
+  using Vec = typename simd::Lanes<L>::Vec;
+  constexpr int V = kFrameBlock / L;
+  for (int k = 0; k < n; ++k) {
+    const double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
+    double* ck = c + static_cast<std::ptrdiff_t>(k) * kFrameBlock;
+    Vec y[V];
+#pragma GCC unroll 16
+    for (int v = 0; v < V; ++v) {
+      y[v] = MARKERLAB_LOAD(L, ck + v * L) / uk[k];
+      MARKERLAB_STORE(L, ck + v * L) = y[v];
+    }
+    for (int i = k + 1; i < n; ++i) {
+      double* ci = c + static_cast<std::ptrdiff_t>(i) * kFrameBlock;
+      const double a = uk[i];
+#pragma GCC unroll 16
+      for (int v = 0; v < V; ++v)
+        MARKERLAB_STORE(L, ci + v * L) = MARKERLAB_LOAD(L, ci + v * L) - y[v] * a;
+    }
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const double* ui = u + static_cast<std::ptrdiff_t>(i) * n;
+    double* ci = c + static_cast<std::ptrdiff_t>(i) * kFrameBlock;
+    Vec s[V];
+#pragma GCC unroll 16
+    for (int v = 0; v < V; ++v) s[v] = MARKERLAB_LOAD(L, ci + v * L);
+    for (int k = i + 1; k < n; ++k) {
+      const double* ck = c + static_cast<std::ptrdiff_t>(k) * kFrameBlock;
+      const double a = ui[k];
+#pragma GCC unroll 16
+      for (int v = 0; v < V; ++v) s[v] = s[v] - a * MARKERLAB_LOAD(L, ck + v * L);
+    }
+#pragma GCC unroll 16
+    for (int v = 0; v < V; ++v) MARKERLAB_STORE(L, ci + v * L) = s[v] / ui[i];
+  }
+}
+
+void blockRightHandSidesSse2(const double* basis, std::ptrdiff_t basisRows, int n, const int* rows,
+                             int rowCount, const double* d, double* c) {
+  blockRightHandSidesImpl<2>(basis, basisRows, n, rows, rowCount, d, c);
+}
+void blockSolveRowsSse2(const double* u, int n, double* c) {
+  blockSolveRowsImpl<2>(u, n, c);
+}
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+MARKERLAB_TARGET_AVX2 void blockRightHandSidesAvx2(const double* basis, std::ptrdiff_t basisRows,
+                                                   int n, const int* rows, int rowCount,
+                                                   const double* d, double* c) {
+  blockRightHandSidesImpl<4>(basis, basisRows, n, rows, rowCount, d, c);
+}
+MARKERLAB_TARGET_AVX2 void blockSolveRowsAvx2(const double* u, int n, double* c) {
+  blockSolveRowsImpl<4>(u, n, c);
+}
+MARKERLAB_TARGET_AVX512 void blockRightHandSidesAvx512(const double* basis,
+                                                       std::ptrdiff_t basisRows, int n,
+                                                       const int* rows, int rowCount,
+                                                       const double* d, double* c) {
+  blockRightHandSidesImpl<8>(basis, basisRows, n, rows, rowCount, d, c);
+}
+MARKERLAB_TARGET_AVX512 void blockSolveRowsAvx512(const double* u, int n, double* c) {
+  blockSolveRowsImpl<8>(u, n, c);
+}
+#endif
+
+void blockRightHandSides(const double* basis, std::ptrdiff_t basisRows, int n, const int* rows,
+                         int rowCount, const double* d, double* c) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (simdPath() == SimdPath::Avx512)
+    return blockRightHandSidesAvx512(basis, basisRows, n, rows, rowCount, d, c);
+  if (simdPath() == SimdPath::Avx2)
+    return blockRightHandSidesAvx2(basis, basisRows, n, rows, rowCount, d, c);
+#endif
+  blockRightHandSidesSse2(basis, basisRows, n, rows, rowCount, d, c);
+}
+
+void blockSolveRows(const double* u, int n, double* c) {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (simdPath() == SimdPath::Avx512) return blockSolveRowsAvx512(u, n, c);
+  if (simdPath() == SimdPath::Avx2) return blockSolveRowsAvx2(u, n, c);
+#endif
+  blockSolveRowsSse2(u, n, c);
+}
 
 // The AVX-512 path runs the solver's AVX2 kernels: its vectors are short (free sets of about
 // 27 variables), so eight lanes would mostly be the scalar tail.
@@ -565,6 +709,7 @@ WeightSolver::WeightSolver(Eigen::MatrixXd basisMm, SolverMode mode, double rela
     trace += markerGram_[m].trace();
   }
   ridge_ = relativeRidge * (n > 0 ? trace / n : 0.0);
+  basisFinite_ = basis_.allFinite();
   if (!(ridge_ > 0.0)) ridge_ = relativeRidge;  // a basis of zeros still gets a unique answer
 }
 
@@ -623,50 +768,139 @@ void SetWeightSolver::solve(const double* displacementMm, double* weights) {
     // c += B_r^T d_r, element by element as B^T d over rows in order, from contiguous rows.
     for (int a = 0; a < 3; ++a) addScaledAny(c_.data(), &basis(3 * m + a, 0), d[a], n);
   }
-  const Eigen::MatrixXd* h = &gramOfSet_;
-  FreeSetFactorCache* cache = cached_ ? &factorCache_ : nullptr;
-  const std::vector<double>* unconstrainedFactor = &unconstrainedFactor_;
-  if (!gaps_.empty()) {
-    if (!gapGramValid_ || gaps_ != gapMarkers_) {
-      // Removing the few gap markers from the precomputed Gram costs 3 rank-one updates each,
-      // far less than rebuilding it from the markers present.
-      h_ = gramOfSet_;
-      for (int m : gaps_) h_ -= solver_.markerGram(m);
-      gapMarkers_ = gaps_;
-      gapGramValid_ = true;
-      gapFactorCache_.clear();
-      if (solver_.mode() == SolverMode::Unconstrained)
-        gapUnconstrainedFactor_ = unconstrainedFactorOf(h_);
-    }
-    h = &h_;
-    cache = cached_ ? &gapFactorCache_ : nullptr;
-    unconstrainedFactor = &gapUnconstrainedFactor_;
+  solveSystem(weights);
+}
+
+void SetWeightSolver::selectSystem() {
+  system_ = &gramOfSet_;
+  systemCache_ = cached_ ? &factorCache_ : nullptr;
+  systemFactor_ = &unconstrainedFactor_;
+  if (gaps_.empty()) return;
+  if (!gapGramValid_ || gaps_ != gapMarkers_) {
+    // Removing the few gap markers from the precomputed Gram costs 3 rank-one updates each,
+    // far less than rebuilding it from the markers present.
+    h_ = gramOfSet_;
+    for (int m : gaps_) h_ -= solver_.markerGram(m);
+    gapMarkers_ = gaps_;
+    gapGramValid_ = true;
+    gapFactorCache_.clear();
+    if (solver_.mode() == SolverMode::Unconstrained)
+      gapUnconstrainedFactor_ = unconstrainedFactorOf(h_);
   }
+  system_ = &h_;
+  systemCache_ = cached_ ? &gapFactorCache_ : nullptr;
+  systemFactor_ = &gapUnconstrainedFactor_;
+}
+
+void SetWeightSolver::solveSystem(double* weights) {
+  const int n = solver_.shapeCount();
+  selectSystem();
   if (solver_.mode() == SolverMode::Unconstrained) {
     Eigen::Map<Eigen::VectorXd>(weights, n) = c_;
-    choleskySolveRows(unconstrainedFactor->data(), n, weights);
+    choleskySolveRows(systemFactor_->data(), n, weights);
     return;
   }
   const int iterations =
-      qp_.solve(*h, cache, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
+      qp_.solve(*system_, systemCache_, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
   if (iterations < 0) ++nonConverged_;
   iterations_ += iterations < 0 ? 0 : iterations;
   Eigen::Map<Eigen::VectorXd>(weights, n) = w_;
+}
+
+void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
+                                  const std::vector<char>& frameValid, RowMajorMatrix& weights) {
+  const int n = solver_.shapeCount();
+  const int frames = static_cast<int>(displacementsMm.rows());
+  weights.resize(frames, n);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!solver_.basisFinite()) {
+    // The blocks stand a gap's rows in as zeros, which adds nothing only to a finite basis.
+    for (int f = 0; f < frames; ++f) {
+      if (frameValid[f])
+        solve(displacementsMm.row(f).data(), weights.row(f).data());
+      else
+        weights.row(f).setConstant(nan);
+    }
+    return;
+  }
+  const int setSize = static_cast<int>(markers_.size());
+  std::vector<int> rows;
+  for (int m : markers_)
+    for (int a = 0; a < 3; ++a) rows.push_back(3 * m + a);
+  const int rowCount = static_cast<int>(rows.size());
+  blockFrames_.assign(static_cast<std::size_t>(rowCount) * kFrameBlock, 0.0);
+  blockSystems_.resize(static_cast<std::size_t>(n) * kFrameBlock);
+  int frameOfLane[kFrameBlock];
+  // The gaps of each lane's frame: laneGaps_[laneGapsBegin[l], laneGapsBegin[l + 1]).
+  int laneGapsBegin[kFrameBlock + 1];
+  int f = 0;
+  while (f < frames) {
+    int lanes = 0;
+    laneGaps_.clear();
+    laneGapsBegin[0] = 0;
+    for (; f < frames && lanes < kFrameBlock; ++f) {
+      if (!frameValid[f]) {
+        weights.row(f).setConstant(nan);
+        continue;
+      }
+      const double* frame = displacementsMm.row(f).data();
+      for (int i = 0; i < setSize; ++i) {
+        const int m = markers_[i];
+        const double* d = frame + 3 * m;
+        const bool gap = !(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]));
+        if (gap) laneGaps_.push_back(m);
+        // A gap's rows as +0: B(r, j) * 0 is +-0, and c_j + +-0 is c_j, since c_j starts at +0
+        // and a sum that starts at +0 is never -0 in round-to-nearest. The sums of the
+        // markers present are then solve()'s.
+        for (int a = 0; a < 3; ++a)
+          blockFrames_[static_cast<std::size_t>(3 * i + a) * kFrameBlock + lanes] =
+              gap ? 0.0 : d[a];
+      }
+      frameOfLane[lanes] = f;
+      laneGapsBegin[++lanes] = static_cast<int>(laneGaps_.size());
+    }
+    if (lanes == 0) break;
+    for (int l = lanes; l < kFrameBlock; ++l)  // the lanes no frame fills this time
+      for (int r = 0; r < rowCount; ++r)
+        blockFrames_[static_cast<std::size_t>(r) * kFrameBlock + l] = 0.0;
+    blockRightHandSides(solver_.basis().data(), solver_.basis().rows(), n, rows.data(), rowCount,
+                        blockFrames_.data(), blockSystems_.data());
+    auto laneGaps = [&](int l) {
+      return std::vector<int>(laneGaps_.begin() + laneGapsBegin[l],
+                              laneGaps_.begin() + laneGapsBegin[l + 1]);
+    };
+    bool sameGaps = true;
+    for (int l = 1; l < lanes && sameGaps; ++l)
+      sameGaps = laneGapsBegin[l + 1] - laneGapsBegin[l] == laneGapsBegin[1] &&
+                 std::equal(laneGaps_.begin() + laneGapsBegin[l],
+                            laneGaps_.begin() + laneGapsBegin[l + 1], laneGaps_.begin());
+    if (solver_.mode() == SolverMode::Unconstrained && sameGaps) {
+      gaps_ = laneGaps(0);
+      selectSystem();
+      blockSolveRows(systemFactor_->data(), n, blockSystems_.data());
+      for (int l = 0; l < lanes; ++l) {
+        double* w = weights.row(frameOfLane[l]).data();
+        for (int j = 0; j < n; ++j)
+          w[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
+      }
+      continue;
+    }
+    // Frame by frame, in order (the warm start goes from each to the next).
+    for (int l = 0; l < lanes; ++l) {
+      for (int j = 0; j < n; ++j)
+        c_[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
+      gaps_ = laneGaps(l);
+      solveSystem(weights.row(frameOfLane[l]).data());
+    }
+  }
 }
 
 Eigen::MatrixXd WeightSolver::solveFrames(
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& displacements,
     const std::vector<char>& frameValid, const std::vector<int>& markers) const {
   SetWeightSolver set(*this, markers);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(displacements.rows(),
-                                                                             shapeCount());
-  for (int f = 0; f < displacements.rows(); ++f) {
-    if (!frameValid[f]) {
-      out.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
-      continue;
-    }
-    set.solve(displacements.row(f).data(), out.row(f).data());
-  }
+  RowMajorMatrix out;
+  set.solveFrames(displacements, frameValid, out);
   return out;
 }
 

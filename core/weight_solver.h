@@ -110,6 +110,13 @@ class SetWeightSolver {
   // displacementMm: 3 per face marker of the basis (NaN for gaps). Writes weights (shapes).
   // A marker of the set that is invalid in this frame is left out of the equations.
   void solve(const double* displacementMm, double* weights);
+  // Every frame of a take in order, as solve() frame by frame gives them, bit for bit
+  // (displacements: frames x 3 per face marker of the basis). Rows of frames that are not
+  // valid (frameValid[f] == 0) come out NaN and are skipped, warm start and all. Faster: the
+  // right-hand sides B_S^T d of 16 frames at a time with the frames as vector lanes, and in
+  // mode none, whose frames do not depend on each other, the triangular solves as well.
+  void solveFrames(const RowMajorMatrix& displacementsMm, const std::vector<char>& frameValid,
+                   RowMajorMatrix& weights);
   void resetWarmStart();
   int nonConverged() const { return nonConverged_; }
   long long iterations() const { return iterations_; }  // active-set iterations so far
@@ -117,8 +124,19 @@ class SetWeightSolver {
   const FreeSetFactorCache& factorCache() const { return factorCache_; }
 
  private:
+  // The system of c_ and gaps_: the Gram, its factor cache and, for mode none, its factor.
+  void selectSystem();
+  // Weights from c_ and gaps_ (the warm start carried).
+  void solveSystem(double* weights);
+
   const WeightSolver& solver_;
   std::vector<int> markers_;
+  const Eigen::MatrixXd* system_ = nullptr;
+  FreeSetFactorCache* systemCache_ = nullptr;
+  const std::vector<double>* systemFactor_ = nullptr;
+  // solveFrames' blocks: the frames' rows of the set, their right-hand sides, their gaps.
+  std::vector<double> blockFrames_, blockSystems_;
+  std::vector<int> laneGaps_;
   Eigen::MatrixXd gramOfSet_;  // B_S^T B_S + ridge
   // Cholesky of gramOfSet_ for mode none, as choleskyRowsOf leaves it.
   std::vector<double> unconstrainedFactor_;
@@ -151,6 +169,7 @@ class WeightSolver {
   // The basis with rows contiguous: row 3 m + a is B's row of axis a of marker m.
   const RowMajorMatrix& basisRows() const { return basisRows_; }
   const Eigen::MatrixXd& markerGram(int marker) const { return markerGram_[marker]; }
+  bool basisFinite() const { return basisFinite_; }
   double lowerBound() const;
   double upperBound() const;
 
@@ -165,6 +184,7 @@ class WeightSolver {
   RowMajorMatrix basisRows_;
   SolverMode mode_;
   double ridge_;
+  bool basisFinite_ = true;
   std::vector<Eigen::MatrixXd> markerGram_;  // B_m^T B_m per marker
 };
 

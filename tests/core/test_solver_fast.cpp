@@ -11,6 +11,7 @@
 #include "core/random.h"
 #include "core/simd.h"
 #include "core/weight_solver.h"
+#include "same_bits.h"
 
 using namespace markerlab;
 
@@ -64,8 +65,11 @@ bool straightforwardWeights(const WeightSolver& solver, const std::vector<int>& 
   return fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef) > 0;
 }
 
-// `frames` frames of displacements(f) through one SetWeightSolver (the warm start carried)
-// and straightforwardWeights, compared bit for bit; adds the set solver's iterations.
+// `frames` frames of displacements(f) through one SetWeightSolver frame by frame (the warm
+// start carried) and straightforwardWeights, compared bit for bit; adds the set solver's
+// iterations. Then the same take through SetWeightSolver::solveFrames (blocks of frames), with
+// every frame f % 17 == 9 marked not valid (skipped by both), against the frame-by-frame
+// weights, bit for bit, and NaN for the frames left out.
 void expectStraightforwardWeights(const WeightSolver& solver, const std::vector<int>& set,
                                   int frames,
                                   const std::function<Eigen::VectorXd(int)>& displacements,
@@ -74,9 +78,17 @@ void expectStraightforwardWeights(const WeightSolver& solver, const std::vector<
   SetWeightSolver sequence(solver, set);
   Eigen::VectorXd wRef = Eigen::VectorXd::Zero(shapes), w(shapes);
   std::vector<signed char> stateRef(shapes, solver.mode() == SolverMode::Unconstrained ? 0 : -1);
+  RowMajorMatrix take(frames, solver.basis().rows()), byFrame(frames, shapes);
+  std::vector<char> valid(frames, 1);
   for (int f = 0; f < frames; ++f) {
     const Eigen::VectorXd d = displacements(f);
+    take.row(f) = d.transpose();
+    if (f % 17 == 9) {
+      valid[f] = 0;
+      continue;
+    }
     sequence.solve(d.data(), w.data());
+    byFrame.row(f) = w.transpose();
     ASSERT_TRUE(straightforwardWeights(solver, set, d, wRef, stateRef));
     for (int s = 0; s < shapes; ++s)
       ASSERT_EQ(w[s], wRef[s]) << toString(solver.mode()) << ", " << set.size()
@@ -84,6 +96,22 @@ void expectStraightforwardWeights(const WeightSolver& solver, const std::vector<
   }
   EXPECT_EQ(sequence.nonConverged(), 0);
   if (iterations) *iterations += sequence.iterations();
+  SetWeightSolver blocks(solver, set);
+  RowMajorMatrix byBlock;
+  blocks.solveFrames(take, valid, byBlock);
+  ASSERT_EQ(byBlock.rows(), frames);
+  ASSERT_EQ(byBlock.cols(), shapes);
+  for (int f = 0; f < frames; ++f)
+    for (int s = 0; s < shapes; ++s) {
+      if (!valid[f]) {
+        ASSERT_TRUE(std::isnan(byBlock(f, s))) << "frame " << f;
+        continue;
+      }
+      ASSERT_TRUE(test::sameBits(byBlock(f, s), byFrame(f, s)))
+          << toString(solver.mode()) << ", " << set.size() << " markers, frame " << f << " shape "
+          << s << ": " << byBlock(f, s) << " in blocks, " << byFrame(f, s) << " frame by frame";
+    }
+  EXPECT_EQ(blocks.iterations(), sequence.iterations());
 }
 
 }  // namespace
