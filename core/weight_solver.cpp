@@ -71,8 +71,21 @@ namespace {
 // The element-wise kernels of the solver, L lanes at a time and the rest one by one: every
 // element gets one multiply and one add or subtract, rounded as Eigen's scalar and SSE2
 // packet expressions they replace (y - a x, y + x a, y + |x| a; no FMA anywhere).
+// On eight lanes a row of the solver (about 27 free variables, 50 shapes) would leave a long
+// scalar tail, so from eight elements on the tail is one more vector: the last eight lanes,
+// computed from their values on entry and stored after the loop. The lanes that the loop
+// covers as well get the same operation on the same values, so the same bits twice. Shorter
+// rows take the four-lane kernel. (y and x never overlap.)
 template <int L>
 [[gnu::always_inline]] inline void subtractScaled(double* y, const double* x, double a, int n) {
+  if constexpr (L == 8) {
+    if (n < 8) return subtractScaled<4>(y, x, a, n);
+    const auto last = MARKERLAB_LOAD(8, y + n - 8) - a * MARKERLAB_LOAD(8, x + n - 8);
+    for (int i = 0; i + 8 <= n; i += 8)
+      MARKERLAB_STORE(8, y + i) = MARKERLAB_LOAD(8, y + i) - a * MARKERLAB_LOAD(8, x + i);
+    MARKERLAB_STORE(8, y + n - 8) = last;
+    return;
+  }
   int i = 0;
   for (; i + L <= n; i += L)
     MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) - a * MARKERLAB_LOAD(L, x + i);
@@ -81,6 +94,14 @@ template <int L>
 
 template <int L>
 [[gnu::always_inline]] inline void addScaled(double* y, const double* x, double a, int n) {
+  if constexpr (L == 8) {
+    if (n < 8) return addScaled<4>(y, x, a, n);
+    const auto last = MARKERLAB_LOAD(8, y + n - 8) + MARKERLAB_LOAD(8, x + n - 8) * a;
+    for (int i = 0; i + 8 <= n; i += 8)
+      MARKERLAB_STORE(8, y + i) = MARKERLAB_LOAD(8, y + i) + MARKERLAB_LOAD(8, x + i) * a;
+    MARKERLAB_STORE(8, y + n - 8) = last;
+    return;
+  }
   int i = 0;
   for (; i + L <= n; i += L)
     MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) + MARKERLAB_LOAD(L, x + i) * a;
@@ -90,6 +111,13 @@ template <int L>
 // y /= a: a division is correctly rounded, so each lane is the scalar quotient.
 template <int L>
 [[gnu::always_inline]] inline void divideBy(double* y, double a, int n) {
+  if constexpr (L == 8) {
+    if (n < 8) return divideBy<4>(y, a, n);
+    const auto last = MARKERLAB_LOAD(8, y + n - 8) / a;
+    for (int i = 0; i + 8 <= n; i += 8) MARKERLAB_STORE(8, y + i) = MARKERLAB_LOAD(8, y + i) / a;
+    MARKERLAB_STORE(8, y + n - 8) = last;
+    return;
+  }
   int i = 0;
   for (; i + L <= n; i += L) MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) / a;
   for (; i < n; ++i) y[i] /= a;
@@ -101,15 +129,26 @@ template <int L>
   using Vec = typename simd::Lanes<L>::Vec;
   using Mask = typename simd::Lanes<L>::Mask;
   const Mask magnitude = Mask{} + 0x7fffffffffffffffLL;
-  int i = 0;
-  for (; i + L <= n; i += L) {
+  // y_i + |x_i| a for the L elements at i, into out (vectors are not passed by value: their
+  // calling convention differs between the paths).
+  auto step = [&](int i, double* out) {
     Vec v = MARKERLAB_LOAD(L, x + i);
     Mask bits;
     std::memcpy(&bits, &v, sizeof v);
     bits &= magnitude;
     std::memcpy(&v, &bits, sizeof v);
-    MARKERLAB_STORE(L, y + i) = MARKERLAB_LOAD(L, y + i) + v * a;
+    MARKERLAB_STORE(L, out) = MARKERLAB_LOAD(L, y + i) + v * a;
+  };
+  if constexpr (L == 8) {
+    if (n < 8) return addAbsScaled<4>(y, x, a, n);
+    double last[8];
+    step(n - 8, last);
+    for (int i = 0; i + 8 <= n; i += 8) step(i, y + i);
+    std::memcpy(y + n - 8, last, sizeof last);
+    return;
   }
+  int i = 0;
+  for (; i + L <= n; i += L) step(i, y + i);
   for (; i < n; ++i) y[i] += std::abs(x[i]) * a;
 }
 
@@ -216,6 +255,23 @@ MARKERLAB_TARGET_AVX2 void subtractScaledAvx2(double* y, const double* x, double
 }
 MARKERLAB_TARGET_AVX2 void addScaledAvx2(double* y, const double* x, double a, int n) {
   addScaled<4>(y, x, a, n);
+}
+MARKERLAB_TARGET_AVX512 bool choleskyRowsAvx512(const Eigen::MatrixXd& a, const int* indices, int n,
+                                                double* u, double* b) {
+  return choleskyRowsImpl<8>(a, indices, n, u, b);
+}
+MARKERLAB_TARGET_AVX512 void choleskySolveRowsAvx512(const double* u, int n, double* b) {
+  choleskySolveRowsImpl<8>(u, n, b);
+}
+MARKERLAB_TARGET_AVX512 void gradientSumsAvx512(const double* h, const double* z, int n, double* g,
+                                                double* e) {
+  gradientSumsImpl<8>(h, z, n, g, e);
+}
+MARKERLAB_TARGET_AVX512 void subtractScaledAvx512(double* y, const double* x, double a, int n) {
+  subtractScaled<8>(y, x, a, n);
+}
+MARKERLAB_TARGET_AVX512 void addScaledAvx512(double* y, const double* x, double a, int n) {
+  addScaled<8>(y, x, a, n);
 }
 #endif
 
@@ -362,11 +418,16 @@ void blockSolveRows(const double* u, int n, double* c) {
   blockSolveRowsSse2(u, n, c);
 }
 
-// The AVX-512 path runs the solver's AVX2 kernels: its vectors are short (free sets of about
-// 27 variables), so eight lanes would mostly be the scalar tail.
+bool useAvx512() {
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  return simdPath() == SimdPath::Avx512;
+#else
+  return false;
+#endif
+}
 bool useAvx2() {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
-  return simdPath() != SimdPath::Sse2;
+  return simdPath() == SimdPath::Avx2;
 #else
   return false;
 #endif
@@ -376,6 +437,7 @@ bool useAvx2() {
 bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
                          double* b) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx512()) return choleskyRowsAvx512(a, indices, n, u, b);
   if (useAvx2()) return choleskyRowsAvx2(a, indices, n, u, b);
 #endif
   return choleskyRowsSse2(a, indices, n, u, b);
@@ -389,6 +451,7 @@ bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double*
 
 void choleskySolveRows(const double* u, int n, double* b) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx512()) return choleskySolveRowsAvx512(u, n, b);
   if (useAvx2()) return choleskySolveRowsAvx2(u, n, b);
 #endif
   choleskySolveRowsSse2(u, n, b);
@@ -398,6 +461,7 @@ namespace {
 
 void gradientSums(const double* h, const double* z, int n, double* g, double* e) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx512()) return gradientSumsAvx512(h, z, n, g, e);
   if (useAvx2()) return gradientSumsAvx2(h, z, n, g, e);
 #endif
   gradientSumsSse2(h, z, n, g, e);
@@ -405,6 +469,7 @@ void gradientSums(const double* h, const double* z, int n, double* g, double* e)
 
 void subtractScaledAny(double* y, const double* x, double a, int n) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx512()) return subtractScaledAvx512(y, x, a, n);
   if (useAvx2()) return subtractScaledAvx2(y, x, a, n);
 #endif
   subtractScaledSse2(y, x, a, n);
@@ -412,6 +477,7 @@ void subtractScaledAny(double* y, const double* x, double a, int n) {
 
 void addScaledAny(double* y, const double* x, double a, int n) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  if (useAvx512()) return addScaledAvx512(y, x, a, n);
   if (useAvx2()) return addScaledAvx2(y, x, a, n);
 #endif
   addScaledSse2(y, x, a, n);
