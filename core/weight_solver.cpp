@@ -557,18 +557,21 @@ bool BoxQpSolver::solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* 
                                   const Eigen::VectorXd& c, const Eigen::VectorXd& w,
                                   const std::vector<signed char>& state) {
   const int n = static_cast<int>(c.size());
-  free_.clear();
+  // The free set without a branch on each variable's state (close to random), then the
+  // bound variables away from 0 (few: those at an upper bound).
+  free_.resize(n);
+  int nf = 0;
   std::uint64_t freeSet = 0;
-  gradient_ = c;  // scratch: c - H_FB w_B for every row
   for (int j = 0; j < n; ++j) {
-    if (state[j] == 0) {
-      free_.push_back(j);
-      freeSet |= std::uint64_t{1} << j;
-    } else if (w[j] != 0.0) {
-      subtractScaledAny(gradient_.data(), &H(0, j), w[j], n);
-    }
+    const bool isFree = state[j] == 0;
+    free_[nf] = j;
+    nf += isFree;
+    freeSet |= std::uint64_t{isFree} << j;
   }
-  const int nf = static_cast<int>(free_.size());
+  free_.resize(nf);
+  gradient_ = c;  // scratch: c - H_FB w_B for every row
+  for (int j = 0; j < n; ++j)
+    if (state[j] != 0 && w[j] != 0.0) subtractScaledAny(gradient_.data(), &H(0, j), w[j], n);
   z_ = w;
   if (nf == 0) return true;
   for (int a = 0; a < nf; ++a) rhs_[a] = gradient_[free_[a]];
@@ -657,19 +660,27 @@ int BoxQpSolver::solveImpl(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
   int backup = 3;
   const int maxPivots = 5 * n + 20;
   int pivot = 1;
+  infeasible_.resize(n);
   for (; pivot <= maxPivots; ++pivot) {
     for (int i = 0; i < n; ++i)
       if (state[i] != 0) w[i] = state[i] < 0 ? lower : upper;
     if (!freeMinimiser<Fast>(H, cache, c, w, state))
       throw Error("weight solver: Gram matrix not positive definite");
     gradients<Fast>(H, c);
+    // Which variables are infeasible, without a branch on each variable's state (which way
+    // it goes is close to random): all three tests, the one of the state kept.
     int infeasible = 0;
-    auto isInfeasible = [&](int i) {
-      if (state[i] == 0) return z_[i] < lower - slack || z_[i] > upper + slack;
-      return state[i] < 0 ? gradient_[i] < -gradientError_[i] : gradient_[i] > gradientError_[i];
-    };
-    for (int i = 0; i < n; ++i)
-      if (isInfeasible(i)) ++infeasible;
+    const double below = lower - slack, above = upper + slack;
+    for (int i = 0; i < n; ++i) {
+      const int si = state[i];
+      const bool outside = (z_[i] < below) | (z_[i] > above);
+      const bool pushesUp = gradient_[i] < -gradientError_[i];
+      const bool pushesDown = gradient_[i] > gradientError_[i];
+      const bool flag = ((si == 0) & outside) | ((si < 0) & pushesUp) | ((si > 0) & pushesDown);
+      infeasible_[i] = flag;
+      infeasible += flag;
+    }
+    auto isInfeasible = [&](int i) { return infeasible_[i] != 0; };
     if (infeasible == 0) {
       w = z_.cwiseMax(lower).cwiseMin(upper);
       return pivot;

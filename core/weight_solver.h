@@ -98,6 +98,7 @@ class BoxQpSolver {
   void boundGradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c);
   Eigen::VectorXd rhs_, z_, gradient_, gradientError_;
   std::vector<int> free_;
+  std::vector<char> infeasible_;  // of the current pivot
 };
 
 class WeightSolver;
