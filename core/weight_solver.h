@@ -3,8 +3,8 @@
 // coordinates of the face markers S used and valid in that frame, with bounds on w.
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace markerlab {
@@ -38,19 +38,30 @@ using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 class FreeSetFactorCache {
  public:
   static constexpr int kMaxVariables = 64;
-  explicit FreeSetFactorCache(std::size_t maxEntries = 512) : maxEntries_(maxEntries) {}
+  explicit FreeSetFactorCache(std::size_t maxEntries = 512);
   const double* find(std::uint64_t freeSet) const;
-  // Storage for the factor of a free set not yet cached (nf * nf doubles). When full, the
-  // cache starts over: entries are only ever a speed-up, never part of the answer.
+  // Storage for the factor of a free set not yet cached (nf * nf doubles), valid until the
+  // next insert or clear. When full, the cache starts over: entries are only ever a speed-up,
+  // never part of the answer.
   double* insert(std::uint64_t freeSet, int nf);
-  void clear() { entries_.clear(); }
-  std::size_t size() const { return entries_.size(); }
+  void clear();
+  std::size_t size() const { return size_; }
   long long hits() const { return hits_; }
   long long misses() const { return misses_; }
 
  private:
-  std::unordered_map<std::uint64_t, std::vector<double>> entries_;
-  std::size_t maxEntries_;
+  std::size_t slotOf(std::uint64_t freeSet) const;
+  // An open-addressing table (linear probing, at most half full) from free set to its factor,
+  // in chunks of kChunk doubles that are kept when the cache starts over: once the cache has
+  // filled the first time, a new factor costs no allocation.
+  static constexpr std::size_t kChunk = 8192;  // a factor of 64 variables fits
+  std::vector<std::uint64_t> keys_;
+  std::vector<double*> factors_;     // null: a free slot
+  std::vector<std::size_t> filled_;  // the slots in use
+  std::vector<std::unique_ptr<double[]>> chunks_;
+  std::size_t chunk_ = 0, used_ = 0;  // where the next factor goes: chunks_[chunk_] + used_
+  std::size_t size_ = 0, maxEntries_;
+  int shift_ = 63;
   mutable long long hits_ = 0;
   long long misses_ = 0;
 };

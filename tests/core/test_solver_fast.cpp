@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 
@@ -314,4 +315,40 @@ TEST(SolverFast, SetSolverMatchesFreshSolvesOnNearlyFlatSmallSets) {
       }
     }
   }
+}
+
+// The factor cache keeps what was put in it, under its free set, until it starts over when
+// full; the storage it hands out after starting over holds no old entry.
+TEST(SolverFast, FactorCacheFindsWhatWasInsertedAndStartsOverWhenFull) {
+  FreeSetFactorCache cache(8);
+  auto fill = [](double* factor, int nf, std::uint64_t set) {
+    for (int i = 0; i < nf * nf; ++i) factor[i] = static_cast<double>(set) + 0.001 * i;
+  };
+  // Free sets that differ in one bit, in high bits and in all bits; sizes up to 64 variables.
+  const std::vector<std::uint64_t> sets = {0x1,    0x3,    0x8000000000000000ULL, ~0ULL,
+                                           0x5555, 0x5554, 0xF0F0F0F0F0F0F0F0ULL, 0x2};
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    const int nf = 1 + static_cast<int>(s * 9 % 64);
+    ASSERT_EQ(cache.find(sets[s]), nullptr);
+    fill(cache.insert(sets[s], nf), nf, sets[s]);
+  }
+  EXPECT_EQ(cache.size(), 8u);
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    const int nf = 1 + static_cast<int>(s * 9 % 64);
+    const double* factor = cache.find(sets[s]);
+    ASSERT_NE(factor, nullptr) << s;
+    for (int i = 0; i < nf * nf; ++i)
+      ASSERT_EQ(factor[i], static_cast<double>(sets[s]) + 0.001 * i) << s << ", " << i;
+  }
+  EXPECT_EQ(cache.find(0x4), nullptr);
+  EXPECT_EQ(cache.hits(), 8);
+  EXPECT_EQ(cache.misses(), 8);
+  // The ninth set starts the cache over: only it is found afterwards.
+  fill(cache.insert(0x4, 64), 64, 0x4);
+  EXPECT_EQ(cache.size(), 1u);
+  EXPECT_NE(cache.find(0x4), nullptr);
+  for (std::uint64_t set : sets) EXPECT_EQ(cache.find(set), nullptr);
+  cache.clear();
+  EXPECT_EQ(cache.size(), 0u);
+  EXPECT_EQ(cache.find(0x4), nullptr);
 }
