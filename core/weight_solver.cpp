@@ -507,9 +507,9 @@ const double* FreeSetFactorCache::find(std::uint64_t freeSet) const {
 }
 
 double* FreeSetFactorCache::insert(std::uint64_t freeSet, int nf) {
-  if (size_ >= maxEntries_) clear();
-  ++misses_;
   const std::size_t length = static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf);
+  if (size_ >= maxEntries_ || (used_ + length > kChunk && chunk_ + 1 == kMaxChunks)) clear();
+  ++misses_;
   if (chunks_.empty() || used_ + length > kChunk) {
     if (!chunks_.empty()) ++chunk_, used_ = 0;
     if (chunk_ == chunks_.size())

@@ -53,8 +53,12 @@ class FreeSetFactorCache {
   std::size_t slotOf(std::uint64_t freeSet) const;
   // An open-addressing table (linear probing, at most half full) from free set to its factor,
   // in chunks of kChunk doubles that are kept when the cache starts over: once the cache has
-  // filled the first time, a new factor costs no allocation.
+  // filled the first time, a new factor costs no allocation. It starts over at maxEntries
+  // factors or kMaxChunks chunks: each solver keeps two caches, and memory that is touched
+  // for the first time costs a page fault (at 8 MB each, 4 600 more on the virtual study).
   static constexpr std::size_t kChunk = 8192;  // a factor of 64 variables fits
+  // 2 MB: more buys no hits on the virtual study's takes (only the bench's replayed frames).
+  static constexpr std::size_t kMaxChunks = 32;
   std::vector<std::uint64_t> keys_;
   std::vector<double*> factors_;     // null: a free slot
   std::vector<std::size_t> filled_;  // the slots in use

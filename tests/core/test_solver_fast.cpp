@@ -352,3 +352,24 @@ TEST(SolverFast, FactorCacheFindsWhatWasInsertedAndStartsOverWhenFull) {
   EXPECT_EQ(cache.size(), 0u);
   EXPECT_EQ(cache.find(0x4), nullptr);
 }
+
+// It also starts over when its memory is used up (2 MB: 64 factors of 64 variables), however
+// few factors that is.
+TEST(SolverFast, FactorCacheStartsOverWhenItsMemoryIsUsedUp) {
+  FreeSetFactorCache cache(512);
+  for (std::uint64_t set = 1; set <= 64; ++set) {
+    double* factor = cache.insert(set, 64);
+    factor[0] = static_cast<double>(set), factor[64 * 64 - 1] = -static_cast<double>(set);
+  }
+  EXPECT_EQ(cache.size(), 64u);
+  for (std::uint64_t set = 1; set <= 64; ++set) {
+    const double* factor = cache.find(set);
+    ASSERT_NE(factor, nullptr) << set;
+    EXPECT_EQ(factor[0], static_cast<double>(set));
+    EXPECT_EQ(factor[64 * 64 - 1], -static_cast<double>(set));
+  }
+  cache.insert(65, 64);
+  EXPECT_EQ(cache.size(), 1u);
+  EXPECT_EQ(cache.find(1), nullptr);
+  EXPECT_NE(cache.find(65), nullptr);
+}
