@@ -599,7 +599,8 @@ bool BoxQpSolver::solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* 
     const bool isFree = state[j] == 0;
     free_[nf] = j;
     nf += isFree;
-    freeSet |= std::uint64_t{isFree} << j;
+    // (Beyond 64 variables there is no cache, and no bit to set.)
+    if (j < FreeSetFactorCache::kMaxVariables) freeSet |= std::uint64_t{isFree} << j;
   }
   free_.resize(nf);
   gradient_ = c;  // scratch: c - H_FB w_B for every row

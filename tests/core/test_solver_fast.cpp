@@ -1,7 +1,8 @@
 // The set solver (precomputed Gram of the set, gap markers subtracted, warm start) against the
-// straightforward solve of each frame: the same weights, bit for bit. Every test runs on the
-// SSE2 kernels and, where the CPU has it, on the AVX2 ones: the straightforward solve uses
-// neither, so both paths give the same bits.
+// straightforward solve of each frame: the same weights, bit for bit, frame by frame and in
+// blocks of frames (solveFrames). Every test runs on the SSE2 kernels and, where the CPU has
+// them, on the AVX2 and AVX-512 ones: the straightforward solve uses none of them, so every
+// path gives the same bits.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -113,6 +114,7 @@ void expectStraightforwardWeights(const WeightSolver& solver, const std::vector<
           << s << ": " << byBlock(f, s) << " in blocks, " << byFrame(f, s) << " frame by frame";
     }
   EXPECT_EQ(blocks.iterations(), sequence.iterations());
+  EXPECT_EQ(blocks.nonConverged(), sequence.nonConverged());
 }
 
 }  // namespace
@@ -263,6 +265,32 @@ TEST(SolverFast, SetSolverMatchesFreshSolvesInEveryModeWithGapRuns) {
         if (f >= 40 && f < 90) d.segment<3>(3 * 4).setConstant(nan);        // a long gap
         if (f >= 60 && f < 70) d.segment<3>(3 * 10).setConstant(nan);       // overlapping it
         if (f % 11 == 5) d.segment<3>(3 * (f % markers)).setConstant(nan);  // isolated gaps
+        return d;
+      });
+    }
+  }
+}
+
+// More shapes than the factor cache takes (64): the set solver without a cache, in every mode.
+TEST(SolverFast, SetSolverMatchesFreshSolvesBeyondSixtyFourShapes) {
+  for (SimdPath path : paths()) {
+    const ScopedSimdPath scoped(path);
+    SCOPED_TRACE(toString(path));
+    Random random(31);
+    const int markers = 40, shapes = 70;
+    const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
+    for (SolverMode mode :
+         {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
+      const WeightSolver solver(basis, mode);
+      std::vector<int> set;
+      for (int m = 0; m < markers; m += 3) set.push_back(m);
+      set.push_back(markers - 1);
+      expectStraightforwardWeights(solver, set, 40, [&](int f) {
+        Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
+        for (int s = 0; s < shapes; s += 4) truth[s] = 0.5 + 0.6 * std::sin(0.05 * f + s);
+        Eigen::VectorXd d = solver.basis() * truth;
+        for (int i = 0; i < d.size(); ++i) d[i] += 0.1 * random.normal();
+        if (f % 9 == 4) d.segment<3>(3 * 6).setConstant(std::numeric_limits<double>::quiet_NaN());
         return d;
       });
     }
