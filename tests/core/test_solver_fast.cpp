@@ -242,59 +242,35 @@ TEST(SolverFast, CachedBoxQpMatchesTheStraightforwardOneOnRandomSequences) {
   }
 }
 
-// Every mode, 50 shapes, runs of frames sharing their gaps (the gap Gram and its cache are
-// kept from frame to frame) and runs with changing gaps, against a fresh solve per frame.
+// Every mode, runs of frames sharing their gaps (the gap Gram and its cache are kept from frame
+// to frame) and runs with changing gaps, against a fresh solve per frame; with 50 shapes, and
+// with 70, more than the factor cache takes (64): the set solver without a cache.
 TEST(SolverFast, SetSolverMatchesFreshSolvesInEveryModeWithGapRuns) {
-  for (SimdPath path : paths()) {
-    const ScopedSimdPath scoped(path);
-    SCOPED_TRACE(toString(path));
-    Random random(5);
-    const int markers = 30, shapes = 50;
-    const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
-    for (SolverMode mode :
-         {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
-      const WeightSolver solver(basis, mode);
-      std::vector<int> set;
-      for (int m = 0; m < markers; m += 2) set.push_back(m);
-      expectStraightforwardWeights(solver, set, 240, [&](int f) {
-        Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
-        for (int s = 0; s < shapes; s += 3) truth[s] = 0.5 + 0.6 * std::sin(0.04 * f + s);
-        Eigen::VectorXd d = solver.basis() * truth;
-        for (int i = 0; i < d.size(); ++i) d[i] += 0.1 * random.normal();
-        const double nan = std::numeric_limits<double>::quiet_NaN();
-        if (f >= 40 && f < 90) d.segment<3>(3 * 4).setConstant(nan);        // a long gap
-        if (f >= 60 && f < 70) d.segment<3>(3 * 10).setConstant(nan);       // overlapping it
-        if (f % 11 == 5) d.segment<3>(3 * (f % markers)).setConstant(nan);  // isolated gaps
-        return d;
-      });
+  for (SimdPath path : paths())
+    for (int shapes : {50, 70}) {
+      const ScopedSimdPath scoped(path);
+      SCOPED_TRACE(toString(path) + ", " + std::to_string(shapes) + " shapes");
+      Random random(5);
+      const int markers = 30;
+      const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
+      for (SolverMode mode :
+           {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
+        const WeightSolver solver(basis, mode);
+        std::vector<int> set;
+        for (int m = 0; m < markers; m += 2) set.push_back(m);
+        expectStraightforwardWeights(solver, set, 240, [&](int f) {
+          Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
+          for (int s = 0; s < shapes; s += 3) truth[s] = 0.5 + 0.6 * std::sin(0.04 * f + s);
+          Eigen::VectorXd d = solver.basis() * truth;
+          for (int i = 0; i < d.size(); ++i) d[i] += 0.1 * random.normal();
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          if (f >= 40 && f < 90) d.segment<3>(3 * 4).setConstant(nan);        // a long gap
+          if (f >= 60 && f < 70) d.segment<3>(3 * 10).setConstant(nan);       // overlapping it
+          if (f % 11 == 5) d.segment<3>(3 * (f % markers)).setConstant(nan);  // isolated gaps
+          return d;
+        });
+      }
     }
-  }
-}
-
-// More shapes than the factor cache takes (64): the set solver without a cache, in every mode.
-TEST(SolverFast, SetSolverMatchesFreshSolvesBeyondSixtyFourShapes) {
-  for (SimdPath path : paths()) {
-    const ScopedSimdPath scoped(path);
-    SCOPED_TRACE(toString(path));
-    Random random(31);
-    const int markers = 40, shapes = 70;
-    const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
-    for (SolverMode mode :
-         {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
-      const WeightSolver solver(basis, mode);
-      std::vector<int> set;
-      for (int m = 0; m < markers; m += 3) set.push_back(m);
-      set.push_back(markers - 1);
-      expectStraightforwardWeights(solver, set, 40, [&](int f) {
-        Eigen::VectorXd truth = Eigen::VectorXd::Zero(shapes);
-        for (int s = 0; s < shapes; s += 4) truth[s] = 0.5 + 0.6 * std::sin(0.05 * f + s);
-        Eigen::VectorXd d = solver.basis() * truth;
-        for (int i = 0; i < d.size(); ++i) d[i] += 0.1 * random.normal();
-        if (f % 9 == 4) d.segment<3>(3 * 6).setConstant(std::numeric_limits<double>::quiet_NaN());
-        return d;
-      });
-    }
-  }
 }
 
 // The small, nearly flat sets of the evaluation (4 to 7 markers: 12 to 21 equations against
