@@ -420,12 +420,22 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   r.converged = false;
   ws.counts.assign(k, 0);
   ws.sums.resize(static_cast<std::size_t>(k) * dims);
-  ws.pointNorms = points.rowwise().squaredNorm();  // as kMeansFrom computes them
-  ws.pointsT.assign(static_cast<std::size_t>(dims) * np, 0.0);
-  ws.norms.assign(np, 0.0);
-  for (int i = 0; i < n; ++i) {
-    for (int p = 0; p < dims; ++p) ws.pointsT[static_cast<std::size_t>(p) * np + i] = points(i, p);
-    ws.norms[i] = ws.pointNorms[i];
+  // The points transposed into blocks and their norms depend only on the points (and the
+  // block size of the path): PFA clusters the same rows in every restart of the sweep, so
+  // they are made again only when the points differ from the last run's, compared whole.
+  const std::size_t pointBytes = sizeof(double) * static_cast<std::size_t>(n) * dims;
+  if (ws.preparedPoints.rows() != n || ws.preparedPoints.cols() != dims || ws.preparedNp != np ||
+      std::memcmp(ws.preparedPoints.data(), points.data(), pointBytes) != 0) {
+    ws.pointNorms = points.rowwise().squaredNorm();  // as kMeansFrom computes them
+    ws.pointsT.assign(static_cast<std::size_t>(dims) * np, 0.0);
+    ws.norms.assign(np, 0.0);
+    for (int i = 0; i < n; ++i) {
+      for (int p = 0; p < dims; ++p)
+        ws.pointsT[static_cast<std::size_t>(p) * np + i] = points(i, p);
+      ws.norms[i] = ws.pointNorms[i];
+    }
+    ws.preparedPoints = points;
+    ws.preparedNp = np;
   }
   ws.distances.resize(static_cast<std::size_t>(k) * np);
   ws.seen.assign(static_cast<std::size_t>(k) * dims, 0.0);

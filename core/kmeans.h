@@ -36,12 +36,17 @@ KMeansResult kMeans(const PointMatrix& points, int k, Random& random,
 KMeansResult kMeansFrom(const PointMatrix& points, const std::vector<int>& initialRows,
                         const KMeansOptions& options = {});
 
-// Buffers of kMeansFastFrom, reused from one run to the next (one per thread).
+// Buffers of kMeansFastFrom, reused from one run to the next (one per thread). It also keeps
+// the points of the last run prepared (transposed into blocks, with their norms) and reuses
+// them while the points are the same, byte for byte.
 struct KMeansWorkspace {
   Eigen::VectorXd pointNorms, centroidNorms, distance;
   std::vector<int> counts, pool, moved, best;
   std::vector<char> current, isMoved;
   std::vector<double> distanceToOwn, pointsT, norms, distances, seen, sums;
+  // The points pointsT, norms and pointNorms were made from, and the padded count np.
+  PointMatrix preparedPoints;
+  int preparedNp = 0;
 };
 
 // Exactly kMeansFrom (assignment, centroids, representatives, iterations, convergence, bit

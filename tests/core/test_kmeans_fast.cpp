@@ -151,6 +151,27 @@ TEST(KMeansFast, SameAsLloydForEveryUnrolledDimension) {
                 "unrolled q=" + std::to_string(q));
 }
 
+// One workspace keeps the points it prepared (transposed, with their norms) from run to run;
+// runs that alternate between points of the same shape, points that differ in one entry only,
+// and paths of different block sizes each get their own points' answer.
+TEST(KMeansFast, OneWorkspaceAcrossDifferentPointsAndPaths) {
+  const PointMatrix a = eigenvectorRows(90, 4, 3), b = eigenvectorRows(90, 4, 4);
+  PointMatrix nearlyA = a;
+  nearlyA(57, 2) = std::nextafter(nearlyA(57, 2), 1.0);
+  const PointMatrix* sequence[] = {&a, &b, &a, &nearlyA, &a, &a, &b};
+  KMeansWorkspace workspace;
+  KMeansResult fast;
+  const std::vector<SimdPath> paths = supportedSimdPaths();
+  for (int run = 0; run < 3 * 7; ++run) {
+    const PointMatrix& points = *sequence[run % 7];
+    const ScopedSimdPath path(paths[static_cast<std::size_t>(run / 7) % paths.size()]);
+    Random random(5, static_cast<std::uint64_t>(run));
+    const std::vector<int> start = drawDistinct(90, 12, random);
+    kMeansFastFrom(points, start.data(), 12, {}, workspace, fast);
+    expectSame(fast, kMeansFrom(points, start), "run " + std::to_string(run));
+  }
+}
+
 TEST(SimdPaths, NamesAndForcing) {
   EXPECT_EQ(toString(SimdPath::Sse2), "sse2");
   EXPECT_EQ(toString(SimdPath::Avx2), "avx2");
