@@ -383,6 +383,92 @@ struct Avx512Distances {
 };
 #endif
 
+// Float distances, AVX-512 only (16 lanes), with an exact answer: a point's nearest centroid
+// by the float distances is taken only when the second nearest is farther by more than twice
+// a bound on |float distance - double distance| for that point; the double distances decide
+// the others. The bound, for (|x|^2 + |c|^2) - 2 x.c with x, c, |x|^2 and |c|^2 rounded to
+// float and q dimensions: every input and operation rounds by u = 2^-24 at most, so
+// |df - dd| <= u (3 (|x|^2 + |c|^2) + (2 q + 6) |x| |c|) (1 + 1e-6) plus the double
+// distance's own error (about 1e-16 relative), and with |x| |c| <= (|x|^2 + |c|^2) / 2 that is
+// below B = K u (|x|^2 + |c|^2) for K = 2 (q + 6) (twice what is needed). |c|^2 is bounded by
+// the largest centroid norm of the iteration. If the float gap exceeds 2 B, every other
+// centroid's double distance is larger than the nearest one's, strictly: the same argmin as
+// the double scan's, ties and all (a tie in double leaves a float gap below 2 B). Values far
+// from float's range (|x|^2 > 1e30) take the double path; an absolute 1e-30 covers underflow.
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+using Floats = float __attribute__((vector_size(64)));
+using FloatsUnaligned = float __attribute__((vector_size(64), aligned(4), may_alias));
+using Ints = int __attribute__((vector_size(64)));
+#define MARKERLAB_FLOATS(p) (*reinterpret_cast<const FloatsUnaligned*>(p))
+#define MARKERLAB_STORE_FLOATS(p) (*reinterpret_cast<FloatsUnaligned*>(p))
+
+template <int Dims>
+MARKERLAB_TARGET_AVX512 void floatDistancesAvx512(const float* pointsT, int np, int runtimeDims,
+                                                  const float* pointNorms, const float* centroids,
+                                                  int stride, const float* centroidNorms, int c,
+                                                  float* distances) {
+  const int dims = Dims > 0 ? Dims : runtimeDims;
+  float* column = distances + static_cast<std::ptrdiff_t>(c) * np;
+  const float cn = centroidNorms[c];
+  for (int i = 0; i < np; i += 32) {
+    Floats a0 = {}, a1 = a0;
+    for (int p = 0; p < dims; ++p) {
+      const float* xp = pointsT + static_cast<std::ptrdiff_t>(p) * np + i;
+      const float y = centroids[c + static_cast<std::ptrdiff_t>(p) * stride];
+      a0 += MARKERLAB_FLOATS(xp) * y, a1 += MARKERLAB_FLOATS(xp + 16) * y;
+    }
+    MARKERLAB_STORE_FLOATS(column + i) = (MARKERLAB_FLOATS(pointNorms + i) + cn) - 2.0f * a0;
+    MARKERLAB_STORE_FLOATS(column + i + 16) =
+        (MARKERLAB_FLOATS(pointNorms + i + 16) + cn) - 2.0f * a1;
+  }
+}
+
+// The nearest centroid of every point by the float distances into best, and the points whose
+// second nearest is not farther by more than their margin (marginOfPoint + marginOfCentroids)
+// into unsure; returns how many.
+MARKERLAB_TARGET_AVX512 int floatArgminAvx512(const float* distances, int np, int n, int k,
+                                              const float* marginOfPoint, float marginOfCentroids,
+                                              int* best, int* unsure) {
+  int count = 0;
+  for (int i = 0; i < np; i += 16) {
+    const Floats inf = Floats{} + std::numeric_limits<float>::infinity();
+    Floats first = inf, second = inf;
+    Ints index = {};
+    for (int c = 0; c < k; ++c) {
+      const Floats d = MARKERLAB_FLOATS(distances + static_cast<std::ptrdiff_t>(c) * np + i);
+      const Ints smaller = d < first;
+      const Floats other = smaller ? first : d;
+      second = other < second ? other : second;
+      first = smaller ? d : first;
+      index = smaller ? (Ints{} + c) : index;
+    }
+    const Ints sure = (second - first) > (MARKERLAB_FLOATS(marginOfPoint + i) + marginOfCentroids);
+    for (int l = 0; l < 16 && i + l < n; ++l) {
+      best[i + l] = index[l];
+      if (!sure[l]) unsure[count++] = i + l;
+    }
+  }
+  return count;
+}
+
+using FloatDistanceKernel = void (*)(const float*, int, int, const float*, const float*, int,
+                                     const float*, int, float*);
+template <int Dims>
+struct FloatDistances {
+  static constexpr FloatDistanceKernel run = floatDistancesAvx512<Dims>;
+};
+#endif
+
+// A point's double distance to centroid c, as the distance kernels compute it:
+// (|x|^2 + |c|^2) - 2 x.c, x.c summed over the dimensions in order from +0.
+double doubleDistance(const PointMatrix& points, int i, double pointNorm,
+                      const Eigen::MatrixXd& centroids, const Eigen::VectorXd& centroidNorms,
+                      int c) {
+  double a = 0.0;
+  for (int p = 0; p < static_cast<int>(points.cols()); ++p) a += points(i, p) * centroids(c, p);
+  return (pointNorm + centroidNorms[c]) - 2.0 * a;
+}
+
 struct Kernels {
   DistanceKernel distances;
   ArgminKernel argmin;
@@ -436,8 +522,33 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
     }
     ws.preparedPoints = points;
     ws.preparedNp = np;
+    // The float copies, for the AVX-512 path (whose blocks of 32 points are whole vectors of
+    // 16 floats), where every norm is within float's range.
+    const double largest = n > 0 ? ws.pointNorms.maxCoeff() : 0.0;
+    ws.floatPoints = kernels.block == 32 && std::isfinite(largest) && largest <= 1e30;
+    if (ws.floatPoints) {
+      const double K = 2.0 * (dims + 6);
+      const double scale = 2.0 * K * std::ldexp(1.0, -24) * 1.01;  // twice B, rounded up
+      ws.pointsTf.assign(ws.pointsT.begin(), ws.pointsT.end());
+      ws.normsf.assign(np, 0.0f);
+      ws.marginOfPoint.assign(np, 0.0f);
+      for (int i = 0; i < n; ++i) {
+        ws.normsf[i] = static_cast<float>(ws.pointNorms[i]);
+        ws.marginOfPoint[i] = static_cast<float>(scale * ws.pointNorms[i]);
+      }
+    }
   }
+  const bool floatPath = ws.floatPoints && kernels.block == 32;
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+  const FloatDistanceKernel floatDistances = kernelOf<FloatDistances>(dims);
+#endif
   ws.distances.resize(static_cast<std::size_t>(k) * np);
+  if (floatPath) {
+    ws.centroidsf.resize(static_cast<std::size_t>(k) * dims);
+    ws.centroidNormsf.resize(k);
+    ws.distancesf.resize(static_cast<std::size_t>(k) * np);
+    ws.unsure.resize(np);
+  }
   ws.seen.assign(static_cast<std::size_t>(k) * dims, 0.0);
   ws.current.assign(k, 0);  // whether `seen` holds centroid c's distances: none at first
   ws.isMoved.assign(k, 0);
@@ -463,44 +574,83 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
       ws.moved.push_back(c);
     }
     const int movedCount = static_cast<int>(ws.moved.size());
-    for (int e = 0; e < movedCount; e += 2)
-      kernels.distances(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids.data(), k,
-                        ws.centroidNorms.data(), ws.moved[e],
-                        e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
     bool changed = false;
-    if (kernels.fullArgminShare * movedCount > k || kernels.fullArgminShare == 0) {
-      // kMeansFrom's argmin over every cluster, always exact (every column is current). On
-      // SSE2 and AVX2 the vector scan of all clusters beats the scalar scan of the moved ones
-      // below until fewer than a quarter of the centroids moved (measured: at half, as
-      // before, PFA restarts were 4-8 % slower at k = 5 to 60); on AVX-512 always.
-      kernels.argmin(ws.distances.data(), np, k, first, ws.best.data());
-    } else {
-      // A point whose cluster did not move keeps its distance to it, and every other
-      // unmoved distance is as before: at least that one, and larger where the index is
-      // lower. So the first minimum over all clusters is the first minimum of its cluster
-      // and the moved ones, the same answer as a scan of all of them.
-      for (int c = 0; c < k; ++c) ws.isMoved[c] = 0;
-      for (int c : ws.moved) ws.isMoved[c] = 1;
-      for (int i = 0; i < n; ++i) {
-        const double* distances = ws.distances.data() + i;
-        const int own = r.assignment[i];
+#ifdef MARKERLAB_HAVE_AVX2_KERNELS
+    if (floatPath) {
+      for (int c : ws.moved) {
+        for (int p = 0; p < dims; ++p)
+          ws.centroidsf[c + static_cast<std::size_t>(p) * k] =
+              static_cast<float>(r.centroids(c, p));
+        ws.centroidNormsf[c] = static_cast<float>(ws.centroidNorms[c]);
+        floatDistances(ws.pointsTf.data(), np, dims, ws.normsf.data(), ws.centroidsf.data(), k,
+                       ws.centroidNormsf.data(), c, ws.distancesf.data());
+      }
+      const double largestCentroid = ws.centroidNorms.maxCoeff();
+      const double K = 2.0 * (dims + 6);
+      const float marginOfCentroids =
+          static_cast<float>(2.0 * K * std::ldexp(1.0, -24) * 1.01 * largestCentroid + 1e-30);
+      const int unsure = floatArgminAvx512(ws.distancesf.data(), np, n, k, ws.marginOfPoint.data(),
+                                           marginOfCentroids, ws.best.data(), ws.unsure.data());
+      for (int u = 0; u < unsure; ++u) {  // decided by the double distances, as the scan does
+        const int i = ws.unsure[u];
+        double smallest = std::numeric_limits<double>::infinity();
         int b = 0;
-        double bestDistance = std::numeric_limits<double>::infinity();
-        if (own < 0 || ws.isMoved[own]) {
-          for (int c = 0; c < k; ++c) {
-            const double d = distances[static_cast<std::ptrdiff_t>(c) * np];
-            if (d < bestDistance) bestDistance = d, b = c;
-          }
-        } else {
-          b = own;
-          bestDistance = first[i];
-          for (int c : ws.moved) {
-            const double d = distances[static_cast<std::ptrdiff_t>(c) * np];
-            if (d < bestDistance || (d == bestDistance && c < b)) bestDistance = d, b = c;
-          }
+        for (int c = 0; c < k; ++c) {
+          const double d =
+              doubleDistance(points, i, ws.pointNorms[i], r.centroids, ws.centroidNorms, c);
+          if (d < smallest) smallest = d, b = c;
         }
-        first[i] = bestDistance;
         ws.best[i] = b;
+      }
+      // A cluster left without points is re-seeded from the points' double distances to their
+      // own centroids (the double argmin's `first`): made only then.
+      ws.present.assign(k, 0);
+      for (int i = 0; i < n; ++i) ws.present[ws.best[i]] = 1;
+      if (std::find(ws.present.begin(), ws.present.end(), 0) != ws.present.end())
+        for (int i = 0; i < n; ++i)
+          first[i] = doubleDistance(points, i, ws.pointNorms[i], r.centroids, ws.centroidNorms,
+                                    ws.best[i]);
+    } else
+#endif
+    {
+      for (int e = 0; e < movedCount; e += 2)
+        kernels.distances(ws.pointsT.data(), np, dims, ws.norms.data(), r.centroids.data(), k,
+                          ws.centroidNorms.data(), ws.moved[e],
+                          e + 1 < movedCount ? ws.moved[e + 1] : -1, ws.distances.data());
+      if (kernels.fullArgminShare * movedCount > k || kernels.fullArgminShare == 0) {
+        // kMeansFrom's argmin over every cluster, always exact (every column is current). On
+        // SSE2 and AVX2 the vector scan of all clusters beats the scalar scan of the moved ones
+        // below until fewer than a quarter of the centroids moved (measured: at half, as
+        // before, PFA restarts were 4-8 % slower at k = 5 to 60); on AVX-512 always.
+        kernels.argmin(ws.distances.data(), np, k, first, ws.best.data());
+      } else {
+        // A point whose cluster did not move keeps its distance to it, and every other
+        // unmoved distance is as before: at least that one, and larger where the index is
+        // lower. So the first minimum over all clusters is the first minimum of its cluster
+        // and the moved ones, the same answer as a scan of all of them.
+        for (int c = 0; c < k; ++c) ws.isMoved[c] = 0;
+        for (int c : ws.moved) ws.isMoved[c] = 1;
+        for (int i = 0; i < n; ++i) {
+          const double* distances = ws.distances.data() + i;
+          const int own = r.assignment[i];
+          int b = 0;
+          double bestDistance = std::numeric_limits<double>::infinity();
+          if (own < 0 || ws.isMoved[own]) {
+            for (int c = 0; c < k; ++c) {
+              const double d = distances[static_cast<std::ptrdiff_t>(c) * np];
+              if (d < bestDistance) bestDistance = d, b = c;
+            }
+          } else {
+            b = own;
+            bestDistance = first[i];
+            for (int c : ws.moved) {
+              const double d = distances[static_cast<std::ptrdiff_t>(c) * np];
+              if (d < bestDistance || (d == bestDistance && c < b)) bestDistance = d, b = c;
+            }
+          }
+          first[i] = bestDistance;
+          ws.best[i] = b;
+        }
       }
     }
     // Compared and copied whole (both vectorised by the library) instead of point by point.

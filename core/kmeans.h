@@ -47,6 +47,12 @@ struct KMeansWorkspace {
   // The points pointsT, norms and pointNorms were made from, and the padded count np.
   PointMatrix preparedPoints;
   int preparedNp = 0;
+  // The float path of AVX-512 (kmeans.cpp): the points, norms, centroids and distances in
+  // float, each point's part of its margin, the points the float distances cannot decide.
+  bool floatPoints = false;
+  std::vector<float> pointsTf, normsf, marginOfPoint, centroidsf, centroidNormsf, distancesf;
+  std::vector<int> unsure;
+  std::vector<char> present;
 };
 
 // Exactly kMeansFrom (assignment, centroids, representatives, iterations, convergence, bit
@@ -58,6 +64,9 @@ struct KMeansWorkspace {
 // (n ~ 200 rows, q ~ 10, about 10 iterations): keeping the bounds, with the square roots and
 // rounding margins that make them safe, cost as much as the whole product, and more than
 // half of the points stayed unsettled (docs/performance.md).
+// On AVX-512 the nearest centroids come from float distances (16 lanes) wherever a proven
+// bound on their error shows that the double ones pick the same centroid; the double
+// distances decide the other points and the re-seeds (kmeans.cpp, docs/performance.md).
 void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
                     const KMeansOptions& options, KMeansWorkspace& workspace, KMeansResult& out);
 KMeansResult kMeansFastFrom(const PointMatrix& points, const std::vector<int>& initialRows,
