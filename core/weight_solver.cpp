@@ -508,7 +508,8 @@ const double* FreeSetFactorCache::find(std::uint64_t freeSet) const {
 
 double* FreeSetFactorCache::insert(std::uint64_t freeSet, int nf) {
   const std::size_t length = static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf);
-  if (size_ >= maxEntries_ || (used_ + length > kChunk && chunk_ + 1 == kMaxChunks)) clear();
+  if (filled_.size() >= maxEntries_ || (used_ + length > kChunk && chunk_ + 1 == kMaxChunks))
+    clear();
   ++misses_;
   if (chunks_.empty() || used_ + length > kChunk) {
     if (!chunks_.empty()) ++chunk_, used_ = 0;
@@ -521,7 +522,6 @@ double* FreeSetFactorCache::insert(std::uint64_t freeSet, int nf) {
   keys_[slot] = freeSet;
   factors_[slot] = factor;
   filled_.push_back(slot);
-  ++size_;
   return factor;
 }
 
@@ -530,7 +530,6 @@ void FreeSetFactorCache::clear() {
   filled_.clear();
   chunk_ = 0;
   used_ = 0;
-  size_ = 0;
 }
 
 BoxQpSolver::BoxQpSolver(int n) {
@@ -865,6 +864,15 @@ void SetWeightSolver::resetWarmStart() {
   state_.assign(n, solver_.mode() == SolverMode::Unconstrained ? 0 : -1);
 }
 
+namespace {
+
+// A marker is a gap in a frame when any of its coordinates is not finite.
+bool isGap(const double* d) {
+  return !(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]));
+}
+
+}  // namespace
+
 void SetWeightSolver::solve(const double* displacementMm, double* weights) {
   const int n = solver_.shapeCount();
   const RowMajorMatrix& basis = solver_.basisRows();
@@ -872,7 +880,7 @@ void SetWeightSolver::solve(const double* displacementMm, double* weights) {
   gaps_.clear();
   for (int m : markers_) {
     const double* d = displacementMm + 3 * m;
-    if (!(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]))) {
+    if (isGap(d)) {
       gaps_.push_back(m);
       continue;
     }
@@ -958,7 +966,7 @@ void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
       for (int i = 0; i < setSize; ++i) {
         const int m = markers_[i];
         const double* d = frame + 3 * m;
-        const bool gap = !(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]));
+        const bool gap = isGap(d);
         if (gap) laneGaps_.push_back(m);
         // A gap's rows as +0: B(r, j) * 0 is +-0, and c_j + +-0 is c_j, since c_j starts at +0
         // and a sum that starts at +0 is never -0 in round-to-nearest. The sums of the
@@ -976,17 +984,16 @@ void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
         blockFrames_[static_cast<std::size_t>(r) * kFrameBlock + l] = 0.0;
     blockRightHandSides(solver_.basis().data(), solver_.basis().rows(), n, rows.data(), rowCount,
                         blockFrames_.data(), blockSystems_.data());
-    auto laneGaps = [&](int l) {
-      return std::vector<int>(laneGaps_.begin() + laneGapsBegin[l],
-                              laneGaps_.begin() + laneGapsBegin[l + 1]);
+    auto takeLaneGaps = [&](int l) {
+      gaps_.assign(laneGaps_.begin() + laneGapsBegin[l], laneGaps_.begin() + laneGapsBegin[l + 1]);
     };
-    bool sameGaps = true;
+    bool sameGaps = solver_.mode() == SolverMode::Unconstrained;
     for (int l = 1; l < lanes && sameGaps; ++l)
       sameGaps = laneGapsBegin[l + 1] - laneGapsBegin[l] == laneGapsBegin[1] &&
                  std::equal(laneGaps_.begin() + laneGapsBegin[l],
                             laneGaps_.begin() + laneGapsBegin[l + 1], laneGaps_.begin());
-    if (solver_.mode() == SolverMode::Unconstrained && sameGaps) {
-      gaps_ = laneGaps(0);
+    if (sameGaps) {  // mode none, one system for every lane
+      takeLaneGaps(0);
       selectSystem();
       blockSolveRows(systemFactor_->data(), n, blockSystems_.data());
       for (int l = 0; l < lanes; ++l) {
@@ -1000,7 +1007,7 @@ void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
     for (int l = 0; l < lanes; ++l) {
       for (int j = 0; j < n; ++j)
         c_[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
-      gaps_ = laneGaps(l);
+      takeLaneGaps(l);
       solveSystem(weights.row(frameOfLane[l]).data());
     }
   }

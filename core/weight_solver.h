@@ -45,7 +45,7 @@ class FreeSetFactorCache {
   // never part of the answer.
   double* insert(std::uint64_t freeSet, int nf);
   void clear();
-  std::size_t size() const { return size_; }
+  std::size_t size() const { return filled_.size(); }
   long long hits() const { return hits_; }
   long long misses() const { return misses_; }
 
@@ -64,7 +64,7 @@ class FreeSetFactorCache {
   std::vector<std::size_t> filled_;  // the slots in use
   std::vector<std::unique_ptr<double[]>> chunks_;
   std::size_t chunk_ = 0, used_ = 0;  // where the next factor goes: chunks_[chunk_] + used_
-  std::size_t size_ = 0, maxEntries_;
+  std::size_t maxEntries_;
   int shift_ = 63;
   mutable long long hits_ = 0;
   long long misses_ = 0;
