@@ -459,6 +459,13 @@ struct FloatDistances {
 };
 #endif
 
+// 2 B / (|x|^2 + max |c|^2): twice the bound above, K = 2 (q + 6), u = 2^-24, rounded up by 1 %
+// (the margin is summed and converted to float).
+double floatMarginScale(int dims) {
+  const double K = 2.0 * (dims + 6);
+  return 2.0 * K * std::ldexp(1.0, -24) * 1.01;
+}
+
 // A point's double distance to centroid c, as the distance kernels compute it:
 // (|x|^2 + |c|^2) - 2 x.c, x.c summed over the dimensions in order from +0.
 double doubleDistance(const PointMatrix& points, int i, double pointNorm,
@@ -510,7 +517,8 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   // block size of the path): PFA clusters the same rows in every restart of the sweep, so
   // they are made again only when the points differ from the last run's, compared whole.
   const std::size_t pointBytes = sizeof(double) * static_cast<std::size_t>(n) * dims;
-  if (ws.preparedPoints.rows() != n || ws.preparedPoints.cols() != dims || ws.preparedNp != np ||
+  if (ws.preparedPoints.rows() != n || ws.preparedPoints.cols() != dims ||
+      ws.preparedBlock != kernels.block ||
       std::memcmp(ws.preparedPoints.data(), points.data(), pointBytes) != 0) {
     ws.pointNorms = points.rowwise().squaredNorm();  // as kMeansFrom computes them
     ws.pointsT.assign(static_cast<std::size_t>(dims) * np, 0.0);
@@ -521,14 +529,13 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
       ws.norms[i] = ws.pointNorms[i];
     }
     ws.preparedPoints = points;
-    ws.preparedNp = np;
+    ws.preparedBlock = kernels.block;
     // The float copies, for the AVX-512 path (whose blocks of 32 points are whole vectors of
     // 16 floats), where every norm is within float's range.
     const double largest = n > 0 ? ws.pointNorms.maxCoeff() : 0.0;
     ws.floatPoints = kernels.block == 32 && std::isfinite(largest) && largest <= 1e30;
     if (ws.floatPoints) {
-      const double K = 2.0 * (dims + 6);
-      const double scale = 2.0 * K * std::ldexp(1.0, -24) * 1.01;  // twice B, rounded up
+      const double scale = floatMarginScale(dims);
       ws.pointsTf.assign(ws.pointsT.begin(), ws.pointsT.end());
       ws.normsf.assign(np, 0.0f);
       ws.marginOfPoint.assign(np, 0.0f);
@@ -538,16 +545,17 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
       }
     }
   }
-  const bool floatPath = ws.floatPoints && kernels.block == 32;
+  const bool floatPath = ws.floatPoints;
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
   const FloatDistanceKernel floatDistances = kernelOf<FloatDistances>(dims);
 #endif
-  ws.distances.resize(static_cast<std::size_t>(k) * np);
   if (floatPath) {
     ws.centroidsf.resize(static_cast<std::size_t>(k) * dims);
     ws.centroidNormsf.resize(k);
     ws.distancesf.resize(static_cast<std::size_t>(k) * np);
     ws.unsure.resize(np);
+  } else {
+    ws.distances.resize(static_cast<std::size_t>(k) * np);
   }
   ws.seen.assign(static_cast<std::size_t>(k) * dims, 0.0);
   ws.current.assign(k, 0);  // whether `seen` holds centroid c's distances: none at first
@@ -585,10 +593,8 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
         floatDistances(ws.pointsTf.data(), np, dims, ws.normsf.data(), ws.centroidsf.data(), k,
                        ws.centroidNormsf.data(), c, ws.distancesf.data());
       }
-      const double largestCentroid = ws.centroidNorms.maxCoeff();
-      const double K = 2.0 * (dims + 6);
       const float marginOfCentroids =
-          static_cast<float>(2.0 * K * std::ldexp(1.0, -24) * 1.01 * largestCentroid + 1e-30);
+          static_cast<float>(floatMarginScale(dims) * ws.centroidNorms.maxCoeff() + 1e-30);
       const int unsure = floatArgminAvx512(ws.distancesf.data(), np, n, k, ws.marginOfPoint.data(),
                                            marginOfCentroids, ws.best.data(), ws.unsure.data());
       for (int u = 0; u < unsure; ++u) {  // decided by the double distances, as the scan does

@@ -44,9 +44,10 @@ struct KMeansWorkspace {
   std::vector<int> counts, pool, moved, best;
   std::vector<char> current, isMoved;
   std::vector<double> distanceToOwn, pointsT, norms, distances, seen, sums;
-  // The points pointsT, norms and pointNorms were made from, and the padded count np.
+  // The points pointsT, norms and pointNorms were made from, and the block size they were
+  // padded to (the path's).
   PointMatrix preparedPoints;
-  int preparedNp = 0;
+  int preparedBlock = 0;
   // The float path of AVX-512 (kmeans.cpp): the points, norms, centroids and distances in
   // float, each point's part of its margin, the points the float distances cannot decide.
   bool floatPoints = false;
