@@ -36,6 +36,7 @@ find_package(OpenMesh REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(demo)
 add_subdirectory(io)
 if(MARKERLAB_BUILD_GUI)
   # Debian's VTK Qt module is built for Qt 5: VTK is embedded in Qt 6 by our own adapter

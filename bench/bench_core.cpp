@@ -10,14 +10,14 @@
 #include <ctime>
 #include <filesystem>
 
-#include "core/kmeans.h"
-#include "core/pfa.h"
-#include "core/random.h"
-#include "core/simd.h"
-#include "core/weight_solver.h"
+#include "core/selection/kmeans.h"
+#include "core/selection/pfa.h"
+#include "core/util/random.h"
+#include "core/util/simd.h"
+#include "core/animation/weight_solver.h"
 #include "io/c3d_reader.h"
-#if __has_include("core/head_model.h")
-#include "core/head_model.h"
+#if __has_include("core/animation/head_model.h")
+#include "core/animation/head_model.h"
 #define MARKERLAB_HAVE_HEAD_MORPH 1
 #endif
 

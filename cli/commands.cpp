@@ -13,12 +13,12 @@
 #include <optional>
 #include <sstream>
 
-#include "core/analysis.h"
-#include "core/demo_study.h"
-#include "core/error.h"
-#include "core/marker_data.h"
-#include "core/parallel.h"
-#include "core/simd.h"
+#include "core/study/analysis.h"
+#include "demo/demo_study.h"
+#include "core/util/error.h"
+#include "core/capture/marker_data.h"
+#include "core/util/parallel.h"
+#include "core/util/simd.h"
 #include "io/c3d_reader.h"
 #include "io/file_error.h"
 #include "io/json_util.h"

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "core/error.h"
+#include "core/util/error.h"
 #include "take_commands.h"
 
 namespace {

@@ -5,9 +5,9 @@
 #include <iostream>
 #include <optional>
 
-#include "core/error.h"
-#include "core/layout_from_take.h"
-#include "core/marker_data.h"
+#include "core/util/error.h"
+#include "core/capture/layout_from_take.h"
+#include "core/capture/marker_data.h"
 #include "io/atomic_file.h"
 #include "io/file_error.h"
 #include "io/layout_io.h"

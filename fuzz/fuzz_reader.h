@@ -13,7 +13,7 @@
 #include <fstream>
 #include <string>
 
-#include "core/error.h"
+#include "core/util/error.h"
 
 namespace markerlab::fuzz {
 

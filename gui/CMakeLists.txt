@@ -4,7 +4,7 @@ add_library(markerlab_gui STATIC
   vtk_view.cpp head_scene.cpp analysis_job.cpp main_window.cpp run_dialog.cpp
   animation_view.cpp curve_chart.cpp curve_model.cpp chart_export.cpp figures.cpp)
 target_include_directories(markerlab_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(markerlab_gui PUBLIC markerlab_io Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
+target_link_libraries(markerlab_gui PUBLIC markerlab_io markerlab_demo Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   Qt6::Svg ${VTK_LIBRARIES})
 target_compile_options(markerlab_gui PRIVATE ${MARKERLAB_WARNINGS})
 target_compile_definitions(markerlab_gui PRIVATE MARKERLAB_GUI_VERSION="${PROJECT_VERSION}")

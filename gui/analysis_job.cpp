@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "core/demo_study.h"
-#include "core/error.h"
+#include "demo/demo_study.h"
+#include "core/util/error.h"
 #include "io/file_error.h"
 #include "io/results_io.h"
 #include "io/study_io.h"

@@ -8,9 +8,9 @@
 #include <atomic>
 #include <memory>
 
-#include "core/analysis.h"
-#include "core/head_model.h"
-#include "core/study.h"
+#include "core/study/analysis.h"
+#include "core/animation/head_model.h"
+#include "core/study/study.h"
 
 namespace markerlab::gui {
 

@@ -4,7 +4,7 @@
 #include <QString>
 #include <vector>
 
-#include "core/analysis.h"
+#include "core/study/analysis.h"
 
 namespace markerlab::gui {
 

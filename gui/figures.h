@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/analysis.h"
-#include "core/head_model.h"
-#include "core/study.h"
+#include "core/study/analysis.h"
+#include "core/animation/head_model.h"
+#include "core/study/study.h"
 
 class vtkCamera;
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "core/analysis.h"
-#include "core/head_model.h"
-#include "core/layout.h"
+#include "core/study/analysis.h"
+#include "core/animation/head_model.h"
+#include "core/capture/layout.h"
 
 class vtkActor;
 class vtkGlyph3DMapper;

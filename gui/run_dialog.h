@@ -2,7 +2,7 @@
 // Analysis > Run: the engine's parameters, with the poster's defaults.
 #include <QDialog>
 
-#include "core/analysis.h"
+#include "core/study/analysis.h"
 
 class QCheckBox;
 class QComboBox;

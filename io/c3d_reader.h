@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/take.h"
+#include "core/capture/take.h"
 
 namespace markerlab {
 

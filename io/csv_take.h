@@ -9,7 +9,7 @@
 // sample; a marker with any of its three cells missing is a gap (all three NaN).
 #include <filesystem>
 
-#include "core/take.h"
+#include "core/capture/take.h"
 
 namespace markerlab {
 

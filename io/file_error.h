@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/error.h"
+#include "core/util/error.h"
 
 namespace markerlab {
 

@@ -1,7 +1,7 @@
 #include "layout_io.h"
 
 #include "atomic_file.h"
-#include "core/error.h"
+#include "core/util/error.h"
 #include "file_error.h"
 #include "json_util.h"
 

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/layout.h"
+#include "core/capture/layout.h"
 
 namespace markerlab {
 

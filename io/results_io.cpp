@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
-#include "core/error.h"
+#include "core/util/error.h"
 #include "file_error.h"
 #include "json_util.h"
 

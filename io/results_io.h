@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/analysis.h"
+#include "core/study/analysis.h"
 
 namespace markerlab {
 

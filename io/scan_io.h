@@ -4,7 +4,7 @@
 // order exactly: the i-th vertex of the file is row i of `vertices`.
 #include <filesystem>
 
-#include "core/scans.h"
+#include "core/animation/scans.h"
 
 namespace markerlab {
 

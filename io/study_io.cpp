@@ -9,8 +9,8 @@
 #include <variant>
 
 #include "atomic_file.h"
-#include "core/error.h"
-#include "core/parallel.h"
+#include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "csv_take.h"
 #include "file_error.h"
 #include "json_util.h"

@@ -3,8 +3,8 @@
 // path relative to the study file.
 #include <filesystem>
 
-#include "core/progress.h"
-#include "core/study.h"
+#include "core/util/progress.h"
+#include "core/study/study.h"
 
 namespace markerlab {
 

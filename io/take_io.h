@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "c3d_reader.h"
-#include "core/take.h"
+#include "core/capture/take.h"
 
 namespace markerlab {
 

@@ -13,7 +13,7 @@
 // missing sample; a marker with any coordinate missing is a gap.
 #include <filesystem>
 
-#include "core/take.h"
+#include "core/capture/take.h"
 
 namespace markerlab {
 

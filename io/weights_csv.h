@@ -3,7 +3,7 @@
 // with, and what a solver writes. Header `frame,<shape>,...`, one row per frame.
 #include <filesystem>
 
-#include "core/weights.h"
+#include "core/animation/weights.h"
 
 namespace markerlab {
 

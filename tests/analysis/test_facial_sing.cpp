@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "core/analysis.h"
-#include "core/marker_data.h"
-#include "core/stabilizer.h"
+#include "core/study/analysis.h"
+#include "core/capture/marker_data.h"
+#include "core/capture/stabilizer.h"
 #include "io/layout_io.h"
 #include "io/study_io.h"
 #include "io/take_io.h"

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/analysis.h"
-#include "core/marker_data.h"
-#include "core/simd.h"
-#include "core/stabilizer.h"
+#include "core/study/analysis.h"
+#include "core/capture/marker_data.h"
+#include "core/util/simd.h"
+#include "core/capture/stabilizer.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
 #include "same_bits.h"

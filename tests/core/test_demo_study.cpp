@@ -12,8 +12,8 @@
 #include <set>
 #include <tuple>
 
-#include "core/demo_study.h"
-#include "core/error.h"
+#include "demo/demo_study.h"
+#include "core/util/error.h"
 
 using namespace markerlab;
 

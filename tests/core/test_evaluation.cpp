@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "core/basis.h"
-#include "core/error.h"
-#include "core/evaluation.h"
-#include "core/random.h"
+#include "core/animation/basis.h"
+#include "core/util/error.h"
+#include "core/evaluation/evaluation.h"
+#include "core/util/random.h"
 
 using namespace markerlab;
 

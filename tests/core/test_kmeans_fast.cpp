@@ -9,9 +9,9 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "core/kmeans.h"
-#include "core/random.h"
-#include "core/simd.h"
+#include "core/selection/kmeans.h"
+#include "core/util/random.h"
+#include "core/util/simd.h"
 
 using namespace markerlab;
 

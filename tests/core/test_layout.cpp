@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "core/layout.h"
+#include "core/util/error.h"
+#include "core/capture/layout.h"
 
 using namespace markerlab;
 

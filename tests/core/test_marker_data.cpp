@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/error.h"
-#include "core/marker_data.h"
+#include "core/util/error.h"
+#include "core/capture/marker_data.h"
 #include "same_bits.h"
 
 using namespace markerlab;

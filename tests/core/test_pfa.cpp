@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <set>
 
-#include "core/kmeans.h"
-#include "core/pca.h"
-#include "core/pfa.h"
-#include "core/random.h"
+#include "core/selection/kmeans.h"
+#include "core/selection/pca.h"
+#include "core/selection/pfa.h"
+#include "core/util/random.h"
 
 using namespace markerlab;
 

@@ -10,9 +10,9 @@
 #include <functional>
 #include <limits>
 
-#include "core/random.h"
-#include "core/simd.h"
-#include "core/weight_solver.h"
+#include "core/util/random.h"
+#include "core/util/simd.h"
+#include "core/animation/weight_solver.h"
 #include "same_bits.h"
 
 using namespace markerlab;

@@ -3,11 +3,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "core/analysis.h"
-#include "core/error.h"
-#include "core/marker_data.h"
-#include "core/random.h"
-#include "core/stabilizer.h"
+#include "core/study/analysis.h"
+#include "core/util/error.h"
+#include "core/capture/marker_data.h"
+#include "core/util/random.h"
+#include "core/capture/stabilizer.h"
 #include "same_bits.h"
 
 using namespace markerlab;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/random.h"
-#include "core/weight_solver.h"
+#include "core/util/random.h"
+#include "core/animation/weight_solver.h"
 
 using namespace markerlab;
 

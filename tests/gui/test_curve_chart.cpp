@@ -25,8 +25,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/analysis.h"
-#include "core/demo_study.h"
+#include "core/study/analysis.h"
+#include "demo/demo_study.h"
 #include "gui/chart_export.h"
 #include "gui/curve_chart.h"
 #include "gui/curve_model.h"

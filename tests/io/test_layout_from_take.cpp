@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
-#include "core/layout_from_take.h"
+#include "core/util/error.h"
+#include "core/capture/layout_from_take.h"
 #include "io/c3d_reader.h"
 #include "io/layout_io.h"
 #include "test_data.h"

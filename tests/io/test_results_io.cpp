@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/demo_study.h"
+#include "demo/demo_study.h"
 #include "io/file_error.h"
 #include "io/results_io.h"
 #include "io/study_io.h"

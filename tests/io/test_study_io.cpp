@@ -8,8 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/analysis.h"
-#include "core/demo_study.h"
+#include "core/study/analysis.h"
+#include "demo/demo_study.h"
 #include "io/file_error.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"

@@ -1,0 +1,49 @@
+#include "core/selection/pca.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+
+#include "core/util/error.h"
+
+namespace markerlab {
+
+int componentsForVariance(const Eigen::VectorXd& eigenvalues, double variance) {
+  const double total = eigenvalues.cwiseMax(0.0).sum();
+  if (!(total > 0.0)) return 1;
+  double cumulative = 0.0;
+  for (int i = 0; i < eigenvalues.size(); ++i) {
+    cumulative += std::max(0.0, eigenvalues[i]);
+    // A relative slack of 1e-12 keeps a spectrum that meets the threshold exactly from
+    // needing one more component through round-off.
+    if (cumulative >= variance * total * (1.0 - 1e-12)) return i + 1;
+  }
+  return static_cast<int>(eigenvalues.size());
+}
+
+PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
+  if (samples.rows() < 2) throw InputError("PCA needs at least 2 complete frames");
+  if (!(variance > 0.0 && variance <= 1.0))
+    throw InputError("variance must be in (0, 1], got " + std::to_string(variance));
+  const Eigen::MatrixXd centred = samples.rowwise() - samples.colwise().mean();
+  const Eigen::MatrixXd covariance =
+      (centred.transpose() * centred) / static_cast<double>(samples.rows() - 1);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(covariance);
+  if (eigen.info() != Eigen::Success) throw Error("PCA: eigen decomposition failed");
+  const int n = static_cast<int>(covariance.rows());
+  PcaResult out;
+  out.eigenvalues = eigen.eigenvalues().reverse();
+  out.q = componentsForVariance(out.eigenvalues, variance);
+  out.components.resize(n, out.q);
+  for (int j = 0; j < out.q; ++j) {
+    Eigen::VectorXd v = eigen.eigenvectors().col(n - 1 - j);
+    Eigen::Index largest = 0;
+    v.cwiseAbs().maxCoeff(&largest);
+    if (v[largest] < 0) v = -v;
+    out.components.col(j) = v;
+  }
+  const double total = out.eigenvalues.cwiseMax(0.0).sum();
+  out.explainedVariance = total > 0 ? out.eigenvalues.head(out.q).cwiseMax(0.0).sum() / total : 1.0;
+  return out;
+}
+
+}  // namespace markerlab

@@ -1,0 +1,407 @@
+#include "core/study/analysis.h"
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numeric>
+
+#include "core/util/error.h"
+#include "core/util/parallel.h"
+#include "core/selection/pca.h"
+#include "core/capture/stabilizer.h"
+
+namespace markerlab {
+
+Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<int>& head,
+                               int preferredFrame, const std::string& what) {
+  const int frames = static_cast<int>(positions.rows());
+  auto validCount = [&](int f) {
+    int n = 0;
+    for (int m : head) n += sampleValid(positions, f, m);
+    return n;
+  };
+  int frame = -1;
+  if (preferredFrame >= 0 && preferredFrame < frames && validCount(preferredFrame) >= 3)
+    frame = preferredFrame;
+  // No preferred frame (a plain capture): formats.md's reference, the first frame in which
+  // every head marker is valid.
+  for (int f = 0; preferredFrame < 0 && frame < 0 && f < frames; ++f)
+    if (validCount(f) == static_cast<int>(head.size())) frame = f;
+  for (int f = std::max(0, preferredFrame); frame < 0 && f < frames; ++f)
+    if (validCount(f) >= 3) frame = f;
+  if (frame < 0)
+    throw InputError(what +
+                     ": no frame has 3 valid head markers, so there is no reference "
+                     "head pose for stabilisation");
+  Eigen::Matrix3Xd reference = markerColumns(positions, frame, head);
+  for (std::size_t h = 0; h < head.size(); ++h) {
+    if (reference.col(static_cast<int>(h)).allFinite()) continue;
+    for (int offset = 1; offset < frames; ++offset) {
+      bool found = false;
+      for (int f : {frame - offset, frame + offset}) {
+        if (f < 0 || f >= frames || !sampleValid(positions, f, head[h])) continue;
+        std::vector<int> shared;
+        for (std::size_t o = 0; o < head.size(); ++o)
+          if (o != h && reference.col(static_cast<int>(o)).allFinite() &&
+              sampleValid(positions, f, head[o]))
+            shared.push_back(static_cast<int>(o));
+        if (shared.size() < 3) continue;
+        Eigen::Matrix3Xd from(3, shared.size()), to(3, shared.size());
+        for (std::size_t i = 0; i < shared.size(); ++i) {
+          from.col(static_cast<int>(i)) = positions.block<1, 3>(f, 3 * head[shared[i]]).transpose();
+          to.col(static_cast<int>(i)) = reference.col(shared[i]);
+        }
+        reference.col(static_cast<int>(h)) =
+            fitRigid(from, to).apply(positions.block<1, 3>(f, 3 * head[h]).transpose());
+        found = true;
+        break;
+      }
+      if (found) break;
+    }
+  }
+  return reference;
+}
+
+namespace {
+
+struct PreparedTake {
+  StabilisedTake stabilised;  // positionsMm moved to `face`
+  FrameMatrix face;           // stabilised face markers, gaps NaN
+  TakeSummary summary;
+};
+
+// The take's markers picked by layout index (`markers`), as indices into the take.
+std::vector<int> inTake(const std::vector<int>& layoutInTake, const std::vector<int>& markers) {
+  std::vector<int> out;
+  out.reserve(markers.size());
+  for (int m : markers) out.push_back(layoutInTake[m]);
+  return out;
+}
+
+// Stabilises straight from the take's own columns: re-ordering the whole take to the layout
+// first would copy (and fault in) every marker of every frame only to pick the head and face
+// markers out of it again. The numbers are those of the layout-ordered copy: the same samples
+// in the same order.
+PreparedTake prepareTake(const Take& take, const Layout& layout, const std::vector<int>& head,
+                         const std::vector<int>& face, const Eigen::Matrix3Xd& reference,
+                         int threads) {
+  PreparedTake p;
+  const std::vector<int> columns = layoutMarkersInTake(take, layout, &p.summary.ignoredMarkers);
+  const std::vector<GapReport> gaps = gapReport(take.positionsMm);
+  for (int m : columns) p.summary.gaps.push_back(gaps[m]);
+  p.stabilised =
+      stabilise(take.positionsMm, inTake(columns, head), reference, inTake(columns, face), threads);
+  p.face = std::move(p.stabilised.positionsMm);
+  p.summary.source = take.source;
+  p.summary.frames = take.frameCount();
+  p.summary.rateHz = take.rateHz;
+  p.summary.framesSkipped = p.stabilised.framesSkipped;
+  p.summary.headResidualRmsMm = p.stabilised.headResidualRmsMm;
+  p.summary.headResidualMaxMm = p.stabilised.headResidualMaxMm;
+  return p;
+}
+
+// Truth weights re-ordered to the basis shapes and aligned to the take's frames.
+Eigen::MatrixXd alignedTruth(const WeightTable& truth, const std::vector<std::string>& shapes,
+                             int frames, const std::string& take) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(frames, static_cast<int>(shapes.size()),
+                                                  std::numeric_limits<double>::quiet_NaN());
+  std::vector<int> column(shapes.size());
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    column[s] = truth.shapeIndex(shapes[s]);
+    if (column[s] < 0)
+      throw InputError("truth of take " + take + " has no column for shape '" + shapes[s] + "'");
+  }
+  for (std::size_t r = 0; r < truth.frames.size(); ++r) {
+    const int f = truth.frames[r];
+    if (f < 0 || f >= frames) continue;
+    for (std::size_t s = 0; s < shapes.size(); ++s)
+      out(f, static_cast<int>(s)) = truth.values(static_cast<int>(r), column[s]);
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                                 const std::vector<char>& frameValid,
+                                 const std::vector<int>& faceMarkers, int* notConverged) {
+  SetWeightSolver set(solver, faceMarkers);
+  RowMajorMatrix weights;
+  set.solveFrames(displacementsMm, frameValid, weights);
+  if (notConverged) *notConverged += set.nonConverged();
+  return weights;
+}
+
+namespace {
+
+struct PreparedActor {
+  ActorAnalysis out;
+  std::vector<PreparedTake> takes;
+  std::optional<WeightSolver> solver;  // of actors with scans
+};
+
+// Everything before PCA: stabilise every take, build the basis, solve the complete set's
+// weights. Shared by the analysis and by views of results read back from results.json.
+PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parameters,
+                            const std::function<void(const std::string&, double)>& report) {
+  validateActor(actor);
+  PreparedActor prepared;
+  ActorAnalysis& out = prepared.out;
+  std::vector<PreparedTake>& takes = prepared.takes;
+  std::optional<WeightSolver>& solver = prepared.solver;
+  report("stabilising", 0.0);
+  const Layout& layout = actor.layout;
+  const std::vector<int> head = layout.headMarkers();
+  const std::vector<int> face = layout.faceMarkers();
+  const int faceCount = static_cast<int>(face.size());
+
+  out.name = actor.name;
+  out.faceMarkerLayoutIndex = face;
+  for (int m : face) out.faceMarkerNames.push_back(layout.markers[m].name);
+  for (int m : head) out.headMarkerNames.push_back(layout.markers[m].name);
+  out.metric = actor.isPlainCapture() ? ErrorMetric::ReconstructionMm : ErrorMetric::WeightMse;
+
+  // One reference pose for all takes of the actor, so that every take and the basis share
+  // one head frame.
+  const int threads = parameters.pfa.threads;
+  const Take& referenceTake = actor.isPlainCapture() ? actor.takes.front() : *actor.basisTake;
+  const Eigen::Matrix3Xd reference = referenceHead(
+      referenceTake.positionsMm, inTake(layoutMarkersInTake(referenceTake, layout), head),
+      actor.isPlainCapture() ? -1 : actor.basis->neutralFrame,
+      (actor.isPlainCapture() ? "take " : "basis take ") + referenceTake.source);
+
+  // Frames are stabilised in parallel within each take (the takes one after the other).
+  for (const Take& take : actor.takes)
+    takes.push_back(prepareTake(take, layout, head, face, reference, threads));
+
+  // The basis and the complete set's weights (the reference the MSE is measured against).
+  if (!actor.isPlainCapture()) {
+    report("building the basis", 0.04);
+    PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference, threads);
+    try {
+      out.basis = buildBasis(basisTake.face, actor.basisTake->rateHz, actor.basis->neutralFrame,
+                             actor.basis->shapeFrames, parameters.basisWindow, out.faceMarkerNames);
+    } catch (const InputError& e) {
+      throw InputError("actor '" + actor.name + "': " + e.what());
+    }
+    out.basisTake = basisTake.summary;
+    solver.emplace(out.basis->shapesMm, parameters.solver);
+    std::vector<int> all(faceCount);
+    std::iota(all.begin(), all.end(), 0);
+    // Each take's solve is its own (a SetWeightSolver per call, warm-started frame after frame
+    // within the take), so the takes can be solved in parallel.
+    const std::size_t solvedTakes = takes.size();
+    out.referenceWeights.resize(solvedTakes);
+    out.displacementsMm.resize(solvedTakes);
+    out.frameUsed.resize(solvedTakes);
+    std::vector<int> notConverged(solvedTakes, 0);
+    parallelFor(0, static_cast<int>(solvedTakes), threads, [&](int t) {
+      // A frame without a single valid face marker has no weights to compare: it is left out
+      // like a frame that could not be stabilised, not counted as a perfect match.
+      std::vector<char>& valid = takes[t].stabilised.frameValid;
+      for (int f = 0; f < takes[t].face.rows(); ++f)
+        if (valid[f] && !takes[t].face.row(f).array().isFinite().any()) valid[f] = 0;
+      out.displacementsMm[t] = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
+      out.referenceWeights[t] =
+          solveTakeWeights(*solver, out.displacementsMm[t], valid, all, &notConverged[t]);
+      out.frameUsed[t] = valid;
+    });
+    for (int n : notConverged) out.solverNotConverged += n;
+    // Ground truth, where the study has it (test data): how well the complete set does.
+    double squared = 0.0;
+    long count = 0;
+    for (std::size_t t = 0; t < takes.size(); ++t) {
+      if (t >= actor.truth.size() || !actor.truth[t]) continue;
+      const Eigen::MatrixXd truth = alignedTruth(*actor.truth[t], out.basis->shapeNames,
+                                                 takes[t].summary.frames, takes[t].summary.source);
+      const Eigen::MatrixXd diff = out.referenceWeights[t] - truth;
+      double takeSquared = 0.0;
+      long takeCount = 0;
+      for (Eigen::Index i = 0; i < diff.size(); ++i)
+        if (std::isfinite(diff.data()[i]))
+          takeSquared += diff.data()[i] * diff.data()[i], ++takeCount;
+      if (takeCount) takes[t].summary.truthRmse = std::sqrt(takeSquared / takeCount);
+      squared += takeSquared;
+      count += takeCount;
+    }
+    if (count) out.truthRmse = std::sqrt(squared / count);
+  }
+
+  return prepared;
+}
+
+}  // namespace
+
+ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  PreparedActor prepared = prepareStages(actor, parameters, [&](const std::string& stage, double) {
+    if (!progress) return;
+    progress->throwIfCancelled();
+    progress->report("actor " + actor.name + ": " + stage, 0.0);
+  });
+  for (const auto& t : prepared.takes) prepared.out.takes.push_back(t.summary);
+  return std::move(prepared.out);
+}
+
+ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress, double progressStart, double progressSpan) {
+  auto report = [&](const std::string& stage, double within) {
+    if (!progress) return;
+    progress->throwIfCancelled();
+    progress->report("actor " + actor.name + ": " + stage, progressStart + progressSpan * within);
+  };
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  };
+  const auto started = Clock::now();
+  PreparedActor prepared = prepareStages(actor, parameters, report);
+  ActorAnalysis& out = prepared.out;
+  std::vector<PreparedTake>& takes = prepared.takes;
+  const std::optional<WeightSolver>& solver = prepared.solver;
+  const Layout& layout = actor.layout;
+  const std::vector<int> face = layout.faceMarkers();
+  const int faceCount = static_cast<int>(face.size());
+
+  // PFA input: stabilised face markers, short gaps filled, complete frames only.
+  report("PCA", 0.08);
+  std::vector<FrameMatrix> filled;
+  long complete = 0;
+  for (auto& t : takes) {
+    // The stabilised face block is not needed after this (the weights were solved from the
+    // displacements): the gaps are filled in it rather than in a copy, which at 100k frames
+    // is 160 MB per take.
+    FrameMatrix f = std::move(t.face);
+    out.samplesFilled += fillShortGaps(f, parameters.maxGapFrames);
+    for (int r = 0; r < f.rows(); ++r) {
+      if (!t.stabilised.frameValid[r]) continue;
+      if (f.row(r).allFinite())
+        ++complete;
+      else
+        ++out.framesIncomplete;
+    }
+    filled.push_back(std::move(f));
+  }
+  FrameMatrix samples(complete, 3 * faceCount);
+  {
+    long row = 0;
+    for (std::size_t t = 0; t < takes.size(); ++t)
+      for (int r = 0; r < filled[t].rows(); ++r)
+        if (takes[t].stabilised.frameValid[r] && filled[t].row(r).allFinite())
+          samples.row(row++) = filled[t].row(r);
+  }
+  filled = {};
+  out.framesUsed = static_cast<int>(complete);
+  if (complete < 2)
+    throw InputError("actor '" + actor.name + "': only " + std::to_string(complete) +
+                     " frames are complete after gap filling; PCA needs at least 2");
+  const PcaResult pca = principalComponents(samples, parameters.variance);
+  out.q = pca.q;
+  out.explainedVariance = pca.explainedVariance;
+
+  // Features -> groups: three features per face marker, one group per pair or midline marker.
+  const std::vector<MarkerGroup> groups = layout.faceGroups();
+  std::vector<int> facePosition(layout.markers.size(), -1);
+  for (int i = 0; i < faceCount; ++i) facePosition[face[i]] = i;
+  FeatureGroups featureGroups;
+  featureGroups.groupCount = static_cast<int>(groups.size());
+  featureGroups.groupOfFeature.resize(3 * faceCount);
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (int m : groups[g].markers)
+      for (int a = 0; a < 3; ++a)
+        featureGroups.groupOfFeature[3 * facePosition[m] + a] = static_cast<int>(g);
+
+  out.timings.preparation = seconds(started);
+  const auto pfaStarted = Clock::now();
+  const PfaSweep sweep = runPfa(pca.components, featureGroups, parameters.pfa, progress,
+                                progressStart + progressSpan * 0.1, progressSpan * 0.7);
+  out.timings.pfa = seconds(pfaStarted);
+  out.timings.kMeansRuns = static_cast<long long>(sweep.steps.size()) * parameters.pfa.restarts;
+  out.sweepComplete = sweep.complete;
+  for (const PfaStep& step : sweep.steps) {
+    SweepPoint p;
+    p.k = step.k;
+    p.stableRestart = step.stableRestart;
+    p.kMeansNotConverged = step.kMeansNotConverged;
+    p.frequency.assign(faceCount, 0.0);
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (int m : groups[g].markers)
+        p.frequency[facePosition[m]] = static_cast<double>(step.groupCount[g]) / step.restarts;
+    for (int g : step.stableGroups)
+      for (int m : groups[g].markers) p.faceMarkers.push_back(facePosition[m]);
+    std::sort(p.faceMarkers.begin(), p.faceMarkers.end());
+    out.sweep.push_back(std::move(p));
+  }
+
+  // Evaluate each distinct set once (consecutive k often give the same stable set).
+  report("evaluating the sets", 0.8);
+  const auto evaluationStarted = Clock::now();
+  std::map<std::vector<int>, int> distinct;
+  std::vector<const std::vector<int>*> sets;
+  for (const auto& p : out.sweep)
+    if (distinct.emplace(p.faceMarkers, static_cast<int>(sets.size())).second)
+      sets.push_back(&p.faceMarkers);
+  std::vector<double> setError(sets.size());
+  std::vector<int> setNotConverged(sets.size(), 0);
+  const FrameMatrix& completeFace = samples;                 // for the reconstruction metric
+  const int referenceNotConverged = out.solverNotConverged;  // the complete set's solves
+  parallelFor(0, static_cast<int>(sets.size()), parameters.pfa.threads, [&](int s) {
+    if (progress) progress->throwIfCancelled();
+    if (out.metric == ErrorMetric::ReconstructionMm) {
+      // The complete set predicts itself: 0 by definition, even where too few frames would
+      // leave the affine map undetermined.
+      setError[s] = static_cast<int>(sets[s]->size()) == faceCount
+                        ? 0.0
+                        : reconstructionErrorMm(completeFace, *sets[s]);
+      return;
+    }
+    double squared = 0.0;
+    long count = 0;
+    if (static_cast<int>(sets[s]->size()) == faceCount) {
+      // The complete set is the reference's own solve (the same markers, frames, warm start
+      // and arithmetic), so its weights are the reference bit for bit: every finite
+      // difference is exactly 0, and its non-converged frames are the reference's.
+      for (const Eigen::MatrixXd& weights : out.referenceWeights)
+        count += static_cast<long>(weights.array().isFinite().count());
+      setNotConverged[s] = referenceNotConverged;
+      setError[s] = count ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
+    for (std::size_t t = 0; t < takes.size(); ++t) {
+      const Eigen::MatrixXd w =
+          solveTakeWeights(*solver, out.displacementsMm[t], takes[t].stabilised.frameValid,
+                           *sets[s], &setNotConverged[s]);
+      const Eigen::MatrixXd diff = w - out.referenceWeights[t];
+      for (Eigen::Index i = 0; i < diff.size(); ++i)
+        if (std::isfinite(diff.data()[i])) squared += diff.data()[i] * diff.data()[i], ++count;
+    }
+    setError[s] = count ? squared / count : std::numeric_limits<double>::quiet_NaN();
+  });
+  for (auto& p : out.sweep) p.error = setError[distinct.at(p.faceMarkers)];
+
+  out.timings.evaluation = seconds(evaluationStarted);
+  for (int n : setNotConverged) out.solverNotConverged += n;
+  std::vector<CurvePoint> curve;
+  for (const auto& p : out.sweep)
+    curve.push_back({static_cast<int>(p.faceMarkers.size()), p.error});
+  out.best = chooseBestSet(curve, faceCount, parameters.bestRule, &out.bestThresholdMet);
+  out.bestRule = toString(parameters.bestRule.kind);
+  for (const auto& t : takes) out.takes.push_back(t.summary);
+  report("done", 1.0);
+  return out;
+}
+
+StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  StudyAnalysis out;
+  out.parameters = parameters;
+  const double span = study.actors.empty() ? 1.0 : 1.0 / study.actors.size();
+  for (std::size_t a = 0; a < study.actors.size(); ++a)
+    out.actors.push_back(analyzeActor(study.actors[a], parameters, progress, a * span, span));
+  return out;
+}
+
+}  // namespace markerlab

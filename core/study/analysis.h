@@ -1,0 +1,125 @@
+#pragma once
+// One analysis of a study, actor by actor: stabilise, build the basis, solve the weights with
+// all markers, run the PFA sweep, evaluate the most stable set of every k, choose the best.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/animation/basis.h"
+#include "core/evaluation/evaluation.h"
+#include "core/capture/marker_data.h"
+#include "core/selection/pfa.h"
+#include "core/util/progress.h"
+#include "core/study/study.h"
+#include "core/animation/weight_solver.h"
+
+namespace markerlab {
+
+struct AnalysisParameters {
+  PfaOptions pfa;          // restarts, seed, threads, k range, |A| variant
+  double variance = 0.98;  // PCA: the poster's 98 %
+  SolverMode solver = SolverMode::Bounded;
+  int maxGapFrames = 30;  // gaps up to this long are interpolated for the PCA input
+  BasisWindow basisWindow;
+  BestSetRule bestRule;
+};
+
+struct TakeSummary {
+  std::string source;
+  int frames = 0;
+  double rateHz = 0.0;
+  int framesSkipped = 0;  // fewer than 3 valid head markers: not stabilised, not used
+  double headResidualRmsMm = 0.0;
+  double headResidualMaxMm = 0.0;
+  std::vector<GapReport> gaps;              // per layout marker
+  std::vector<std::string> ignoredMarkers;  // in the take, not in the layout
+  std::optional<double> truthRmse;
+};
+
+struct SweepPoint {
+  int k = 0;
+  std::vector<int> faceMarkers;   // indices into the actor's face-marker list, ascending
+  double error = 0.0;             // weight MSE, or reconstruction error in mm
+  std::vector<double> frequency;  // per face marker: fraction of restarts selecting it
+  int stableRestart = 0;
+  int kMeansNotConverged = 0;
+};
+
+enum class ErrorMetric { WeightMse, ReconstructionMm };
+
+struct ActorAnalysis {
+  std::string name;
+  std::vector<std::string> faceMarkerNames;  // layout order
+  std::vector<int> faceMarkerLayoutIndex;    // where each face marker is in the layout
+  std::vector<std::string> headMarkerNames;
+  ErrorMetric metric = ErrorMetric::WeightMse;
+  int framesUsed = 0;        // complete frames (after gap filling) in the PCA
+  int framesIncomplete = 0;  // stabilised frames left out of the PCA for gaps
+  int samplesFilled = 0;     // gap samples interpolated for the PCA
+  int q = 0;
+  double explainedVariance = 0.0;
+  std::optional<double> truthRmse;  // over all takes with truth
+  std::vector<TakeSummary> takes;
+  std::optional<TakeSummary> basisTake;
+  std::vector<SweepPoint> sweep;
+  bool sweepComplete = false;
+  int best = -1;  // index into sweep
+  std::string bestRule;
+  bool bestThresholdMet = true;
+  int solverNotConverged = 0;  // frames whose bounded solve hit the iteration cap
+
+  // Wall-clock seconds per stage, for `bench` (never written to results.json: results must
+  // not depend on timing).
+  struct Timings {
+    double preparation = 0.0, pfa = 0.0, evaluation = 0.0;
+    long long kMeansRuns = 0;
+  } timings;
+
+  // For views and exports: the basis, and the weights of every take with all face markers.
+  std::optional<MocapBasis> basis;
+  std::vector<Eigen::MatrixXd> referenceWeights;  // per take: frames x shapes, NaN if skipped
+  // Per take: stabilised face-marker displacements from the basis neutral (frames x 3 * face
+  // markers, NaN gaps) and which frames were used, so that a view can solve any other set.
+  std::vector<FrameMatrix> displacementsMm;
+  std::vector<std::vector<char>> frameUsed;
+};
+
+struct StudyAnalysis {
+  AnalysisParameters parameters;
+  std::vector<ActorAnalysis> actors;
+};
+
+// The reference head pose stabilisation maps every frame onto (3 x head.size(), one column
+// per head marker; `positions` in layout order, `head` layout indices). With preferredFrame
+// >= 0 (the basis take's neutral frame: the neutral face defines the head frame) that frame
+// when it has 3 or more valid head markers, else the first later frame that has; with
+// preferredFrame < 0 (a plain capture) the first frame in which every head marker is valid
+// (formats.md), else the first with 3. A head marker missing in the chosen frame is brought
+// in from the nearest frame that has it, by a rigid fit on the markers the two share, so that
+// it can take part in stabilising the frames where it is seen. Throws InputError (naming
+// `what`) when no frame has 3 valid head markers.
+Eigen::Matrix3Xd referenceHead(const FrameMatrix& positions, const std::vector<int>& head,
+                               int preferredFrame, const std::string& what);
+
+// Throws InputError for data that cannot be analysed, Cancelled when progress is cancelled.
+ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress = nullptr, double progressStart = 0.0,
+                           double progressSpan = 1.0);
+
+// The stages before PFA only: stabilisation, the basis, the complete set's weights, the take
+// summaries (no PCA, no sweep). What a view needs to show results read back from a file.
+ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress = nullptr);
+
+StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
+                           const Progress* progress = nullptr);
+
+// The solver's weights for every frame of a stabilised face block (frames x 3 * face markers,
+// displacements from the neutral, NaN gaps) with the given face markers; rows of frames not
+// stabilised are NaN.
+Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                                 const std::vector<char>& frameValid,
+                                 const std::vector<int>& faceMarkers, int* notConverged = nullptr);
+
+}  // namespace markerlab
