@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <iostream>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -98,7 +99,7 @@ double parseNumber(const std::string& name, const std::string& text, double min,
 }
 
 AnalysisParameters parseParameters(std::vector<std::string>& args) {
-  AnalysisParameters p;
+  AnalysisParameters p = AnalysisParameters::toolDefaults();
   if (auto v = takeOption(args, "--restarts"))
     p.pfa.restarts = static_cast<int>(parseInteger("--restarts", *v, 1, 1000000));
   if (auto v = takeOption(args, "--seed"))
@@ -128,7 +129,33 @@ AnalysisParameters parseParameters(std::vector<std::string>& args) {
     p.bestRule.threshold = parseNumber("--best-threshold", *v, 0.0, 1e30);
   if (auto v = takeOption(args, "--knee-weight"))
     p.bestRule.errorWeight = parseNumber("--knee-weight", *v, 1e-6, 1e6);
+  if (auto v = takeOption(args, "--best-rmse"))
+    p.bestRule.rmse = parseNumber("--best-rmse", *v, 0.0, 1e30);
   if (takeFlag(args, "--absolute-rows")) p.pfa.absoluteRows = true;
+  if (auto v = takeOption(args, "--selectors")) {
+    // PFA always runs: it is the reproduction, and `sweep` is its curve.
+    p.greedy = false;
+    bool random = false;
+    std::stringstream list(*v);
+    for (std::string name; std::getline(list, name, ',');) {
+      if (name == "pfa") continue;
+      if (name == "greedy")
+        p.greedy = true;
+      else if (name == "random")
+        random = true;
+      else
+        usageError("--selectors: unknown selector '" + name + "' (expected pfa, greedy, random)");
+    }
+    if (!random) p.randomDraws = 0;
+  }
+  if (auto v = takeOption(args, "--random-draws"))
+    p.randomDraws = static_cast<int>(parseInteger("--random-draws", *v, 0, 100000));
+  if (auto v = takeOption(args, "--folds"))
+    p.folds = static_cast<int>(parseInteger("--folds", *v, 1, 100));
+  if (auto v = takeOption(args, "--random-frames"))
+    p.randomFrames = static_cast<int>(parseInteger("--random-frames", *v, 1, 100000000));
+  if (auto v = takeOption(args, "--screen-frames"))
+    p.screenFrames = static_cast<int>(parseInteger("--screen-frames", *v, 1, 100000000));
   if (p.pfa.kMax > 0 && p.pfa.kMax < p.pfa.kMin)
     usageError("--k-max " + std::to_string(p.pfa.kMax) + " is below --k-min " +
                std::to_string(p.pfa.kMin));
@@ -181,6 +208,44 @@ class ProgressPrinter {
   int lastDecile_ = -1;
 };
 
+// The best set as the summary and `info` print it: which rule, which selector, its errors.
+std::string bestSetText(const ActorAnalysis& a) {
+  const bool weights = a.metric == ErrorMetric::WeightMse;
+  std::ostringstream out;
+  if (a.recommended) {
+    const Recommendation& r = *a.recommended;
+    out << "best set (" << r.rule;
+    if (r.rule == "rmse") out << " <= " << std::setprecision(3) << r.threshold;
+    out << ", from " << r.selector << "): " << r.set.faceMarkers.size() << " face markers";
+    if (r.set.k > 0) out << " (k = " << r.set.k << ")";
+    out << ", " << (weights ? "weight MSE " : "reconstruction error ") << std::setprecision(4)
+        << r.set.error << (weights ? "" : " mm");
+    if (r.set.errorHeldout) out << ", held out " << std::setprecision(4) << *r.set.errorHeldout;
+    if (!r.thresholdMet) out << " (no set meets the threshold: the lowest error)";
+  } else if (a.best >= 0) {
+    const SweepPoint& b = a.sweep[a.best];
+    out << "best set (" << a.bestRule << ") k = " << b.k << ", " << b.faceMarkers.size()
+        << " face markers, " << (weights ? "weight MSE " : "reconstruction error ")
+        << std::setprecision(4) << b.error << (weights ? "" : " mm");
+  }
+  return out.str();
+}
+
+// The three shapes the best set recovers worst: what a user would see go wrong.
+std::string worstShapesText(const ActorAnalysis& a) {
+  if (!a.recommended || a.recommended->set.shapeRmse.empty() || !a.basis) return "";
+  const std::vector<double>& rmse = a.recommended->set.shapeRmse;
+  std::vector<int> order(rmse.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return rmse[x] > rmse[y]; });
+  std::ostringstream out;
+  out << "worst shapes:";
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, order.size()); ++i)
+    out << (i ? ", " : " ") << a.basis->shapeNames[order[i]] << " RMSE " << std::setprecision(3)
+        << rmse[order[i]];
+  return out.str();
+}
+
 void printSummary(const StudyAnalysis& analysis) {
   for (const ActorAnalysis& a : analysis.actors) {
     std::cout << "actor " << a.name << ": " << a.faceMarkerNames.size() << " face + "
@@ -189,14 +254,9 @@ void printSummary(const StudyAnalysis& analysis) {
               << 100 * a.explainedVariance << " % variance), " << a.sweep.size() << " values of k";
     if (a.truthRmse) std::cout << ", truth RMSE " << std::setprecision(3) << *a.truthRmse;
     std::cout << "\n";
-    if (a.best >= 0) {
-      const SweepPoint& b = a.sweep[a.best];
-      std::cout << "  best set (" << a.bestRule << "): k = " << b.k << ", " << b.faceMarkers.size()
-                << " face markers, "
-                << (a.metric == ErrorMetric::WeightMse ? "weight MSE " : "reconstruction error ")
-                << std::setprecision(4) << b.error
-                << (a.metric == ErrorMetric::WeightMse ? "" : " mm") << "\n";
-    }
+    std::cout << "  " << bestSetText(a) << "\n";
+    if (const std::string worst = worstShapesText(a); !worst.empty())
+      std::cout << "  " << worst << "\n";
   }
 }
 
@@ -328,15 +388,7 @@ int infoCommand(const std::vector<std::string>& args) {
       for (const ActorAnalysis& a : r.analysis.actors) {
         std::cout << "  actor " << a.name << ": " << a.faceMarkerNames.size()
                   << " face markers, q = " << a.q << ", " << a.sweep.size() << " values of k";
-        if (a.best >= 0) {
-          const SweepPoint& b = a.sweep[a.best];
-          std::cout << "; best set (" << a.bestRule << ") k = " << b.k << ", "
-                    << b.faceMarkers.size() << " face markers, "
-                    << (a.metric == ErrorMetric::WeightMse ? "weight MSE "
-                                                           : "reconstruction error ")
-                    << std::setprecision(4) << b.error
-                    << (a.metric == ErrorMetric::WeightMse ? "" : " mm");
-        }
+        if (const std::string best = bestSetText(a); !best.empty()) std::cout << "; " << best;
         std::cout << "\n";
       }
       return 0;
@@ -444,8 +496,8 @@ int benchCommand(std::vector<std::string> args) {
             << ", " << performanceFrames << " performance frames"
             << (frames ? " (each take extended to " + std::to_string(*frames) + ")" : "")
             << "; loading took " << std::fixed << std::setprecision(3) << loadSeconds << " s\n";
-  std::cout
-      << "actor        total s   prepare s   PFA s   evaluate s   k values   k-means runs/s\n";
+  std::cout << "actor        total s   prepare s   PFA s   evaluate s   greedy s   random s"
+               "    folds s   k values   k-means runs/s\n";
   double total = 0;
   long long runs = 0;
   double pfaTotal = 0;
@@ -458,13 +510,15 @@ int benchCommand(std::vector<std::string> args) {
     pfaTotal += a.timings.pfa;
     std::cout << std::left << std::setw(12) << a.name << std::right << std::setw(8) << s
               << std::setw(12) << a.timings.preparation << std::setw(8) << a.timings.pfa
-              << std::setw(13) << a.timings.evaluation << std::setw(11) << a.sweep.size()
+              << std::setw(13) << a.timings.evaluation << std::setw(11) << a.timings.greedy
+              << std::setw(11) << a.timings.random << std::setw(11) << a.timings.folds
+              << std::setw(11) << a.sweep.size()
               << std::setw(17) << std::setprecision(0)
               << (a.timings.pfa > 0 ? a.timings.kMeansRuns / a.timings.pfa : 0.0)
               << std::setprecision(3) << "\n";
   }
   std::cout << std::left << std::setw(12) << "total" << std::right << std::setw(8) << total
-            << std::setw(37) << "" << std::setw(17) << std::setprecision(0)
+            << std::setw(70) << "" << std::setw(17) << std::setprecision(0)
             << (pfaTotal > 0 ? runs / pfaTotal : 0.0) << "\n";
   return 0;
 }

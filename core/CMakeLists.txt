@@ -5,9 +5,10 @@ add_library(markerlab_core
   capture/take.cpp capture/layout.cpp capture/marker_data.cpp capture/stabilizer.cpp
   capture/layout_from_take.cpp
   animation/scans.cpp animation/basis.cpp animation/weight_solver.cpp animation/head_model.cpp
-  selection/pca.cpp selection/kmeans.cpp selection/pfa.cpp
-  evaluation/evaluation.cpp
-  study/study.cpp study/analysis.cpp)
+  animation/take_weights.cpp
+  selection/pca.cpp selection/kmeans.cpp selection/pfa.cpp selection/greedy.cpp selection/random_layouts.cpp
+  evaluation/evaluation.cpp evaluation/set_error.cpp
+  study/study.cpp study/analysis.cpp study/selector_runs.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(markerlab_core PRIVATE ${MARKERLAB_WARNINGS})

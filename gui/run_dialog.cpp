@@ -46,7 +46,7 @@ RunDialog::RunDialog(const AnalysisParameters& p, QWidget* parent) : QDialog(par
   holdTolerance_->setSuffix(" mm");
   holdTolerance_->setValue(p.basisWindow.holdToleranceMm);
   rule_ = new QComboBox;
-  rule_->addItems({"knee", "threshold"});
+  rule_->addItems({"knee", "threshold", "rmse"});
   rule_->setCurrentText(QString::fromStdString(toString(p.bestRule.kind)));
   threshold_ = new QDoubleSpinBox;
   threshold_->setRange(0.0, 1e6);

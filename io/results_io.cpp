@@ -63,6 +63,65 @@ Json setJson(const ActorAnalysis& a, const SweepPoint& s) {
   return j;
 }
 
+// One set of a selector: its count, PFA's k, the markers, its errors and per-shape RMSE.
+Json selectedJson(const ActorAnalysis& a, const SelectedSet& s) {
+  const bool weights = a.metric == ErrorMetric::WeightMse;
+  Json j;
+  j["count"] = s.faceMarkers.size();
+  if (s.k > 0) j["k"] = s.k;
+  Json names = Json::array();
+  for (int m : s.faceMarkers) names.push_back(a.faceMarkerNames[m]);
+  j["markers"] = std::move(names);
+  j[weights ? "mse" : "error"] = number(s.error);
+  if (s.errorHeldout) j[weights ? "mse_heldout" : "error_heldout"] = number(*s.errorHeldout);
+  if (weights && a.basis && s.shapeRmse.size() == a.basis->shapeNames.size()) {
+    Json shapes = Json::object();
+    for (std::size_t i = 0; i < s.shapeRmse.size(); ++i)
+      shapes[a.basis->shapeNames[i]] = number(s.shapeRmse[i]);
+    j["shape_rmse"] = std::move(shapes);
+  }
+  return j;
+}
+
+Json selectionsJson(const ActorAnalysis& a) {
+  const bool weights = a.metric == ErrorMetric::WeightMse;
+  Json j = Json::object();
+  for (const auto& [selector, sets] : a.selections) {
+    Json list = Json::array();
+    for (const SelectedSet& s : sets) list.push_back(selectedJson(a, s));
+    j[selector] = std::move(list);
+  }
+  if (!a.randomBand.empty()) {
+    Json list = Json::array();
+    const std::string e = weights ? "mse" : "error";
+    for (const RandomBandPoint& p : a.randomBand)
+      list.push_back({{"count", p.count},
+                      {"draws", p.draws},
+                      {e + "_median", number(p.median)},
+                      {e + "_p10", number(p.p10)},
+                      {e + "_p90", number(p.p90)}});
+    j["random"] = std::move(list);
+    // The band is estimated on a subsample of the frames; say which.
+    j["random_frame_stride"] = a.randomFrameStride;
+  }
+  if (a.selection("greedy")) j["greedy_screen_frame_stride"] = a.screenFrameStride;
+  if (a.folds >= 2) j["folds"] = a.folds;
+  return j;
+}
+
+Json recommendationJson(const ActorAnalysis& a, const Recommendation& r) {
+  Json j;
+  j["selector"] = r.selector;
+  Json set = selectedJson(a, r.set);
+  for (auto it = set.begin(); it != set.end(); ++it)
+    if (it.key() != "shape_rmse") j[it.key()] = it.value();
+  j["rule"] = r.rule;
+  if (r.rule == "rmse" || r.rule == "threshold") j["threshold"] = r.threshold;
+  if (!r.thresholdMet) j["threshold_met"] = false;
+  if (r.set.shapeRmse.size()) j["shape_rmse"] = set["shape_rmse"];
+  return j;
+}
+
 }  // namespace
 
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
@@ -87,8 +146,18 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
   par["best_rule"] = toString(p.bestRule.kind);
   if (p.bestRule.kind == BestSetRuleKind::Threshold)
     par["best_threshold"] = p.bestRule.threshold;
+  else if (p.bestRule.kind == BestSetRuleKind::Rmse)
+    par["best_rmse"] = p.bestRule.rmse;
   else
     par["knee_error_weight"] = p.bestRule.errorWeight;
+  Json selectors = Json::array({"pfa"});
+  if (p.greedy) selectors.push_back("greedy");
+  if (p.randomDraws > 0) selectors.push_back("random");
+  par["selectors"] = std::move(selectors);
+  par["random_draws"] = p.randomDraws;
+  par["screen_frames"] = p.screenFrames;
+  par["random_frames"] = p.randomFrames;
+  par["folds"] = p.folds;
   j["actors"] = Json::array();
   for (const ActorAnalysis& a : analysis.actors) {
     Json o;
@@ -139,7 +208,16 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
       if (s.kMeansNotConverged) e["kmeans_not_converged"] = s.kMeansNotConverged;
       o["sweep"].push_back(std::move(e));
     }
-    if (a.best >= 0) {
+    if (!a.selections.empty()) o["selections"] = selectionsJson(a);
+    if (a.recommended) {
+      o["best"] = recommendationJson(a, *a.recommended);
+      if (a.best >= 0) {
+        Json best = setJson(a, a.sweep[a.best]);
+        best["rule"] = a.bestRule;
+        if (!a.bestThresholdMet) best["threshold_met"] = false;
+        o["pfa_best"] = std::move(best);
+      }
+    } else if (a.best >= 0) {
       Json best = setJson(a, a.sweep[a.best]);
       best["rule"] = a.bestRule;
       if (!a.bestThresholdMet) best["threshold_met"] = false;
@@ -152,14 +230,36 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
 
 std::string curveToCsv(const StudyAnalysis& analysis) {
   // formats.md's columns, then the plain-capture metric; the one that does not apply is empty.
-  std::string out = "actor,k,markers,mse,reconstruction_mm\n";
-  for (const ActorAnalysis& a : analysis.actors)
+  // Then the selector of the row and its held-out error (formats.md, "Selections").
+  std::string out = "actor,k,markers,mse,reconstruction_mm,selector,mse_heldout\n";
+  for (const ActorAnalysis& a : analysis.actors) {
+    const bool weights = a.metric == ErrorMetric::WeightMse;
+    auto row = [&](const std::string& k, std::size_t markers, double error,
+                   const std::string& selector, std::optional<double> heldOut) {
+      const std::string e = shortest(error);
+      out += a.name + "," + k + "," + std::to_string(markers) + "," + (weights ? e : "") + "," +
+             (weights ? "" : e) + "," + selector + "," + (heldOut ? shortest(*heldOut) : "") +
+             "\n";
+    };
+    const std::vector<SelectedSet>* pfa = a.selection("pfa");
     for (const SweepPoint& s : a.sweep) {
-      const std::string error = shortest(s.error);
-      const bool weights = a.metric == ErrorMetric::WeightMse;
-      out += a.name + "," + std::to_string(s.k) + "," + std::to_string(s.faceMarkers.size()) + "," +
-             (weights ? error : "") + "," + (weights ? "" : error) + "\n";
+      std::optional<double> heldOut;
+      if (pfa)
+        for (const SelectedSet& p : *pfa)
+          if (p.k == s.k) heldOut = p.errorHeldout;
+      row(std::to_string(s.k), s.faceMarkers.size(), s.error, "pfa", heldOut);
     }
+    for (const auto& [selector, sets] : a.selections)
+      if (selector != "pfa")
+        for (const SelectedSet& s : sets)
+          row("", s.faceMarkers.size(), s.error, selector, s.errorHeldout);
+    for (const RandomBandPoint& p : a.randomBand) {
+      const std::size_t n = static_cast<std::size_t>(p.count);
+      row("", n, p.median, "random_median", std::nullopt);
+      row("", n, p.p10, "random_p10", std::nullopt);
+      row("", n, p.p90, "random_p90", std::nullopt);
+    }
+  }
   return out;
 }
 
@@ -264,7 +364,133 @@ AnalysisParameters readParameters(const Json& j, const fs::path& path) {
     p.bestRule.threshold = numberOrNull(par, "best_threshold", path, place);
   if (par.contains("knee_error_weight"))
     p.bestRule.errorWeight = numberOrNull(par, "knee_error_weight", path, place);
+  if (par.contains("best_rmse")) p.bestRule.rmse = numberOrNull(par, "best_rmse", path, place);
+  if (par.contains("selectors")) {
+    const std::vector<std::string> selectors =
+        nameList(par["selectors"], path, place + ".selectors");
+    p.greedy = std::find(selectors.begin(), selectors.end(), "greedy") != selectors.end();
+    if (std::find(selectors.begin(), selectors.end(), "random") == selectors.end())
+      p.randomDraws = 0;
+  } else {
+    // Written before the other selectors: PFA alone, in-sample.
+    p.greedy = false;
+    p.randomDraws = 0;
+    p.folds = 1;
+  }
+  if (par.contains("random_draws") && p.randomDraws > 0)
+    p.randomDraws = static_cast<int>(integer("random_draws", 0, 100000000));
+  if (par.contains("screen_frames"))
+    p.screenFrames = static_cast<int>(integer("screen_frames", 1, 1000000000));
+  if (par.contains("random_frames"))
+    p.randomFrames = static_cast<int>(integer("random_frames", 1, 1000000000));
+  if (par.contains("folds")) p.folds = static_cast<int>(integer("folds", 1, 1000));
   return p;
+}
+
+std::vector<int> markersByName(const Json& e, const std::map<std::string, int>& faceIndex,
+                               const fs::path& path, const std::string& place) {
+  std::vector<int> out;
+  for (const std::string& name :
+       nameList(json_util::field(e, "markers", path, place), path, place + ".markers")) {
+    auto it = faceIndex.find(name);
+    if (it == faceIndex.end())
+      throw FileError(path, place + ".markers",
+                      "'" + name + "' is not one of the actor's face markers");
+    out.push_back(it->second);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// One selector's set as selectedJson wrote it. `shapeNames` collects the shape order of the
+// first shape_rmse (the basis order it was written in); later sets must name the same shapes.
+SelectedSet readSelectedSet(const Json& e, const ActorAnalysis& a,
+                            const std::map<std::string, int>& faceIndex,
+                            std::vector<std::string>& shapeNames, const fs::path& path,
+                            const std::string& place) {
+  const bool weights = a.metric == ErrorMetric::WeightMse;
+  SelectedSet s;
+  if (e.contains("k")) s.k = static_cast<int>(json_util::integerField(e, "k", path, place));
+  s.faceMarkers = markersByName(e, faceIndex, path, place);
+  s.error = numberOrNull(e, weights ? "mse" : "error", path, place);
+  const std::string heldOut = weights ? "mse_heldout" : "error_heldout";
+  if (e.contains(heldOut)) s.errorHeldout = numberOrNull(e, heldOut, path, place);
+  if (e.contains("shape_rmse")) {
+    const Json& shapes = e["shape_rmse"];
+    if (!shapes.is_object())
+      throw FileError(path, place + ".shape_rmse", "expected an object of shape: RMSE");
+    if (shapeNames.empty())
+      for (auto it = shapes.begin(); it != shapes.end(); ++it) shapeNames.push_back(it.key());
+    if (shapes.size() != shapeNames.size())
+      throw FileError(path, place + ".shape_rmse",
+                      "names " + std::to_string(shapes.size()) + " shapes, the other sets " +
+                          std::to_string(shapeNames.size()));
+    for (const std::string& name : shapeNames) {
+      if (!shapes.contains(name))
+        throw FileError(path, place + ".shape_rmse", "has no entry for shape '" + name + "'");
+      s.shapeRmse.push_back(numberOrNull(shapes, name, path, place + ".shape_rmse"));
+    }
+  }
+  return s;
+}
+
+void readSelections(const Json& o, ActorAnalysis& a, const std::map<std::string, int>& faceIndex,
+                    const fs::path& path, const std::string& place) {
+  const Json& sel = o["selections"];
+  const std::string sp = place + ".selections";
+  if (!sel.is_object()) throw FileError(path, sp, "expected an object of selectors");
+  const bool weights = a.metric == ErrorMetric::WeightMse;
+  for (auto it = sel.begin(); it != sel.end(); ++it) {
+    const std::string& key = it.key();
+    if (key == "random") {
+      if (!it->is_array()) throw FileError(path, sp + ".random", "expected an array");
+      const std::string e = weights ? "mse" : "error";
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        const std::string rp = sp + ".random[" + std::to_string(i) + "]";
+        const Json& r = (*it)[i];
+        RandomBandPoint p;
+        p.count = static_cast<int>(json_util::integerField(r, "count", path, rp));
+        p.draws = static_cast<int>(json_util::integerField(r, "draws", path, rp));
+        p.median = numberOrNull(r, e + "_median", path, rp);
+        p.p10 = numberOrNull(r, e + "_p10", path, rp);
+        p.p90 = numberOrNull(r, e + "_p90", path, rp);
+        a.randomBand.push_back(p);
+      }
+    } else if (key == "random_frame_stride") {
+      a.randomFrameStride = static_cast<int>(json_util::integerField(sel, key, path, sp));
+    } else if (key == "greedy_screen_frame_stride") {
+      a.screenFrameStride = static_cast<int>(json_util::integerField(sel, key, path, sp));
+    } else if (key == "folds") {
+      a.folds = static_cast<int>(json_util::integerField(sel, key, path, sp));
+    } else {
+      if (!it->is_array()) throw FileError(path, sp + "." + key, "expected an array of sets");
+      std::vector<SelectedSet> sets;
+      for (std::size_t i = 0; i < it->size(); ++i)
+        sets.push_back(readSelectedSet((*it)[i], a, faceIndex, a.savedShapeNames, path,
+                                       sp + "." + key + "[" + std::to_string(i) + "]"));
+      a.selections.emplace_back(key, std::move(sets));
+    }
+  }
+}
+
+Recommendation readRecommendation(const Json& b, const ActorAnalysis& a,
+                                  const std::map<std::string, int>& faceIndex,
+                                  std::vector<std::string>& shapeNames, const fs::path& path,
+                                  const std::string& place) {
+  Recommendation r;
+  r.selector = json_util::stringField(b, "selector", path, place);
+  r.set = readSelectedSet(b, a, faceIndex, shapeNames, path, place);
+  r.rule = json_util::stringField(b, "rule", path, place);
+  if (b.contains("threshold")) r.threshold = numberOrNull(b, "threshold", path, place);
+  if (b.contains("threshold_met"))
+    r.thresholdMet = b["threshold_met"].is_boolean() && b["threshold_met"].get<bool>();
+  if (r.selector == "pfa") {
+    bool found = false;
+    for (const SweepPoint& p : a.sweep) found = found || p.k == r.set.k;
+    if (!found)
+      throw FileError(path, place + ".k", "k = " + std::to_string(r.set.k) + " is not in the sweep");
+  }
+  return r;
 }
 
 ActorAnalysis readActorResults(const Json& o, const fs::path& path, const std::string& place) {
@@ -337,9 +563,11 @@ ActorAnalysis readActorResults(const Json& o, const fs::path& path, const std::s
           static_cast<int>(json_util::integerField(e, "kmeans_not_converged", path, sp));
     a.sweep.push_back(std::move(s));
   }
-  if (o.contains("best")) {
-    const std::string bp = place + ".best";
-    const Json& b = o["best"];
+  // PFA's own best: "pfa_best" where the best set over all selectors took "best".
+  const char* bestKey = o.contains("pfa_best") ? "pfa_best" : "best";
+  if (o.contains(bestKey) && (std::string(bestKey) == "pfa_best" || o[bestKey].contains("k"))) {
+    const std::string bp = place + "." + bestKey;
+    const Json& b = o[bestKey];
     const int k = static_cast<int>(json_util::integerField(b, "k", path, bp));
     for (std::size_t i = 0; i < a.sweep.size(); ++i)
       if (a.sweep[i].k == k) a.best = static_cast<int>(i);
@@ -349,7 +577,26 @@ ActorAnalysis readActorResults(const Json& o, const fs::path& path, const std::s
     if (b.contains("threshold_met"))
       a.bestThresholdMet = b["threshold_met"].is_boolean() && b["threshold_met"].get<bool>();
   }
+  if (o.contains("selections")) readSelections(o, a, faceIndex, path, place);
+  if (o.contains("best") && o["best"].contains("selector"))
+    a.recommended =
+        readRecommendation(o["best"], a, faceIndex, a.savedShapeNames, path, place + ".best");
   return a;
+}
+
+// Per-shape errors written in the saved basis order, in the order of `shapes`.
+void reorderShapes(SelectedSet& s, const std::vector<std::string>& saved,
+                   const std::vector<std::string>& shapes, const fs::path& path,
+                   const std::string& place) {
+  if (s.shapeRmse.empty() || saved == shapes) return;
+  std::vector<double> out;
+  for (const std::string& name : shapes) {
+    auto it = std::find(saved.begin(), saved.end(), name);
+    if (it == saved.end())
+      throw FileError(path, place, "the results have no shape_rmse for the study's shape '" + name + "'");
+    out.push_back(s.shapeRmse[static_cast<std::size_t>(it - saved.begin())]);
+  }
+  s.shapeRmse = std::move(out);
 }
 
 }  // namespace
@@ -407,6 +654,20 @@ StudyAnalysis resultsForStudy(const ResultsFile& results, const fs::path& result
     a.best = saved.best;
     a.bestRule = saved.bestRule;
     a.bestThresholdMet = saved.bestThresholdMet;
+    a.selections = saved.selections;
+    a.randomBand = saved.randomBand;
+    a.randomFrameStride = saved.randomFrameStride;
+    a.screenFrameStride = saved.screenFrameStride;
+    a.folds = saved.folds;
+    a.recommended = saved.recommended;
+    if (a.basis && !saved.savedShapeNames.empty()) {
+      for (auto& [selector, sets] : a.selections)
+        for (SelectedSet& s : sets)
+          reorderShapes(s, saved.savedShapeNames, a.basis->shapeNames, resultsPath, place);
+      if (a.recommended)
+        reorderShapes(a.recommended->set, saved.savedShapeNames, a.basis->shapeNames, resultsPath,
+                      place);
+    }
     out.actors.push_back(std::move(a));
   }
   return out;

@@ -57,13 +57,19 @@ double reconstructionErrorMm(const FrameMatrix& face, const std::vector<int>& se
 }
 
 std::string toString(BestSetRuleKind kind) {
-  return kind == BestSetRuleKind::Knee ? "knee" : "threshold";
+  switch (kind) {
+    case BestSetRuleKind::Rmse: return "rmse";
+    case BestSetRuleKind::Knee: return "knee";
+    case BestSetRuleKind::Threshold: return "threshold";
+  }
+  return "";
 }
 
 BestSetRuleKind parseBestSetRule(const std::string& text) {
+  if (text == "rmse") return BestSetRuleKind::Rmse;
   if (text == "knee") return BestSetRuleKind::Knee;
   if (text == "threshold") return BestSetRuleKind::Threshold;
-  throw InputError("unknown best-set rule '" + text + "' (expected knee or threshold)");
+  throw InputError("unknown best-set rule '" + text + "' (expected rmse, knee or threshold)");
 }
 
 int chooseBestSet(const std::vector<CurvePoint>& curve, int completeCount, const BestSetRule& rule,
@@ -95,9 +101,11 @@ int chooseBestSet(const std::vector<CurvePoint>& curve, int completeCount, const
       if (better(i, best, score(i), score(best))) best = i;
     return best;
   }
+  // Rmse compares the MSE with the square of its limit: the same order, no square roots.
+  const double limit = rule.kind == BestSetRuleKind::Rmse ? rule.rmse * rule.rmse : rule.threshold;
   int underThreshold = -1;
   for (int i : candidates) {
-    if (curve[i].error > rule.threshold) continue;
+    if (curve[i].error > limit) continue;
     if (underThreshold < 0 || curve[i].markers < curve[underThreshold].markers ||
         (curve[i].markers == curve[underThreshold].markers &&
          curve[i].error < curve[underThreshold].error))

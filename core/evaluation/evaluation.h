@@ -25,12 +25,17 @@ double weightRmse(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& truth);
 // time order. NaN when the first half has fewer frames than the map has inputs.
 double reconstructionErrorMm(const FrameMatrix& face, const std::vector<int>& selectedMarkers);
 
-enum class BestSetRuleKind { Knee, Threshold };
+enum class BestSetRuleKind { Rmse, Knee, Threshold };
 std::string toString(BestSetRuleKind kind);
 BestSetRuleKind parseBestSetRule(const std::string& text);  // throws InputError
 
 struct BestSetRule {
+  // Rmse (the tool's default, AnalysisParameters::toolDefaults): the fewest markers whose
+  // weight RMSE against the complete set (held out where the analysis has folds) is at most
+  // `rmse`, over every selector run; ties go to the lower error. A plain capture, whose error
+  // is in mm, uses the knee instead.
   BestSetRuleKind kind = BestSetRuleKind::Knee;
+  double rmse = 0.05;  // a twentieth of a full expression
   // Knee: the set closest to the ideal corner (no markers, no error) once marker counts are
   // divided by the complete set's count and errors by the largest error of the curve;
   // errorWeight > 1 favours low error, < 1 favours few markers.
@@ -44,6 +49,7 @@ struct CurvePoint {
   double error = 0.0;
 };
 
+// The curve's errors are MSEs (or mm) as the caller chose them: in-sample or held out.
 // Index of the best point among those with fewer markers than `completeCount` (the complete
 // set is trivially perfect); when there are none, the last point. `thresholdMet` tells whether
 // a threshold rule found a set under its threshold (else the lowest-error set is returned).

@@ -8,6 +8,8 @@
 #include <numeric>
 
 #include "core/util/error.h"
+#include "core/evaluation/set_error.h"
+#include "core/study/detail/selector_runs.h"
 #include "core/util/parallel.h"
 #include "core/selection/pca.h"
 #include "core/capture/stabilizer.h"
@@ -123,20 +125,6 @@ Eigen::MatrixXd alignedTruth(const WeightTable& truth, const std::vector<std::st
   return out;
 }
 
-}  // namespace
-
-Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
-                                 const std::vector<char>& frameValid,
-                                 const std::vector<int>& faceMarkers, int* notConverged) {
-  SetWeightSolver set(solver, faceMarkers);
-  RowMajorMatrix weights;
-  set.solveFrames(displacementsMm, frameValid, weights);
-  if (notConverged) *notConverged += set.nonConverged();
-  return weights;
-}
-
-namespace {
-
 struct PreparedActor {
   ActorAnalysis out;
   std::vector<PreparedTake> takes;
@@ -246,6 +234,193 @@ ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& paramet
   return std::move(prepared.out);
 }
 
+namespace {
+
+// The PCA input: the stabilised face markers with short gaps filled, complete frames only, and
+// where each row came from (take, frame), so that a fold can take its training rows.
+struct PcaInput {
+  FrameMatrix samples;
+  std::vector<std::pair<int, int>> origin;
+};
+
+PcaInput pcaInput(std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnalysis& out) {
+  std::vector<FrameMatrix> filled;
+  long complete = 0;
+  for (auto& t : takes) {
+    // The stabilised face block is not needed after this (the weights were solved from the
+    // displacements): the gaps are filled in it rather than in a copy, which at 100k frames
+    // is 160 MB per take.
+    FrameMatrix f = std::move(t.face);
+    out.samplesFilled += fillShortGaps(f, maxGapFrames);
+    for (int r = 0; r < f.rows(); ++r) {
+      if (!t.stabilised.frameValid[r]) continue;
+      if (f.row(r).allFinite())
+        ++complete;
+      else
+        ++out.framesIncomplete;
+    }
+    filled.push_back(std::move(f));
+  }
+  PcaInput input;
+  input.samples.resize(complete, filled.empty() ? 0 : filled.front().cols());
+  input.origin.reserve(complete);
+  long row = 0;
+  for (std::size_t t = 0; t < takes.size(); ++t)
+    for (int r = 0; r < filled[t].rows(); ++r)
+      if (takes[t].stabilised.frameValid[r] && filled[t].row(r).allFinite()) {
+        input.samples.row(row++) = filled[t].row(r);
+        input.origin.emplace_back(static_cast<int>(t), r);
+      }
+  return input;
+}
+
+// Features -> groups: three features per face marker, one group per pair or midline marker.
+FeatureGroups featureGroupsOf(const Layout& layout, detail::SelectionUnits& units) {
+  const std::vector<int> face = layout.faceMarkers();
+  const std::vector<MarkerGroup> groups = layout.faceGroups();
+  std::vector<int> facePosition(layout.markers.size(), -1);
+  for (std::size_t i = 0; i < face.size(); ++i) facePosition[face[i]] = static_cast<int>(i);
+  FeatureGroups featureGroups;
+  featureGroups.groupCount = static_cast<int>(groups.size());
+  featureGroups.groupOfFeature.resize(3 * face.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::vector<int> markers;
+    for (int m : groups[g].markers) {
+      markers.push_back(facePosition[m]);
+      for (int a = 0; a < 3; ++a)
+        featureGroups.groupOfFeature[3 * facePosition[m] + a] = static_cast<int>(g);
+    }
+    std::sort(markers.begin(), markers.end());
+    units.sizes.push_back(static_cast<int>(markers.size()));
+    units.markers.push_back(std::move(markers));
+  }
+  return featureGroups;
+}
+
+// PCA, then the PFA sweep over k.
+PfaSweep pfaSweepOf(const FrameMatrix& samples, const FeatureGroups& groups,
+                    const AnalysisParameters& parameters, const std::string& actor,
+                    const Progress* progress, double start, double span, PcaResult* pcaOut) {
+  if (samples.rows() < 2)
+    throw InputError("actor '" + actor + "': only " + std::to_string(samples.rows()) +
+                     " frames are complete after gap filling; PCA needs at least 2");
+  PcaResult pca = principalComponents(samples, parameters.variance);
+  PfaSweep sweep = runPfa(pca.components, groups, parameters.pfa, progress, start, span);
+  if (pcaOut) *pcaOut = std::move(pca);
+  return sweep;
+}
+
+// The face markers of a PFA step's stable groups, ascending.
+std::vector<int> stableMarkers(const PfaStep& step, const detail::SelectionUnits& units) {
+  return units.faceMarkersOf(step.stableGroups);
+}
+
+// The PFA entries of the selections: every distinct stable set once, at its first k.
+std::vector<SelectedSet> pfaSelections(const ActorAnalysis& out,
+                                       const std::map<std::vector<int>, int>& distinct,
+                                       const std::vector<SetError>& setErrors, bool weights) {
+  std::vector<SelectedSet> sets;
+  std::vector<bool> seen(setErrors.size(), false);
+  for (const SweepPoint& p : out.sweep) {
+    const int s = distinct.at(p.faceMarkers);
+    if (seen[s]) continue;
+    seen[s] = true;
+    SelectedSet set;
+    set.k = p.k;
+    set.faceMarkers = p.faceMarkers;
+    set.error = p.error;
+    if (weights) set.shapeRmse = setErrors[s].shapeRmse();
+    sets.push_back(std::move(set));
+  }
+  return sets;
+}
+
+std::vector<SelectedSet>* findSelection(ActorAnalysis& out, const std::string& selector) {
+  for (auto& [name, sets] : out.selections)
+    if (name == selector) return &sets;
+  return nullptr;
+}
+
+// The held-out error of PFA and greedy: per fold the selector runs on the training frames
+// only (PCA and PFA, or greedy's search), its set of each count is judged on the held-out
+// frames, and the errors are averaged over the folds.
+void heldOutErrors(ActorAnalysis& out, const PcaInput& input, const FeatureGroups& groups,
+                   const detail::SelectionUnits& units, const detail::SetJudge& judge,
+                   const AnalysisParameters& parameters, const Progress* progress,
+                   const std::function<void(const std::string&, double)>& report) {
+  const int folds = parameters.folds;
+  std::vector<SelectedSet>* pfa = findSelection(out, "pfa");
+  std::vector<SelectedSet>* greedy = findSelection(out, "greedy");
+  std::vector<double> pfaSum(pfa ? pfa->size() : 0, 0.0), greedySum(greedy ? greedy->size() : 0, 0.0);
+  std::vector<int> pfaFolds(pfaSum.size(), 0), greedyFolds(greedySum.size(), 0);
+  const int face = static_cast<int>(out.faceMarkerNames.size());
+  for (int fold = 0; fold < folds; ++fold) {
+    const FrameSelection heldOut = detail::heldOutFrames(out.frameUsed, fold, folds);
+    const FrameSelection training = detail::trainingFrames(out.frameUsed, fold, folds);
+    const double within = static_cast<double>(fold) / folds;
+    if (pfa) {
+      report("fold " + std::to_string(fold + 1) + ": PFA on its training frames", within);
+      long rows = 0;
+      for (const auto& [t, f] : input.origin) rows += training[t][f] != 0;
+      FrameMatrix samples(rows, input.samples.cols());
+      rows = 0;
+      for (std::size_t r = 0; r < input.origin.size(); ++r)
+        if (training[input.origin[r].first][input.origin[r].second])
+          samples.row(rows++) = input.samples.row(static_cast<Eigen::Index>(r));
+      const PfaSweep sweep =
+          pfaSweepOf(samples, groups, parameters, out.name, nullptr, 0.0, 1.0, nullptr);
+      // The fold's set at each k of the whole-data curve; past its sweep's end the complete set.
+      std::vector<std::vector<int>> sets;
+      for (const SelectedSet& s : *pfa) {
+        std::vector<int> markers(face);
+        std::iota(markers.begin(), markers.end(), 0);
+        for (const PfaStep& step : sweep.steps)
+          if (step.k == s.k) markers = stableMarkers(step, units);
+        sets.push_back(std::move(markers));
+      }
+      const std::vector<SetError> e =
+          detail::judgeSets(judge, sets, &heldOut, parameters.pfa.threads, progress);
+      for (std::size_t i = 0; i < e.size(); ++i)
+        if (std::isfinite(e[i].mse())) pfaSum[i] += e[i].mse(), ++pfaFolds[i];
+    }
+    if (greedy) {
+      report("fold " + std::to_string(fold + 1) + ": greedy on its training frames",
+             within + 0.5 / folds);
+      const FrameSelection screen =
+          everyNthFrame(training, strideForFrames(training, parameters.screenFrames));
+      const std::vector<SelectedSet> foldSets =
+          detail::runGreedy(judge, units, &training, &screen, parameters, progress);
+      std::vector<std::vector<int>> sets;
+      for (const SelectedSet& s : foldSets) sets.push_back(s.faceMarkers);
+      const std::vector<SetError> e =
+          detail::judgeSets(judge, sets, &heldOut, parameters.pfa.threads, progress);
+      for (std::size_t i = 0; i < e.size() && i < greedySum.size(); ++i)
+        if (std::isfinite(e[i].mse())) greedySum[i] += e[i].mse(), ++greedyFolds[i];
+    }
+  }
+  for (std::size_t i = 0; i < pfaSum.size(); ++i)
+    if (pfaFolds[i] == folds) (*pfa)[i].errorHeldout = pfaSum[i] / folds;
+  for (std::size_t i = 0; i < greedySum.size(); ++i)
+    if (greedyFolds[i] == folds) (*greedy)[i].errorHeldout = greedySum[i] / folds;
+}
+
+}  // namespace
+
+AnalysisParameters AnalysisParameters::toolDefaults() {
+  AnalysisParameters p;
+  p.greedy = true;
+  p.randomDraws = 100;
+  p.folds = 2;
+  p.bestRule.kind = BestSetRuleKind::Rmse;
+  return p;
+}
+
+const std::vector<SelectedSet>* ActorAnalysis::selection(const std::string& selector) const {
+  for (const auto& [which, sets] : selections)
+    if (which == selector) return &sets;
+  return nullptr;
+}
+
 ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
                            const Progress* progress, double progressStart, double progressSpan) {
   auto report = [&](const std::string& stage, double within) {
@@ -263,61 +438,22 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   std::vector<PreparedTake>& takes = prepared.takes;
   const std::optional<WeightSolver>& solver = prepared.solver;
   const Layout& layout = actor.layout;
-  const std::vector<int> face = layout.faceMarkers();
-  const int faceCount = static_cast<int>(face.size());
+  const int faceCount = static_cast<int>(layout.faceMarkers().size());
+  const bool weights = out.metric == ErrorMetric::WeightMse;
 
-  // PFA input: stabilised face markers, short gaps filled, complete frames only.
   report("PCA", 0.08);
-  std::vector<FrameMatrix> filled;
-  long complete = 0;
-  for (auto& t : takes) {
-    // The stabilised face block is not needed after this (the weights were solved from the
-    // displacements): the gaps are filled in it rather than in a copy, which at 100k frames
-    // is 160 MB per take.
-    FrameMatrix f = std::move(t.face);
-    out.samplesFilled += fillShortGaps(f, parameters.maxGapFrames);
-    for (int r = 0; r < f.rows(); ++r) {
-      if (!t.stabilised.frameValid[r]) continue;
-      if (f.row(r).allFinite())
-        ++complete;
-      else
-        ++out.framesIncomplete;
-    }
-    filled.push_back(std::move(f));
-  }
-  FrameMatrix samples(complete, 3 * faceCount);
-  {
-    long row = 0;
-    for (std::size_t t = 0; t < takes.size(); ++t)
-      for (int r = 0; r < filled[t].rows(); ++r)
-        if (takes[t].stabilised.frameValid[r] && filled[t].row(r).allFinite())
-          samples.row(row++) = filled[t].row(r);
-  }
-  filled = {};
-  out.framesUsed = static_cast<int>(complete);
-  if (complete < 2)
-    throw InputError("actor '" + actor.name + "': only " + std::to_string(complete) +
-                     " frames are complete after gap filling; PCA needs at least 2");
-  const PcaResult pca = principalComponents(samples, parameters.variance);
-  out.q = pca.q;
-  out.explainedVariance = pca.explainedVariance;
-
-  // Features -> groups: three features per face marker, one group per pair or midline marker.
-  const std::vector<MarkerGroup> groups = layout.faceGroups();
-  std::vector<int> facePosition(layout.markers.size(), -1);
-  for (int i = 0; i < faceCount; ++i) facePosition[face[i]] = i;
-  FeatureGroups featureGroups;
-  featureGroups.groupCount = static_cast<int>(groups.size());
-  featureGroups.groupOfFeature.resize(3 * faceCount);
-  for (std::size_t g = 0; g < groups.size(); ++g)
-    for (int m : groups[g].markers)
-      for (int a = 0; a < 3; ++a)
-        featureGroups.groupOfFeature[3 * facePosition[m] + a] = static_cast<int>(g);
+  const PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
+  out.framesUsed = static_cast<int>(input.samples.rows());
+  detail::SelectionUnits units;
+  const FeatureGroups featureGroups = featureGroupsOf(layout, units);
 
   out.timings.preparation = seconds(started);
   const auto pfaStarted = Clock::now();
-  const PfaSweep sweep = runPfa(pca.components, featureGroups, parameters.pfa, progress,
-                                progressStart + progressSpan * 0.1, progressSpan * 0.7);
+  PcaResult pca;
+  const PfaSweep sweep = pfaSweepOf(input.samples, featureGroups, parameters, actor.name, progress,
+                                    progressStart + progressSpan * 0.1, progressSpan * 0.35, &pca);
+  out.q = pca.q;
+  out.explainedVariance = pca.explainedVariance;
   out.timings.pfa = seconds(pfaStarted);
   out.timings.kMeansRuns = static_cast<long long>(sweep.steps.size()) * parameters.pfa.restarts;
   out.sweepComplete = sweep.complete;
@@ -327,68 +463,112 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     p.stableRestart = step.stableRestart;
     p.kMeansNotConverged = step.kMeansNotConverged;
     p.frequency.assign(faceCount, 0.0);
-    for (std::size_t g = 0; g < groups.size(); ++g)
-      for (int m : groups[g].markers)
-        p.frequency[facePosition[m]] = static_cast<double>(step.groupCount[g]) / step.restarts;
-    for (int g : step.stableGroups)
-      for (int m : groups[g].markers) p.faceMarkers.push_back(facePosition[m]);
-    std::sort(p.faceMarkers.begin(), p.faceMarkers.end());
+    for (std::size_t g = 0; g < units.markers.size(); ++g)
+      for (int m : units.markers[g])
+        p.frequency[m] = static_cast<double>(step.groupCount[g]) / step.restarts;
+    p.faceMarkers = stableMarkers(step, units);
     out.sweep.push_back(std::move(p));
   }
 
-  // Evaluate each distinct set once (consecutive k often give the same stable set).
-  report("evaluating the sets", 0.8);
+  // How any set is judged: the weights it yields against the complete set's, or for a plain
+  // capture how well it predicts every face marker (mm).
+  const FrameMatrix& completeFace = input.samples;
+  std::optional<SetErrorEvaluator> evaluator;
+  if (weights)
+    evaluator.emplace(*solver, out.displacementsMm, out.frameUsed, out.referenceWeights);
+  // The greedy search's screen: unconstrained solves, an order of magnitude cheaper than the
+  // bounded ones, measured against the complete set's unconstrained weights.
+  std::optional<WeightSolver> screenSolver;
+  std::vector<Eigen::MatrixXd> screenReference;
+  std::optional<SetErrorEvaluator> screenEvaluator;
+  if (weights && parameters.greedy && parameters.solver != SolverMode::Unconstrained) {
+    screenSolver.emplace(out.basis->shapesMm, SolverMode::Unconstrained);
+    std::vector<int> all(faceCount);
+    std::iota(all.begin(), all.end(), 0);
+    for (std::size_t t = 0; t < out.displacementsMm.size(); ++t)
+      screenReference.push_back(
+          solveTakeWeights(*screenSolver, out.displacementsMm[t], out.frameUsed[t], all));
+    screenEvaluator.emplace(*screenSolver, out.displacementsMm, out.frameUsed, screenReference);
+  }
+  detail::SetJudge judge;
+  if (screenEvaluator)
+    judge.screen = [&](const std::vector<int>& markers, const FrameSelection* frames) {
+      return screenEvaluator->evaluate(markers, frames);
+    };
+  judge.weights = weights;
+  judge.judge = [&](const std::vector<int>& markers, const FrameSelection* frames) {
+    if (weights) return evaluator->evaluate(markers, frames);
+    // The complete set predicts itself: 0 by definition, even where too few frames would
+    // leave the affine map undetermined.
+    SetError e;
+    e.count = 1;
+    e.squaredSum = static_cast<int>(markers.size()) == faceCount
+                       ? 0.0
+                       : reconstructionErrorMm(completeFace, markers);
+    return e;
+  };
+
+  // Evaluate each distinct PFA set once (consecutive k often give the same stable set).
+  report("evaluating the sets", 0.45);
   const auto evaluationStarted = Clock::now();
   std::map<std::vector<int>, int> distinct;
-  std::vector<const std::vector<int>*> sets;
+  std::vector<std::vector<int>> sets;
   for (const auto& p : out.sweep)
     if (distinct.emplace(p.faceMarkers, static_cast<int>(sets.size())).second)
-      sets.push_back(&p.faceMarkers);
-  std::vector<double> setError(sets.size());
-  std::vector<int> setNotConverged(sets.size(), 0);
-  const FrameMatrix& completeFace = samples;                 // for the reconstruction metric
+      sets.push_back(p.faceMarkers);
+  const std::vector<SetError> setErrors =
+      detail::judgeSets(judge, sets, nullptr, parameters.pfa.threads, progress);
+  for (auto& p : out.sweep) p.error = setErrors[distinct.at(p.faceMarkers)].mse();
   const int referenceNotConverged = out.solverNotConverged;  // the complete set's solves
-  parallelFor(0, static_cast<int>(sets.size()), parameters.pfa.threads, [&](int s) {
-    if (progress) progress->throwIfCancelled();
-    if (out.metric == ErrorMetric::ReconstructionMm) {
-      // The complete set predicts itself: 0 by definition, even where too few frames would
-      // leave the affine map undetermined.
-      setError[s] = static_cast<int>(sets[s]->size()) == faceCount
-                        ? 0.0
-                        : reconstructionErrorMm(completeFace, *sets[s]);
-      return;
-    }
-    double squared = 0.0;
-    long count = 0;
-    if (static_cast<int>(sets[s]->size()) == faceCount) {
-      // The complete set is the reference's own solve (the same markers, frames, warm start
-      // and arithmetic), so its weights are the reference bit for bit: every finite
-      // difference is exactly 0, and its non-converged frames are the reference's.
-      for (const Eigen::MatrixXd& weights : out.referenceWeights)
-        count += static_cast<long>(weights.array().isFinite().count());
-      setNotConverged[s] = referenceNotConverged;
-      setError[s] = count ? 0.0 : std::numeric_limits<double>::quiet_NaN();
-      return;
-    }
-    for (std::size_t t = 0; t < takes.size(); ++t) {
-      const Eigen::MatrixXd w =
-          solveTakeWeights(*solver, out.displacementsMm[t], takes[t].stabilised.frameValid,
-                           *sets[s], &setNotConverged[s]);
-      const Eigen::MatrixXd diff = w - out.referenceWeights[t];
-      for (Eigen::Index i = 0; i < diff.size(); ++i)
-        if (std::isfinite(diff.data()[i])) squared += diff.data()[i] * diff.data()[i], ++count;
-    }
-    setError[s] = count ? squared / count : std::numeric_limits<double>::quiet_NaN();
-  });
-  for (auto& p : out.sweep) p.error = setError[distinct.at(p.faceMarkers)];
-
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    out.solverNotConverged += static_cast<int>(sets[s].size()) == faceCount
+                                  ? referenceNotConverged  // its solve is the reference's
+                                  : setErrors[s].notConverged;
   out.timings.evaluation = seconds(evaluationStarted);
-  for (int n : setNotConverged) out.solverNotConverged += n;
+  out.selections.emplace_back("pfa", pfaSelections(out, distinct, setErrors, weights));
+
+  if (parameters.greedy) {
+    report("greedy selection", 0.5);
+    const auto greedyStarted = Clock::now();
+    out.screenFrameStride = weights ? strideForFrames(out.frameUsed, parameters.screenFrames) : 1;
+    const FrameSelection screen = everyNthFrame(out.frameUsed, out.screenFrameStride);
+    out.selections.emplace_back(
+        "greedy", detail::runGreedy(judge, units, nullptr, &screen, parameters, progress));
+    out.timings.greedy = seconds(greedyStarted);
+  }
+  if (parameters.randomDraws > 0) {
+    report("random layouts", 0.65);
+    const auto randomStarted = Clock::now();
+    std::vector<int> counts;
+    for (const auto& [name, selected] : out.selections)
+      for (const SelectedSet& s : selected)
+        if (static_cast<int>(s.faceMarkers.size()) < faceCount)
+          counts.push_back(static_cast<int>(s.faceMarkers.size()));
+    std::sort(counts.begin(), counts.end());
+    counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+    out.randomFrameStride = weights ? strideForFrames(out.frameUsed, parameters.randomFrames) : 1;
+    const FrameSelection frames = everyNthFrame(out.frameUsed, out.randomFrameStride);
+    out.randomBand = detail::runRandomBand(judge, units, counts, &frames, parameters, progress);
+    out.timings.random = seconds(randomStarted);
+  }
+  if (weights && parameters.folds >= 2) {
+    const auto foldsStarted = Clock::now();
+    out.folds = parameters.folds;
+    heldOutErrors(out, input, featureGroups, units, judge, parameters, progress,
+                          [&](const std::string& stage, double within) {
+                            report(stage, 0.7 + 0.3 * within);
+                          });
+    out.timings.folds = seconds(foldsStarted);
+  }
+
   std::vector<CurvePoint> curve;
   for (const auto& p : out.sweep)
     curve.push_back({static_cast<int>(p.faceMarkers.size()), p.error});
-  out.best = chooseBestSet(curve, faceCount, parameters.bestRule, &out.bestThresholdMet);
-  out.bestRule = toString(parameters.bestRule.kind);
+  BestSetRule pfaRule = parameters.bestRule;
+  if (pfaRule.kind == BestSetRuleKind::Rmse && !weights) pfaRule.kind = BestSetRuleKind::Knee;
+  out.best = chooseBestSet(curve, faceCount, pfaRule, &out.bestThresholdMet);
+  out.bestRule = toString(pfaRule.kind);
+  out.recommended = detail::recommend(out, parameters);
   for (const auto& t : takes) out.takes.push_back(t.summary);
   report("done", 1.0);
   return out;

@@ -9,9 +9,11 @@
 #include "core/animation/basis.h"
 #include "core/evaluation/evaluation.h"
 #include "core/capture/marker_data.h"
+#include "core/selection/greedy.h"
 #include "core/selection/pfa.h"
 #include "core/util/progress.h"
 #include "core/study/study.h"
+#include "core/animation/take_weights.h"
 #include "core/animation/weight_solver.h"
 
 namespace markerlab {
@@ -23,6 +25,22 @@ struct AnalysisParameters {
   int maxGapFrames = 30;  // gaps up to this long are interpolated for the PCA input
   BasisWindow basisWindow;
   BestSetRule bestRule;
+
+  // The selectors beside the poster's PFA, on the same curve (docs/algorithm.md, section 7).
+  // The defaults here are the poster's analysis alone; toolDefaults() adds the selectors.
+  bool greedy = false;      // chosen by the evaluation's own error
+  int randomDraws = 0;      // random unit layouts per marker count (0: no chance band)
+  GreedyOptions greedyOptions;
+  // Frames the greedy search and the random band see per actor (every n-th frame); the errors
+  // reported for the selected sets are always over every frame.
+  int screenFrames = 300;
+  int randomFrames = 60;  // the chance band's errors: every n-th frame, about this many
+  // Blocked folds over time within every take for the held-out error (1: in-sample only).
+  int folds = 1;
+
+  // What `analyze` and the desktop tool run: PFA, greedy and 100 random layouts per count,
+  // 2 folds, and the best set by held-out RMSE <= 0.05 over all selectors.
+  static AnalysisParameters toolDefaults();
 };
 
 struct TakeSummary {
@@ -48,6 +66,30 @@ struct SweepPoint {
 
 enum class ErrorMetric { WeightMse, ReconstructionMm };
 
+// One set of a selector at one marker count, judged like every other.
+struct SelectedSet {
+  int k = 0;                      // PFA's k; 0 for other selectors
+  std::vector<int> faceMarkers;   // ascending indices into the actor's face markers
+  double error = 0.0;             // over every frame (weight MSE, or mm)
+  std::optional<double> errorHeldout;  // the selector's error on frames it never saw
+  std::vector<double> shapeRmse;  // per basis shape: RMSE of its weight (empty for mm)
+};
+
+// The chance band at one marker count: errors of random unit layouts.
+struct RandomBandPoint {
+  int count = 0;  // face markers
+  int draws = 0;
+  double median = 0.0, p10 = 0.0, p90 = 0.0;
+};
+
+struct Recommendation {
+  std::string selector;  // "pfa" or "greedy"
+  SelectedSet set;
+  std::string rule;
+  double threshold = 0.0;   // the rmse rule's limit
+  bool thresholdMet = true;
+};
+
 struct ActorAnalysis {
   std::string name;
   std::vector<std::string> faceMarkerNames;  // layout order
@@ -69,10 +111,22 @@ struct ActorAnalysis {
   bool bestThresholdMet = true;
   int solverNotConverged = 0;  // frames whose bounded solve hit the iteration cap
 
+  // Every selector's sets on one curve, by selector name ("pfa", "greedy"), and the band.
+  std::vector<std::pair<std::string, std::vector<SelectedSet>>> selections;
+  std::vector<RandomBandPoint> randomBand;
+  int randomFrameStride = 1;   // the band's errors are over every n-th frame
+  int screenFrameStride = 1;   // the greedy search saw every n-th frame
+  int folds = 1;
+  std::optional<Recommendation> recommended;  // the best set over all selectors
+  // Read back from results.json: the shape order of its shape_rmse entries.
+  std::vector<std::string> savedShapeNames;
+  const std::vector<SelectedSet>* selection(const std::string& selector) const;
+
   // Wall-clock seconds per stage, for `bench` (never written to results.json: results must
   // not depend on timing).
   struct Timings {
-    double preparation = 0.0, pfa = 0.0, evaluation = 0.0;
+    double preparation = 0.0, pfa = 0.0, evaluation = 0.0, greedy = 0.0, random = 0.0,
+           folds = 0.0;
     long long kMeansRuns = 0;
   } timings;
 
@@ -114,12 +168,5 @@ ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& paramet
 
 StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
                            const Progress* progress = nullptr);
-
-// The solver's weights for every frame of a stabilised face block (frames x 3 * face markers,
-// displacements from the neutral, NaN gaps) with the given face markers; rows of frames not
-// stabilised are NaN.
-Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
-                                 const std::vector<char>& frameValid,
-                                 const std::vector<int>& faceMarkers, int* notConverged = nullptr);
 
 }  // namespace markerlab

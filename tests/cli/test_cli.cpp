@@ -238,12 +238,12 @@ TEST_F(Cli, InfoSummarisesSavedResults) {
     const std::string line = std::string("actor ") + actor + ":";
     const auto at = info.output.find(line);
     ASSERT_NE(at, std::string::npos) << info.output;
-    EXPECT_NE(info.output.find("best set (knee) k = ", at), std::string::npos) << info.output;
     const auto analysed = r.output.find(line);
     ASSERT_NE(analysed, std::string::npos) << r.output;
-    const auto kAt = r.output.find("k = ", analysed);
-    const std::string k = r.output.substr(kAt, r.output.find(',', kAt) - kAt);
-    EXPECT_NE(info.output.find(k, at), std::string::npos) << k << "\n" << info.output;
+    const auto bestAt = r.output.find("best set (rmse <= 0.05, from ", analysed);
+    ASSERT_NE(bestAt, std::string::npos) << r.output;
+    const std::string best = r.output.substr(bestAt, r.output.find('\n', bestAt) - bestAt);
+    EXPECT_NE(info.output.find(best, at), std::string::npos) << best << "\n" << info.output;
   }
 }
 

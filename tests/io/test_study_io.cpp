@@ -356,7 +356,7 @@ TEST(Results, JsonHasTheFieldsOfTheFormatSpecAndNoNaN) {
   for (const auto& name : entry["markers"]) EXPECT_TRUE(entry["frequencies"].contains(name));
   EXPECT_EQ(a["best"]["rule"], "knee");
   const std::string csv = curveToCsv(analysis);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "actor,k,markers,mse,reconstruction_mm");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "actor,k,markers,mse,reconstruction_mm,selector,mse_heldout");
 }
 
 TEST(Results, FramesWithoutHeadMarkersAreSkippedCountedAndReportedPerMarker) {

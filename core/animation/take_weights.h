@@ -1,0 +1,18 @@
+#pragma once
+// The weights of every frame of one take with a chosen set of face markers.
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/animation/weight_solver.h"
+#include "core/capture/take.h"
+
+namespace markerlab {
+
+// The solver's weights for every frame of a stabilised face block (frames x 3 * face markers,
+// displacements from the neutral, NaN gaps) with the given face markers; rows of frames not
+// valid are NaN. Frames are solved in order, each warm-started from the one before.
+Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                                 const std::vector<char>& frameValid,
+                                 const std::vector<int>& faceMarkers, int* notConverged = nullptr);
+
+}  // namespace markerlab

@@ -1,0 +1,60 @@
+#pragma once
+// The error of any face-marker set of one actor: the weights solved with the set against the
+// complete set's weights, over chosen frames. What every selector and every score of a layout
+// is measured by, so that all of them stand on one curve.
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/animation/weight_solver.h"
+#include "core/capture/take.h"
+
+namespace markerlab {
+
+// Which frames of every take count: per take, one flag per frame.
+using FrameSelection = std::vector<std::vector<char>>;
+
+struct SetError {
+  double squaredSum = 0.0;         // over frames and shapes of (w_set - w_complete)^2
+  long count = 0;                  // finite entries summed
+  Eigen::VectorXd shapeSquaredSum;  // the same, per shape
+  Eigen::VectorXi shapeCount;
+  int notConverged = 0;  // frames whose bounded solve hit the iteration cap
+
+  double mse() const;                 // NaN without a single entry
+  std::vector<double> shapeRmse() const;  // per shape, NaN where a shape has no entry
+};
+
+class SetErrorEvaluator {
+ public:
+  // Borrows everything: the solver of the actor's basis, per take the stabilised face-marker
+  // displacements from the neutral (frames x 3 * face markers, NaN gaps), the frames that were
+  // used, and the complete set's weights (frames x shapes, NaN where not solved).
+  SetErrorEvaluator(const WeightSolver& solver, const std::vector<FrameMatrix>& displacementsMm,
+                    const std::vector<std::vector<char>>& frameUsed,
+                    const std::vector<Eigen::MatrixXd>& completeWeights);
+
+  int faceMarkerCount() const { return faceMarkers_; }
+  int shapeCount() const;
+
+  // `faceMarkers`: ascending indices into the face markers. `frames` (optional) narrows the
+  // frames further. The complete set's error is 0 without a solve: its weights are the
+  // reference's own solve, the same arithmetic bit for bit.
+  SetError evaluate(const std::vector<int>& faceMarkers,
+                    const FrameSelection* frames = nullptr) const;
+
+ private:
+  const WeightSolver& solver_;
+  const std::vector<FrameMatrix>& displacementsMm_;
+  const std::vector<std::vector<char>>& frameUsed_;
+  const std::vector<Eigen::MatrixXd>& completeWeights_;
+  int faceMarkers_ = 0;
+};
+
+// Every `stride`-th used frame of every take (stride 1: all of them), counted per take from its
+// first used frame.
+FrameSelection everyNthFrame(const std::vector<std::vector<char>>& frameUsed, int stride);
+
+// The stride that leaves about `targetFrames` frames of the actor (at least 1).
+int strideForFrames(const std::vector<std::vector<char>>& frameUsed, int targetFrames);
+
+}  // namespace markerlab

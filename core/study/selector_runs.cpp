@@ -1,0 +1,163 @@
+#include "core/study/detail/selector_runs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/selection/greedy.h"
+#include "core/selection/random_layouts.h"
+#include "core/util/parallel.h"
+
+namespace markerlab::detail {
+
+std::vector<int> SelectionUnits::faceMarkersOf(const std::vector<int>& units) const {
+  std::vector<int> out;
+  for (int u : units) out.insert(out.end(), markers[u].begin(), markers[u].end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<SetError> judgeSets(const SetJudge& judge, const std::vector<std::vector<int>>& sets,
+                                const FrameSelection* frames, int threads,
+                                const Progress* progress) {
+  std::vector<SetError> out(sets.size());
+  parallelFor(0, static_cast<int>(sets.size()), threads, [&](int s) {
+    if (progress) progress->throwIfCancelled();
+    out[s] = judge.judge(sets[s], frames);
+  });
+  return out;
+}
+
+namespace {
+
+SelectedSet selectedSet(const SetJudge& judge, std::vector<int> faceMarkers, const SetError& e) {
+  SelectedSet s;
+  s.faceMarkers = std::move(faceMarkers);
+  s.error = e.mse();
+  if (judge.weights) s.shapeRmse = e.shapeRmse();
+  return s;
+}
+
+}  // namespace
+
+std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& units,
+                                   const FrameSelection* training, const FrameSelection* screen,
+                                   const AnalysisParameters& parameters, const Progress* progress) {
+  GreedyOptions options = parameters.greedyOptions;
+  options.threads = parameters.pfa.threads;
+  const UnitSetError error = [&](const std::vector<int>& set) {
+    return judge.judge(units.faceMarkersOf(set), screen).mse();
+  };
+  const UnitSetError screening = [&](const std::vector<int>& set) {
+    return judge.screen(units.faceMarkersOf(set), screen).mse();
+  };
+  const GreedyPath path = greedySelection(units.sizes, error, options, progress, 0.0, 1.0,
+                                          judge.screen ? &screening : nullptr);
+  // The search saw a subsample: both its elimination and its exchanged set are judged on every
+  // training frame, and the better is kept, so no count is worse than the plain elimination.
+  const int count = static_cast<int>(units.sizes.size());
+  std::vector<std::vector<int>> sets;
+  for (int c = 1; c < count; ++c) {
+    sets.push_back(units.faceMarkersOf(path.eliminated[c]));
+    sets.push_back(units.faceMarkersOf(path.chosen[c]));
+  }
+  const std::vector<SetError> e = judgeSets(judge, sets, training, parameters.pfa.threads, progress);
+  std::vector<SelectedSet> out;
+  for (std::size_t i = 0; i + 1 < sets.size(); i += 2) {
+    const bool exchanged = sets[i + 1] != sets[i] && e[i + 1].mse() < e[i].mse();
+    const std::size_t keep = exchanged ? i + 1 : i;
+    out.push_back(selectedSet(judge, sets[keep], e[keep]));
+  }
+  return out;
+}
+
+std::vector<RandomBandPoint> runRandomBand(const SetJudge& judge, const SelectionUnits& units,
+                                           const std::vector<int>& counts,
+                                           const FrameSelection* frames,
+                                           const AnalysisParameters& parameters,
+                                           const Progress* progress) {
+  std::vector<std::vector<int>> sets;
+  std::vector<std::size_t> first;  // where each count's draws start in `sets`
+  for (int m : counts) {
+    first.push_back(sets.size());
+    for (const auto& layout : randomUnitLayouts(units.sizes, m, parameters.randomDraws,
+                                                parameters.pfa.seed))
+      sets.push_back(units.faceMarkersOf(layout));
+  }
+  first.push_back(sets.size());
+  const std::vector<SetError> e = judgeSets(judge, sets, frames, parameters.pfa.threads, progress);
+  std::vector<RandomBandPoint> band;
+  for (std::size_t c = 0; c < counts.size(); ++c) {
+    std::vector<double> errors;
+    for (std::size_t i = first[c]; i < first[c + 1]; ++i)
+      if (std::isfinite(e[i].mse())) errors.push_back(e[i].mse());
+    if (errors.empty()) continue;
+    RandomBandPoint p;
+    p.count = counts[c];
+    p.draws = static_cast<int>(errors.size());
+    p.median = quantile(errors, 0.5);
+    p.p10 = quantile(errors, 0.1);
+    p.p90 = quantile(errors, 0.9);
+    band.push_back(p);
+  }
+  return band;
+}
+
+namespace {
+
+bool inFold(std::size_t frame, std::size_t frames, int fold, int folds) {
+  const std::size_t begin = frames * static_cast<std::size_t>(fold) / folds;
+  const std::size_t end = frames * static_cast<std::size_t>(fold + 1) / folds;
+  return frame >= begin && frame < end;
+}
+
+}  // namespace
+
+FrameSelection heldOutFrames(const std::vector<std::vector<char>>& frameUsed, int fold, int folds) {
+  FrameSelection out(frameUsed.size());
+  for (std::size_t t = 0; t < frameUsed.size(); ++t) {
+    const std::size_t n = frameUsed[t].size();
+    out[t].assign(n, 0);
+    for (std::size_t f = 0; f < n; ++f) out[t][f] = frameUsed[t][f] && inFold(f, n, fold, folds);
+  }
+  return out;
+}
+
+FrameSelection trainingFrames(const std::vector<std::vector<char>>& frameUsed, int fold, int folds) {
+  FrameSelection out(frameUsed.size());
+  for (std::size_t t = 0; t < frameUsed.size(); ++t) {
+    const std::size_t n = frameUsed[t].size();
+    out[t].assign(n, 0);
+    for (std::size_t f = 0; f < n; ++f) out[t][f] = frameUsed[t][f] && !inFold(f, n, fold, folds);
+  }
+  return out;
+}
+
+std::optional<Recommendation> recommend(const ActorAnalysis& actor,
+                                        const AnalysisParameters& parameters) {
+  const int complete = static_cast<int>(actor.faceMarkerNames.size());
+  std::vector<CurvePoint> curve;
+  std::vector<std::pair<std::string, const SelectedSet*>> origin;
+  for (const auto& [selector, sets] : actor.selections)
+    for (const SelectedSet& s : sets) {
+      const int markers = static_cast<int>(s.faceMarkers.size());
+      if (markers >= complete) continue;
+      curve.push_back({markers, s.errorHeldout ? *s.errorHeldout : s.error});
+      origin.emplace_back(selector, &s);
+    }
+  if (curve.empty()) return std::nullopt;
+  BestSetRule rule = parameters.bestRule;
+  // An error in mm has no "twentieth of an expression": a plain capture takes the knee.
+  if (rule.kind == BestSetRuleKind::Rmse && actor.metric != ErrorMetric::WeightMse)
+    rule.kind = BestSetRuleKind::Knee;
+  Recommendation r;
+  const int best = chooseBestSet(curve, complete, rule, &r.thresholdMet);
+  if (best < 0 || best >= static_cast<int>(curve.size())) return std::nullopt;
+  r.selector = origin[best].first;
+  r.set = *origin[best].second;
+  r.rule = toString(rule.kind);
+  r.threshold = rule.kind == BestSetRuleKind::Rmse ? rule.rmse : rule.threshold;
+  return r;
+}
+
+}  // namespace markerlab::detail
