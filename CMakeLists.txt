@@ -50,6 +50,10 @@ endif()
 # After the GUI: with it, markerlab-cli links its figures (analyze --figures).
 add_subdirectory(cli)
 
+# The reference implementations of the tests, also the baselines of the benchmarks.
+if(MARKERLAB_BUILD_TESTS OR MARKERLAB_BUILD_BENCH)
+  add_subdirectory(tests/reference)
+endif()
 if(MARKERLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

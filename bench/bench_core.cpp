@@ -10,12 +10,15 @@
 #include <ctime>
 #include <filesystem>
 
+#include "core/animation/detail/box_qp.h"
+#include "core/selection/detail/kmeans_workspace.h"
 #include "core/selection/kmeans.h"
 #include "core/selection/pfa.h"
 #include "core/util/random.h"
 #include "core/util/simd.h"
 #include "core/animation/weight_solver.h"
 #include "io/c3d_reader.h"
+#include "tests/reference/kmeans_reference.h"
 #if __has_include("core/animation/head_model.h")
 #include "core/animation/head_model.h"
 #define MARKERLAB_HAVE_HEAD_MORPH 1
@@ -98,7 +101,7 @@ void kMeansLloyd(benchmark::State& state) {
             k = static_cast<int>(state.range(2));
   const PointMatrix rows = eigenvectorRows(n, q, 1);
   int restart = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(kMeansFrom(rows, startOf(n, k, restart++)));
+  for (auto _ : state) benchmark::DoNotOptimize(reference::lloyd(rows, startOf(n, k, restart++)));
   state.SetItemsProcessed(state.iterations());
 }
 
@@ -119,7 +122,7 @@ void kMeansFast(benchmark::State& state) {
   // thread CPU time, so that other processes on the machine do not enter it.
   const int runs = 30;
   const double t0 = threadSeconds();
-  for (int r = 0; r < runs; ++r) benchmark::DoNotOptimize(kMeansFrom(rows, startOf(n, k, r)));
+  for (int r = 0; r < runs; ++r) benchmark::DoNotOptimize(reference::lloyd(rows, startOf(n, k, r)));
   const double t1 = threadSeconds();
   for (int r = 0; r < runs; ++r) {
     const std::vector<int> start = startOf(n, k, r);

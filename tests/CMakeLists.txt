@@ -12,7 +12,7 @@ function(markerlab_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-markerlab_test(markerlab_core_tests LIBS markerlab_core markerlab_demo LABELS core SOURCES
+markerlab_test(markerlab_core_tests LIBS markerlab_core markerlab_demo markerlab_test_reference LABELS core SOURCES
   core/test_layout.cpp core/test_demo_study.cpp core/test_stabilizer.cpp
   core/test_weight_solver.cpp core/test_pfa.cpp core/test_evaluation.cpp core/test_kmeans_fast.cpp
   core/test_solver_fast.cpp core/test_marker_data.cpp)

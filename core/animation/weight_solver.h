@@ -2,7 +2,6 @@
 // Blendshape weights of a frame: w = argmin |B_S w - d_S|^2 (+ a tiny ridge) over the
 // coordinates of the face markers S used and valid in that frame, with bounds on w.
 #include <Eigen/Core>
-#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,98 +22,9 @@ SolverMode parseSolverMode(const std::string& text);  // throws InputError
 // well-posed answer measurably (see docs/algorithm.md for the figures).
 inline constexpr double kDefaultRelativeRidge = 1e-10;
 
-// Box-constrained strictly convex QP: minimise 0.5 w^T H w - c^T w, lower <= w <= upper,
-// by block principal pivoting with a primal active-set method (Lawson & Hanson 1974,
-// generalised to two bounds as in Stark & Parker's BVLS) as the fallback. Exact: it ends on
-// the active set whose equality-constrained minimiser satisfies the KKT conditions, solved by
-// Cholesky. `w` and `state` carry a warm start from one
-// call to the next (w must be feasible; state -1 at lower, +1 at upper, 0 free).
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-// Cholesky factors of the free-set blocks of one matrix H, keyed by the free set (a bit per
-// variable, so at most 64 variables). The factor of a free set is a pure function of H and
-// the set, so a factor taken from here is the very one a fresh factorisation would give.
-// Each entry is the factor as choleskyRowsOf leaves it.
-class FreeSetFactorCache {
- public:
-  static constexpr int kMaxVariables = 64;
-  explicit FreeSetFactorCache(std::size_t maxEntries = 512);
-  const double* find(std::uint64_t freeSet) const;
-  // Storage for the factor of a free set not yet cached (nf * nf doubles), valid until the
-  // next insert or clear. When full, the cache starts over: entries are only ever a speed-up,
-  // never part of the answer.
-  double* insert(std::uint64_t freeSet, int nf);
-  void clear();
-  std::size_t size() const { return filled_.size(); }
-  long long hits() const { return hits_; }
-  long long misses() const { return misses_; }
-
- private:
-  std::size_t slotOf(std::uint64_t freeSet) const;
-  // An open-addressing table (linear probing, at most half full) from free set to its factor,
-  // in chunks of kChunk doubles that are kept when the cache starts over: once the cache has
-  // filled the first time, a new factor costs no allocation. It starts over at maxEntries
-  // factors or kMaxChunks chunks: each solver keeps two caches, and memory that is touched
-  // for the first time costs a page fault (at 8 MB each, 4 600 more on the virtual study).
-  static constexpr std::size_t kChunk = 8192;  // a factor of 64 variables fits
-  // 2 MB: more buys no hits on the virtual study's takes (only the bench's replayed frames).
-  static constexpr std::size_t kMaxChunks = 32;
-  std::vector<std::uint64_t> keys_;
-  std::vector<double*> factors_;     // null: a free slot
-  std::vector<std::size_t> filled_;  // the slots in use
-  std::vector<std::unique_ptr<double[]>> chunks_;
-  std::size_t chunk_ = 0, used_ = 0;  // where the next factor goes: chunks_[chunk_] + used_
-  std::size_t maxEntries_;
-  int shift_ = 63;
-  mutable long long hits_ = 0;
-  long long misses_ = 0;
-};
-
-class BoxQpSolver {
- public:
-  explicit BoxQpSolver(int n = 0);
-  void resize(int n);
-  // Returns the number of active-set iterations, or -1 when the iteration cap was reached (w is
-  // then feasible but not optimal). The straightforward path: a fresh factorisation of the
-  // free set at every step, the gradient as a product with the whole of H.
-  int solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower, double upper,
-            Eigen::VectorXd& w, std::vector<signed char>& state);
-  // The same steps and the same numbers, bit for bit, with the factors of free sets seen
-  // before taken from `cache` (when given: it must hold factors of this H only, and H have
-  // at most 64 variables), new factors and the forward solve vectorised across rows, and the
-  // products with H skipping the exact zeros of w. c must have no -0 entry.
-  int solve(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
-            double lower, double upper, Eigen::VectorXd& w, std::vector<signed char>& state);
-
- private:
-  template <bool Fast>
-  int solveImpl(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
-                double lower, double upper, Eigen::VectorXd& w, std::vector<signed char>& state);
-  template <bool Fast>
-  int solveActiveSet(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
-                     double lower, double upper, Eigen::VectorXd& w,
-                     std::vector<signed char>& state);
-  // The free minimiser z_ (solveFree or solveFreeCached), and the gradient with its rounding
-  // bound (the whole of it, or boundGradients).
-  template <bool Fast>
-  bool freeMinimiser(const Eigen::MatrixXd& H, FreeSetFactorCache* cache, const Eigen::VectorXd& c,
-                     const Eigen::VectorXd& w, const std::vector<signed char>& state);
-  template <bool Fast>
-  void gradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c);
-  bool solveFree(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w,
-                 const std::vector<signed char>& state);
-  bool solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* cache,
-                       const Eigen::VectorXd& c, const Eigen::VectorXd& w,
-                       const std::vector<signed char>& state);
-  Eigen::MatrixXd factor_;
-  std::vector<double> factorRows_;  // a fresh factor of the fast path without a cache
-  void gradientError(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const Eigen::VectorXd& w);
-  // gradient_ and gradientError_ by columns, skipping the exact zeros of z_.
-  void boundGradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c);
-  Eigen::VectorXd rhs_, z_, gradient_, gradientError_;
-  std::vector<int> free_;
-  std::vector<char> infeasible_;  // of the current pivot
-};
+class BoxQpSolver;
+class FreeSetFactorCache;
 
 class WeightSolver;
 
@@ -123,6 +33,7 @@ class WeightSolver;
 class SetWeightSolver {
  public:
   SetWeightSolver(const WeightSolver& solver, std::vector<int> markers);
+  ~SetWeightSolver();
   // displacementMm: 3 per face marker of the basis (NaN for gaps). Writes weights (shapes).
   // A marker of the set that is invalid in this frame is left out of the equations.
   void solve(const double* displacementMm, double* weights);
@@ -137,7 +48,8 @@ class SetWeightSolver {
   int nonConverged() const { return nonConverged_; }
   long long iterations() const { return iterations_; }  // active-set iterations so far
   const std::vector<int>& markers() const { return markers_; }
-  const FreeSetFactorCache& factorCache() const { return factorCache_; }
+  // The factors of the free sets of frames without gaps (core/animation/detail/factor_cache.h).
+  const FreeSetFactorCache& factorCache() const { return *factorCache_; }
 
  private:
   // The system of c_ and gaps_: the Gram, its factor cache and, for mode none, its factor.
@@ -160,14 +72,14 @@ class SetWeightSolver {
   // the Gram of the frames whose gaps are the markers gapMarkers_ (consecutive frames
   // usually share their gaps). No caches beyond 64 shapes.
   bool cached_ = false;
-  FreeSetFactorCache factorCache_, gapFactorCache_;
+  std::unique_ptr<FreeSetFactorCache> factorCache_, gapFactorCache_;
   std::vector<int> gaps_, gapMarkers_;
   bool gapGramValid_ = false;
   std::vector<double> gapUnconstrainedFactor_;  // of h_, for mode none
   Eigen::MatrixXd h_;
   Eigen::VectorXd c_, w_;
   std::vector<signed char> state_;
-  BoxQpSolver qp_;
+  std::unique_ptr<BoxQpSolver> qp_;
   int nonConverged_ = 0;
   long long iterations_ = 0;
 };
@@ -203,18 +115,5 @@ class WeightSolver {
   bool basisFinite_ = true;
   std::vector<Eigen::MatrixXd> markerGram_;  // B_m^T B_m per marker
 };
-
-// In-place Cholesky of the leading n x n block: reads the upper triangle, leaves U (A = U^T U)
-// there. False if not positive definite.
-bool choleskyInPlace(Eigen::MatrixXd& a, int n);
-// Solves L L^T x = b in place with the factor from choleskyInPlace.
-void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b);
-// choleskyInPlace of the submatrix a(indices, indices) (n of them, ascending), the same
-// numbers bit for bit, into u as rows of U: u[k * n + i] = U(k, i) for i >= k (below the
-// diagonal: unspecified). Each entry gets its terms in choleskyInPlace's order, but the
-// entries of a row are computed together (vectorised). False if not positive definite.
-bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u);
-// choleskySolveInPlace's numbers, bit for bit, from the factor of choleskyRowsOf.
-void choleskySolveRows(const double* u, int n, double* b);
 
 }  // namespace markerlab

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/util/error.h"
+#include "core/selection/detail/kmeans_workspace.h"
 #include "core/selection/kmeans.h"
 #include "core/util/parallel.h"
 #include "core/util/random.h"

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/animation/detail/box_qp.h"
 #include "core/study/analysis.h"
 #include "core/capture/marker_data.h"
 #include "core/util/simd.h"

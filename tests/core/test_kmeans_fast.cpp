@@ -1,5 +1,6 @@
-// The fast paths against the straightforward implementations they replace: the same results,
-// bit for bit, for many seeds, sizes and k, including data made of exact ties. And the SSE2,
+// The fast paths against the reference Lloyd written from docs/algorithm.md
+// (tests/reference, no code shared): the same results, bit for bit, for many seeds, sizes and
+// k, including data made of exact ties and runs that re-seed empty clusters. And the SSE2,
 // AVX2 and AVX-512 kernels against each other on the same inputs, so that the output never
 // depends on the CPU it was computed on (a path the CPU lacks is left out: with no AVX2 the
 // comparisons of paths are skipped, only SSE2 runs there).
@@ -9,9 +10,11 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "core/selection/detail/kmeans_workspace.h"
 #include "core/selection/kmeans.h"
 #include "core/util/random.h"
 #include "core/util/simd.h"
+#include "tests/reference/kmeans_reference.h"
 
 using namespace markerlab;
 
@@ -58,8 +61,10 @@ void expectSame(const KMeansResult& a, const KMeansResult& b, const std::string&
         << what << " centroid entry " << i;
 }
 
-void compareMany(const PointMatrix& points, const std::vector<int>& ks, int seeds,
-                 const std::string& what, KMeansOptions options = {}) {
+// Returns how many of the runs re-seeded a cluster.
+int compareMany(const PointMatrix& points, const std::vector<int>& ks, int seeds,
+                const std::string& what, KMeansOptions options = {}) {
+  int reseededRuns = 0;
   KMeansWorkspace workspace;  // reused across runs, as in PFA
   KMeansResult fast;
   for (int k : ks) {
@@ -67,11 +72,14 @@ void compareMany(const PointMatrix& points, const std::vector<int>& ks, int seed
     for (int s = 0; s < seeds; ++s) {
       Random random(99, static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(s));
       const std::vector<int> start = drawDistinct(static_cast<int>(points.rows()), k, random);
-      const KMeansResult slow = kMeansFrom(points, start, options);
+      bool reseeded = false;
+      const KMeansResult slow = reference::lloyd(points, start, options.maxIterations, &reseeded);
+      reseededRuns += reseeded;
       kMeansFastFrom(points, start.data(), k, options, workspace, fast);
       expectSame(fast, slow, what + " k=" + std::to_string(k) + " seed=" + std::to_string(s));
     }
   }
+  return reseededRuns;
 }
 
 // Every SIMD path this CPU has (SSE2, AVX2, AVX-512) against SSE2 and SSE2 against Lloyd.
@@ -92,7 +100,7 @@ void compareOnBothPaths(const PointMatrix& points, const std::vector<int>& ks, i
       const std::string where = what + " k=" + std::to_string(k) + " seed=" + std::to_string(s);
       for (std::size_t p = 1; p < paths.size(); ++p)
         expectSame(results[p], results[0], where + " (" + toString(paths[p]) + ")");
-      expectSame(results[0], kMeansFrom(points, start), where + " (Lloyd)");
+      expectSame(results[0], reference::lloyd(points, start), where + " (Lloyd)");
     }
   }
 }
@@ -119,10 +127,13 @@ TEST(KMeansFast, SameAsLloydOnGaussianRows) {
 
 TEST(KMeansFast, SameAsLloydOnExactTiesAndDuplicates) {
   // Few distinct values: many duplicate rows, equidistant centroids and empty clusters.
+  int reseededRuns = 0;
   for (int values : {2, 3, 5})
     for (int q : {1, 2, 4})
-      compareMany(latticeRows(40, q, values, 10 * values + q), {2, 3, 4, 8, 16, 40}, 25,
-                  "lattice values=" + std::to_string(values) + " q=" + std::to_string(q));
+      reseededRuns +=
+          compareMany(latticeRows(40, q, values, 10 * values + q), {2, 3, 4, 8, 16, 40}, 25,
+                      "lattice values=" + std::to_string(values) + " q=" + std::to_string(q));
+  EXPECT_GT(reseededRuns, 0) << "no run re-seeded a cluster: the rule went untested";
 }
 
 TEST(KMeansFast, SameAsLloydAtTheIterationCap) {
@@ -132,16 +143,30 @@ TEST(KMeansFast, SameAsLloydAtTheIterationCap) {
 }
 
 TEST(KMeansFast, ReseedsAnEmptyClusterLikeLloyd) {
-  // Two far groups and a start with two centroids in one point's neighbourhood: a cluster
-  // empties and is re-seeded.
-  PointMatrix rows(6, 1);
-  rows << 0.0, 0.1, 0.2, 10.0, 10.1, 10.2;
+  // Worked by hand (exact fractions): from the centroids at points 0, 1, 2, iteration 3 leaves
+  // cluster 1 without points; the point farthest from its centroid in a cluster that keeps
+  // another is point 5 (distance 5 to (0, 5)), which re-seeds it. Iteration 4 changes nothing:
+  // cluster 2's mean is (5.25, 2.5), and points 1 and 2 tie at 0.8125 from it (the lower
+  // index represents it).
+  PointMatrix rows(6, 2);
+  rows << 4, 1, 6, 3, 6, 2, 0, 5, 5, 4, 1, 7;
+  bool reseeded = false;
+  const KMeansResult slow = reference::lloyd(rows, {0, 1, 2}, 300, &reseeded);
+  EXPECT_TRUE(reseeded);
+  EXPECT_EQ(slow.assignment, (std::vector<int>{2, 2, 2, 0, 2, 1}));
+  EXPECT_EQ(slow.representatives, (std::vector<int>{3, 5, 1}));
+  EXPECT_EQ(slow.iterations, 4);
+  EXPECT_TRUE(slow.converged);
+  EXPECT_EQ(slow.centroids(2, 0), 5.25);
+  EXPECT_EQ(slow.centroids(2, 1), 2.5);
+  expectSame(kMeansFastFrom(rows, {0, 1, 2}), slow, "reseed");
+  // Two far groups of three in one dimension, from starts inside one group or across both:
+  // no cluster empties there, and both agree.
+  PointMatrix line(6, 1);
+  line << 0.0, 0.1, 0.2, 10.0, 10.1, 10.2;
   for (const std::vector<int>& start :
-       std::vector<std::vector<int>>{{0, 1, 2}, {3, 4, 5}, {2, 1, 0}, {0, 3, 4}}) {
-    const KMeansResult slow = kMeansFrom(rows, start);
-    const KMeansResult fast = kMeansFastFrom(rows, start);
-    expectSame(fast, slow, "reseed");
-  }
+       std::vector<std::vector<int>>{{0, 1, 2}, {3, 4, 5}, {2, 1, 0}, {0, 3, 4}})
+    expectSame(kMeansFastFrom(line, start), reference::lloyd(line, start), "two groups");
 }
 
 TEST(KMeansFast, SameAsLloydForEveryUnrolledDimension) {
@@ -168,7 +193,7 @@ TEST(KMeansFast, OneWorkspaceAcrossDifferentPointsAndPaths) {
     Random random(5, static_cast<std::uint64_t>(run));
     const std::vector<int> start = drawDistinct(90, 12, random);
     kMeansFastFrom(points, start.data(), 12, {}, workspace, fast);
-    expectSame(fast, kMeansFrom(points, start), "run " + std::to_string(run));
+    expectSame(fast, reference::lloyd(points, start), "run " + std::to_string(run));
   }
 }
 

@@ -47,7 +47,7 @@ TEST(KMeans, SeparatesWellSeparatedClusters) {
   const double centres[3][2] = {{0, 0}, {100, 0}, {0, 100}};
   for (int i = 0; i < 30; ++i)
     points.row(i) << centres[i % 3][0] + random.normal(), centres[i % 3][1] + random.normal();
-  const KMeansResult seeded = kMeansFrom(points, {4, 3, 5});  // blobs 1, 0, 2
+  const KMeansResult seeded = kMeansFastFrom(points, {4, 3, 5});  // blobs 1, 0, 2
   EXPECT_TRUE(seeded.converged);
   for (int i = 0; i < 30; ++i)
     EXPECT_EQ(seeded.assignment[i], (i % 3 == 1) ? 0 : (i % 3 == 0) ? 1 : 2);
@@ -75,12 +75,12 @@ TEST(KMeans, RepresentativeIsTheMemberClosestToTheMean) {
   // One cluster on a line: 0, 1, 2, 10 -> mean 3.25 -> closest member is 2 (index 2).
   PointMatrix points(4, 1);
   points << 0, 1, 2, 10;
-  const KMeansResult km = kMeansFrom(points, {3});
+  const KMeansResult km = kMeansFastFrom(points, {3});
   ASSERT_EQ(km.representatives.size(), 1u);
   EXPECT_EQ(km.representatives[0], 2);
   EXPECT_NEAR(km.centroids(0, 0), 3.25, 1e-15);
   // Two clusters from starts 0 and 10: {0,1,2} and {10}; representatives 1 and 3.
-  const KMeansResult two = kMeansFrom(points, {0, 3});
+  const KMeansResult two = kMeansFastFrom(points, {0, 3});
   EXPECT_EQ(two.representatives, (std::vector<int>{1, 3}));
 }
 
@@ -90,7 +90,7 @@ TEST(KMeans, AnEmptyClusterTakesTheWorstServedPointAndTheDonorMeanLosesIt) {
   // -> {0}, {1, 2}, {10} -> means 0, 1.5, 10, then stable.
   PointMatrix line(4, 1);
   line << 0, 1, 2, 10;
-  const KMeansResult km = kMeansFrom(line, {0, 1, 2});
+  const KMeansResult km = kMeansFastFrom(line, {0, 1, 2});
   EXPECT_EQ(km.assignment, (std::vector<int>{0, 1, 1, 2}));
   EXPECT_DOUBLE_EQ(km.centroids(1, 0), 1.5);
   // Now a start that empties a cluster: two seeds on the same value (rows 0 and 1 are both 0).
@@ -100,7 +100,7 @@ TEST(KMeans, AnEmptyClusterTakesTheWorstServedPointAndTheDonorMeanLosesIt) {
   // worst served is 9 (cluster 2, mean (5+9)/2 = 7, distance 2 from... its own centroid 5 at
   // assignment time: distance 16). It moves to cluster 1 and cluster 2 keeps 5: the means must
   // be 0, 9, 5 and not the donor's stale (5 + 9) / 1.
-  const KMeansResult r = kMeansFrom(twins, {0, 1, 2});
+  const KMeansResult r = kMeansFastFrom(twins, {0, 1, 2});
   EXPECT_TRUE(r.converged);
   EXPECT_EQ(r.assignment, (std::vector<int>{0, 0, 2, 1}));
   EXPECT_DOUBLE_EQ(r.centroids(1, 0), 9.0);
@@ -110,7 +110,7 @@ TEST(KMeans, AnEmptyClusterTakesTheWorstServedPointAndTheDonorMeanLosesIt) {
 TEST(KMeans, DuplicateRowsAndKAboveTheDistinctRowsStillConverge) {
   PointMatrix rows(6, 2);
   rows << 0, 0, 0, 0, 1, 0, 0, 1, 1, 1, 2, 2;
-  const KMeansResult km = kMeansFrom(rows, {0, 1, 2, 3, 4, 5});
+  const KMeansResult km = kMeansFastFrom(rows, {0, 1, 2, 3, 4, 5});
   EXPECT_TRUE(km.converged);
   EXPECT_LT(km.iterations, 5);
   // The two identical rows share a cluster; the sixth cluster stays empty: no representative.
@@ -149,7 +149,7 @@ TEST(Pfa, RestartIsAFunctionOfSeedKAndRestartIndex) {
   const auto a = pfaRestart(rows, groups, 3, 17, 5, 300);
   EXPECT_EQ(a, pfaRestart(rows, groups, 3, 17, 5, 300));
   Random same(17, 3, 5);
-  const KMeansResult km = kMeansFrom(rows, drawDistinct(12, 3, same));
+  const KMeansResult km = kMeansFastFrom(rows, drawDistinct(12, 3, same));
   EXPECT_EQ(a, selectedGroups(km.representatives, groups));
 }
 

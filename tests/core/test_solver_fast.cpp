@@ -10,6 +10,8 @@
 #include <functional>
 #include <limits>
 
+#include "core/animation/detail/box_qp.h"
+#include "core/animation/detail/cholesky_rows.h"
 #include "core/util/random.h"
 #include "core/util/simd.h"
 #include "core/animation/weight_solver.h"

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/animation/detail/box_qp.h"
 #include "core/util/random.h"
 #include "core/animation/weight_solver.h"
 

@@ -1,0 +1,41 @@
+#pragma once
+// Internal to core/animation: Cholesky factorisation of a symmetric positive definite block
+// and the solves with its factor, straightforward (choleskyInPlace) and by rows of U with the
+// entries of a row vectorised (choleskyRowsOf), the same numbers bit for bit.
+#include <Eigen/Core>
+#include <cstddef>
+
+namespace markerlab {
+
+// In-place Cholesky of the leading n x n block: reads the upper triangle, leaves U (A = U^T U)
+// there. False if not positive definite.
+bool choleskyInPlace(Eigen::MatrixXd& a, int n);
+// Solves L L^T x = b in place with the factor from choleskyInPlace.
+void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b);
+// choleskyInPlace of the submatrix a(indices, indices) (n of them, ascending), the same
+// numbers bit for bit, into u as rows of U: u[k * n + i] = U(k, i) for i >= k (below the
+// diagonal: unspecified). Each entry gets its terms in choleskyInPlace's order, but the
+// entries of a row are computed together (vectorised). False if not positive definite.
+bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u);
+// choleskySolveInPlace's numbers, bit for bit, from the factor of choleskyRowsOf.
+void choleskySolveRows(const double* u, int n, double* b);
+
+namespace detail {
+
+// choleskyRowsOf, and with b (not null) the forward half of choleskySolveRows on b.
+bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
+                         double* b);
+
+// U x = y: x_i = (y_i - sum_{k>i} U(i, k) x_k) / U(i, i), along row i as there.
+inline void backwardSolveRows(const double* u, int n, double* b) {
+  for (int i = n - 1; i >= 0; --i) {
+    const double* ui = u + static_cast<std::ptrdiff_t>(i) * n;
+    double s = b[i];
+    for (int k = i + 1; k < n; ++k) s -= ui[k] * b[k];
+    b[i] = s / ui[i];
+  }
+}
+
+}  // namespace detail
+
+}  // namespace markerlab
