@@ -18,6 +18,7 @@
 #include "core/util/simd.h"
 #include "core/animation/weight_solver.h"
 #include "io/c3d_reader.h"
+#include "tests/reference/box_qp_reference.h"
 #include "tests/reference/kmeans_reference.h"
 #if __has_include("core/animation/head_model.h")
 #include "core/animation/head_model.h"
@@ -225,13 +226,13 @@ void weightSolve(benchmark::State& state) {
       },
       take256);
   // The ratio against the straightforward solve of the same frames in the same run: B^T d by
-  // Eigen's row products, a fresh factorisation at every step (BoxQpSolver without a cache),
+  // Eigen's row products, a fresh factorisation at every step (tests/reference, no cache),
   // the warm start carried from frame to frame. The set solver goes on from where the loop
   // above left it, as in a long take.
   if (mode == SolverMode::Unconstrained) return;
   Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(shapes, shapes) * solver.ridge();
   for (int m : all) gram += solver.markerGram(m);
-  BoxQpSolver plain(shapes);
+  reference::StraightforwardBoxQp plain(shapes);
   Eigen::VectorXd wPlain = Eigen::VectorXd::Zero(shapes), c(shapes);
   std::vector<signed char> statePlain(shapes, -1);
   state.counters["x_vs_plain"] = speedup(

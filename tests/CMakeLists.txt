@@ -22,7 +22,7 @@ markerlab_test(markerlab_io_tests LIBS markerlab_io markerlab_demo LABELS io SOU
   io/test_layout_from_take.cpp io/test_layout_faults.cpp io/test_results_io.cpp)
 
 # The pipeline on the shared real and virtual data (skips without it).
-markerlab_test(markerlab_analysis_tests LIBS markerlab_io LABELS analysis SOURCES
+markerlab_test(markerlab_analysis_tests LIBS markerlab_io markerlab_test_reference LABELS analysis SOURCES
   analysis/test_facial_sing.cpp analysis/test_virtual_actors.cpp)
 
 # The command line: exit status and messages.

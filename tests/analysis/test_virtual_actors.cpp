@@ -6,7 +6,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/animation/detail/box_qp.h"
 #include "core/study/analysis.h"
 #include "core/capture/marker_data.h"
 #include "core/util/simd.h"
@@ -15,6 +14,7 @@
 #include "io/study_io.h"
 #include "same_bits.h"
 #include "test_data.h"
+#include "tests/reference/box_qp_reference.h"
 
 using namespace markerlab;
 
@@ -172,7 +172,7 @@ TEST(VirtualActors, SetSolverEqualsFreshSolvesOnTheActorsFrames) {
           for (int ax = 0; ax < 3; ++ax)
             c.noalias() += solver.basis().row(3 * m + ax).transpose() * d(f, 3 * m + ax);
         }
-        BoxQpSolver fresh(shapes);
+        reference::StraightforwardBoxQp fresh(shapes);
         fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef);
         for (int s = 0; s < shapes; ++s)
           ASSERT_EQ(w[s], wRef[s]) << "k " << a.sweep[k].k << " frame " << f << " shape " << s;

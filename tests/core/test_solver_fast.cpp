@@ -16,6 +16,7 @@
 #include "core/util/simd.h"
 #include "core/animation/weight_solver.h"
 #include "same_bits.h"
+#include "tests/reference/box_qp_reference.h"
 
 using namespace markerlab;
 
@@ -60,12 +61,12 @@ bool straightforwardWeights(const WeightSolver& solver, const std::vector<int>& 
   for (int m : set) h += solver.markerGram(m);
   const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
   if (solver.mode() == SolverMode::Unconstrained) {
-    if (!choleskyInPlace(h, shapes)) return false;
+    if (!reference::choleskyInPlace(h, shapes)) return false;
     wRef = c;
-    choleskySolveInPlace(h, shapes, wRef.data());
+    reference::choleskySolveInPlace(h, shapes, wRef.data());
     return true;
   }
-  BoxQpSolver fresh(shapes);
+  reference::StraightforwardBoxQp fresh(shapes);
   return fresh.solve(h, c, solver.lowerBound(), solver.upperBound(), wRef, stateRef) > 0;
 }
 
@@ -146,7 +147,7 @@ TEST(SolverFast, SetSolverMatchesTheStraightforwardSolvePerFrameWithGaps) {
       sequence.solve(d.data(), w.data());
       Eigen::MatrixXd h = gram;
       const Eigen::VectorXd c = straightforwardSystem(solver, set, d, h);
-      BoxQpSolver fresh(shapes);
+      reference::StraightforwardBoxQp fresh(shapes);
       fresh.solve(h, c, 0.0, 1.0, wRef, stateRef);
       for (int s = 0; s < shapes; ++s) ASSERT_EQ(w[s], wRef[s]) << "frame " << f << " shape " << s;
     }
@@ -183,7 +184,7 @@ TEST(SolverFast, RowFactorAndSolveEqualTheStraightforwardOnesBitForBit) {
         for (int a = 0; a < nf; ++a)
           for (int b = 0; b < nf; ++b) sub(a, b) = h(indices[a], indices[b]);
         Eigen::MatrixXd plain = sub;
-        ASSERT_TRUE(choleskyInPlace(plain, nf));
+        ASSERT_TRUE(reference::choleskyInPlace(plain, nf));
         std::vector<double> rows(static_cast<std::size_t>(nf) * nf);
         ASSERT_TRUE(choleskyRowsOf(h, indices.data(), nf, rows.data()));
         for (int k = 0; k < nf; ++k)
@@ -193,7 +194,7 @@ TEST(SolverFast, RowFactorAndSolveEqualTheStraightforwardOnesBitForBit) {
         Eigen::VectorXd b(nf);
         for (int a = 0; a < nf; ++a) b[a] = random.normal();
         Eigen::VectorXd x = b, y = b;
-        choleskySolveInPlace(plain, nf, x.data());
+        reference::choleskySolveInPlace(plain, nf, x.data());
         choleskySolveRows(rows.data(), nf, y.data());
         for (int a = 0; a < nf; ++a) ASSERT_EQ(x[a], y[a]) << n << " " << a;
       }
@@ -219,7 +220,8 @@ TEST(SolverFast, CachedBoxQpMatchesTheStraightforwardOneOnRandomSequences) {
         for (double upper : {1.0, inf}) {
           for (bool useCache : {true, false}) {
             FreeSetFactorCache cache(useCache ? 512 : 1);
-            BoxQpSolver fast(n), plain(n);
+            BoxQpSolver fast(n);
+            reference::StraightforwardBoxQp plain(n);
             Eigen::VectorXd wFast = Eigen::VectorXd::Zero(n), wPlain = wFast;
             std::vector<signed char> sFast(n, -1), sPlain(n, -1);
             Eigen::VectorXd truth(n);

@@ -88,7 +88,7 @@ TEST(WeightSolver, BoxQpMatchesEnumerationOfActiveSetsOnRandomProblems) {
       BoxQpSolver qp(n);
       Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
       std::vector<signed char> state(n, -1);
-      ASSERT_GT(qp.solve(H, c, lower, upper, w, state), 0);
+      ASSERT_GT(qp.solve(H, nullptr, c, lower, upper, w, state), 0);
       const Eigen::VectorXd expected = enumerateActiveSets(H, c, lower, upper);
       ASSERT_EQ(expected.size(), n);
       EXPECT_LT((w - expected).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
@@ -114,7 +114,7 @@ TEST(WeightSolver, WarmStartFromAnyFeasiblePointGivesTheSameAnswer) {
       state[i] = pick == 0 ? 0 : pick == 1 ? -1 : 1;
       w[i] = state[i] < 0 ? 0.0 : state[i] > 0 ? 1.0 : random.uniform();
     }
-    ASSERT_GT(qp.solve(H, c, 0.0, 1.0, w, state), 0);
+    ASSERT_GT(qp.solve(H, nullptr, c, 0.0, 1.0, w, state), 0);
     EXPECT_LT((w - expected).cwiseAbs().maxCoeff(), 1e-9);
   }
 }

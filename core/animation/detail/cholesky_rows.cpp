@@ -7,41 +7,6 @@
 
 namespace markerlab {
 
-// The factor is kept as U = L^T in the upper triangle: every inner product then runs down
-// two contiguous columns of the column-major storage.
-bool choleskyInPlace(Eigen::MatrixXd& a, int n) {
-  for (int j = 0; j < n; ++j) {
-    const double* uj = &a(0, j);
-    double d = a(j, j);
-    for (int k = 0; k < j; ++k) d -= uj[k] * uj[k];
-    if (!(d > 0.0)) return false;
-    d = std::sqrt(d);
-    a(j, j) = d;
-    for (int i = j + 1; i < n; ++i) {
-      const double* ui = &a(0, i);
-      double s = a(j, i);
-      for (int k = 0; k < j; ++k) s -= uj[k] * ui[k];
-      a(j, i) = s / d;
-    }
-  }
-  return true;
-}
-
-void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b) {
-  // U^T y = b, then U x = y.
-  for (int i = 0; i < n; ++i) {
-    const double* ui = &factor(0, i);
-    double s = b[i];
-    for (int k = 0; k < i; ++k) s -= ui[k] * b[k];
-    b[i] = s / ui[i];
-  }
-  for (int i = n - 1; i >= 0; --i) {
-    double s = b[i];
-    for (int k = i + 1; k < n; ++k) s -= factor(i, k) * b[k];
-    b[i] = s / factor(i, i);
-  }
-}
-
 namespace detail {
 
 namespace {

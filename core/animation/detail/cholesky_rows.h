@@ -1,21 +1,18 @@
 #pragma once
 // Internal to core/animation: Cholesky factorisation of a symmetric positive definite block
-// and the solves with its factor, straightforward (choleskyInPlace) and by rows of U with the
-// entries of a row vectorised (choleskyRowsOf), the same numbers bit for bit.
+// by rows of U with the entries of a row vectorised, and the solves with its factor: the
+// numbers, bit for bit, of the straightforward choleskyInPlace and choleskySolveInPlace
+// (tests/reference/box_qp_reference.h), which read and sum every inner product in order.
 #include <Eigen/Core>
 #include <cstddef>
 
 namespace markerlab {
 
-// In-place Cholesky of the leading n x n block: reads the upper triangle, leaves U (A = U^T U)
-// there. False if not positive definite.
-bool choleskyInPlace(Eigen::MatrixXd& a, int n);
-// Solves L L^T x = b in place with the factor from choleskyInPlace.
-void choleskySolveInPlace(const Eigen::MatrixXd& factor, int n, double* b);
-// choleskyInPlace of the submatrix a(indices, indices) (n of them, ascending), the same
-// numbers bit for bit, into u as rows of U: u[k * n + i] = U(k, i) for i >= k (below the
-// diagonal: unspecified). Each entry gets its terms in choleskyInPlace's order, but the
-// entries of a row are computed together (vectorised). False if not positive definite.
+// The Cholesky factor U (A = U^T U) of the submatrix a(indices, indices) (n of them,
+// ascending), read from its upper triangle, into u as rows of U: u[k * n + i] = U(k, i) for
+// i >= k (below the diagonal: unspecified). Each entry gets its terms in choleskyInPlace's
+// order, but the entries of a row are computed together (vectorised). False if not positive
+// definite.
 bool choleskyRowsOf(const Eigen::MatrixXd& a, const int* indices, int n, double* u);
 // choleskySolveInPlace's numbers, bit for bit, from the factor of choleskyRowsOf.
 void choleskySolveRows(const double* u, int n, double* b);
