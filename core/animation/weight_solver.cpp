@@ -72,12 +72,47 @@ std::vector<double> unconstrainedFactorOf(const Eigen::MatrixXd& gram) {
 
 }  // namespace
 
-SetWeightSolver::SetWeightSolver(const WeightSolver& solver, std::vector<int> markers)
-    : solver_(solver),
-      markers_(std::move(markers)),
-      factorCache_(std::make_unique<FreeSetFactorCache>()),
-      gapFactorCache_(std::make_unique<FreeSetFactorCache>()),
-      qp_(std::make_unique<BoxQpSolver>(solver.shapeCount())) {
+// What a SetWeightSolver keeps from frame to frame.
+struct SetWeightSolver::State {
+  State(const WeightSolver& solver, std::vector<int> markers);
+  void resetWarmStart();
+  void solve(const double* displacementMm, double* weights);
+  void solveFrames(const RowMajorMatrix& displacementsMm, const std::vector<char>& frameValid,
+                   RowMajorMatrix& weights);
+  // The system of c_ and gaps_: the Gram, its factor cache and, for mode none, its factor.
+  void selectSystem();
+  // Weights from c_ and gaps_ (the warm start carried).
+  void solveSystem(double* weights);
+
+  const WeightSolver& solver_;
+  std::vector<int> markers_;
+  const Eigen::MatrixXd* system_ = nullptr;
+  FreeSetFactorCache* systemCache_ = nullptr;
+  const std::vector<double>* systemFactor_ = nullptr;
+  // solveFrames' blocks: the frames' rows of the set, their right-hand sides, their gaps.
+  std::vector<double> blockFrames_, blockSystems_;
+  std::vector<int> laneGaps_;
+  Eigen::MatrixXd gramOfSet_;  // B_S^T B_S + ridge
+  // Cholesky of gramOfSet_ for mode none, as choleskyRowsOf leaves it.
+  std::vector<double> unconstrainedFactor_;
+  // The factors of the free sets seen so far: of gramOfSet_ (frames without gaps), and of h_,
+  // the Gram of the frames whose gaps are the markers gapMarkers_ (consecutive frames
+  // usually share their gaps). No caches beyond 64 shapes.
+  bool cached_ = false;
+  FreeSetFactorCache factorCache_, gapFactorCache_;
+  std::vector<int> gaps_, gapMarkers_;
+  bool gapGramValid_ = false;
+  std::vector<double> gapUnconstrainedFactor_;  // of h_, for mode none
+  Eigen::MatrixXd h_;
+  Eigen::VectorXd c_, w_;
+  std::vector<signed char> state_;
+  BoxQpSolver qp_;
+  int nonConverged_ = 0;
+  long long iterations_ = 0;
+};
+
+SetWeightSolver::State::State(const WeightSolver& solver, std::vector<int> markers)
+    : solver_(solver), markers_(std::move(markers)), qp_(solver.shapeCount()) {
   const int n = solver.shapeCount();
   gramOfSet_ = Eigen::MatrixXd::Identity(n, n) * solver.ridge();
   for (int m : markers_) gramOfSet_ += solver.markerGram(m);
@@ -89,9 +124,41 @@ SetWeightSolver::SetWeightSolver(const WeightSolver& solver, std::vector<int> ma
   resetWarmStart();
 }
 
+SetWeightSolver::SetWeightSolver(const WeightSolver& solver, std::vector<int> markers)
+    : s_(std::make_unique<State>(solver, std::move(markers))) {}
+
 SetWeightSolver::~SetWeightSolver() = default;
 
+void SetWeightSolver::solve(const double* displacementMm, double* weights) {
+  s_->solve(displacementMm, weights);
+}
+
+void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
+                                  const std::vector<char>& frameValid, RowMajorMatrix& weights) {
+  s_->solveFrames(displacementsMm, frameValid, weights);
+}
+
 void SetWeightSolver::resetWarmStart() {
+  s_->resetWarmStart();
+}
+
+int SetWeightSolver::nonConverged() const {
+  return s_->nonConverged_;
+}
+
+long long SetWeightSolver::iterations() const {
+  return s_->iterations_;
+}
+
+const std::vector<int>& SetWeightSolver::markers() const {
+  return s_->markers_;
+}
+
+const FreeSetFactorCache& SetWeightSolver::factorCache() const {
+  return s_->factorCache_;
+}
+
+void SetWeightSolver::State::resetWarmStart() {
   const int n = solver_.shapeCount();
   // Start with every weight at its lower bound: the answer of a face at rest.
   w_ = Eigen::VectorXd::Zero(n);
@@ -107,7 +174,7 @@ bool isGap(const double* d) {
 
 }  // namespace
 
-void SetWeightSolver::solve(const double* displacementMm, double* weights) {
+void SetWeightSolver::State::solve(const double* displacementMm, double* weights) {
   const int n = solver_.shapeCount();
   const RowMajorMatrix& basis = solver_.basisRows();
   c_.setZero();
@@ -124,9 +191,9 @@ void SetWeightSolver::solve(const double* displacementMm, double* weights) {
   solveSystem(weights);
 }
 
-void SetWeightSolver::selectSystem() {
+void SetWeightSolver::State::selectSystem() {
   system_ = &gramOfSet_;
-  systemCache_ = cached_ ? factorCache_.get() : nullptr;
+  systemCache_ = cached_ ? &factorCache_ : nullptr;
   systemFactor_ = &unconstrainedFactor_;
   if (gaps_.empty()) return;
   if (!gapGramValid_ || gaps_ != gapMarkers_) {
@@ -136,16 +203,16 @@ void SetWeightSolver::selectSystem() {
     for (int m : gaps_) h_ -= solver_.markerGram(m);
     gapMarkers_ = gaps_;
     gapGramValid_ = true;
-    gapFactorCache_->clear();
+    gapFactorCache_.clear();
     if (solver_.mode() == SolverMode::Unconstrained)
       gapUnconstrainedFactor_ = unconstrainedFactorOf(h_);
   }
   system_ = &h_;
-  systemCache_ = cached_ ? gapFactorCache_.get() : nullptr;
+  systemCache_ = cached_ ? &gapFactorCache_ : nullptr;
   systemFactor_ = &gapUnconstrainedFactor_;
 }
 
-void SetWeightSolver::solveSystem(double* weights) {
+void SetWeightSolver::State::solveSystem(double* weights) {
   const int n = solver_.shapeCount();
   selectSystem();
   if (solver_.mode() == SolverMode::Unconstrained) {
@@ -154,14 +221,15 @@ void SetWeightSolver::solveSystem(double* weights) {
     return;
   }
   const int iterations =
-      qp_->solve(*system_, systemCache_, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
+      qp_.solve(*system_, systemCache_, c_, solver_.lowerBound(), solver_.upperBound(), w_, state_);
   if (iterations < 0) ++nonConverged_;
   iterations_ += iterations < 0 ? 0 : iterations;
   Eigen::Map<Eigen::VectorXd>(weights, n) = w_;
 }
 
-void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
-                                  const std::vector<char>& frameValid, RowMajorMatrix& weights) {
+void SetWeightSolver::State::solveFrames(const RowMajorMatrix& displacementsMm,
+                                         const std::vector<char>& frameValid,
+                                         RowMajorMatrix& weights) {
   const int n = solver_.shapeCount();
   const int frames = static_cast<int>(displacementsMm.rows());
   weights.resize(frames, n);

@@ -22,10 +22,10 @@ SolverMode parseSolverMode(const std::string& text);  // throws InputError
 // well-posed answer measurably (see docs/algorithm.md for the figures).
 inline constexpr double kDefaultRelativeRidge = 1e-10;
 
+// Frames as rows: a frame's displacements or weights are contiguous.
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-class BoxQpSolver;
-class FreeSetFactorCache;
 
+class FreeSetFactorCache;  // core/animation/detail/factor_cache.h
 class WeightSolver;
 
 // Solves the frames of a take with one marker set. Keeps the warm start from the previous frame
@@ -45,43 +45,15 @@ class SetWeightSolver {
   void solveFrames(const RowMajorMatrix& displacementsMm, const std::vector<char>& frameValid,
                    RowMajorMatrix& weights);
   void resetWarmStart();
-  int nonConverged() const { return nonConverged_; }
-  long long iterations() const { return iterations_; }  // active-set iterations so far
-  const std::vector<int>& markers() const { return markers_; }
+  int nonConverged() const;
+  long long iterations() const;  // active-set iterations so far
+  const std::vector<int>& markers() const;
   // The factors of the free sets of frames without gaps (core/animation/detail/factor_cache.h).
-  const FreeSetFactorCache& factorCache() const { return *factorCache_; }
+  const FreeSetFactorCache& factorCache() const;
 
  private:
-  // The system of c_ and gaps_: the Gram, its factor cache and, for mode none, its factor.
-  void selectSystem();
-  // Weights from c_ and gaps_ (the warm start carried).
-  void solveSystem(double* weights);
-
-  const WeightSolver& solver_;
-  std::vector<int> markers_;
-  const Eigen::MatrixXd* system_ = nullptr;
-  FreeSetFactorCache* systemCache_ = nullptr;
-  const std::vector<double>* systemFactor_ = nullptr;
-  // solveFrames' blocks: the frames' rows of the set, their right-hand sides, their gaps.
-  std::vector<double> blockFrames_, blockSystems_;
-  std::vector<int> laneGaps_;
-  Eigen::MatrixXd gramOfSet_;  // B_S^T B_S + ridge
-  // Cholesky of gramOfSet_ for mode none, as choleskyRowsOf leaves it.
-  std::vector<double> unconstrainedFactor_;
-  // The factors of the free sets seen so far: of gramOfSet_ (frames without gaps), and of h_,
-  // the Gram of the frames whose gaps are the markers gapMarkers_ (consecutive frames
-  // usually share their gaps). No caches beyond 64 shapes.
-  bool cached_ = false;
-  std::unique_ptr<FreeSetFactorCache> factorCache_, gapFactorCache_;
-  std::vector<int> gaps_, gapMarkers_;
-  bool gapGramValid_ = false;
-  std::vector<double> gapUnconstrainedFactor_;  // of h_, for mode none
-  Eigen::MatrixXd h_;
-  Eigen::VectorXd c_, w_;
-  std::vector<signed char> state_;
-  std::unique_ptr<BoxQpSolver> qp_;
-  int nonConverged_ = 0;
-  long long iterations_ = 0;
+  struct State;  // weight_solver.cpp: the systems, their factors and caches, the warm start
+  std::unique_ptr<State> s_;
 };
 
 class WeightSolver {

@@ -6,7 +6,7 @@
 // wider path computes the same numbers. Loads and stores go through unaligned, may_alias types
 // (MARKERLAB_LOAD/STORE), so that no function takes or returns a vector, whose calling convention
 // differs between the paths. The kernels themselves are [[gnu::always_inline]] templates on the
-// lane count, inlined into an entry point per path.
+// lane count, inlined into an entry point per path (core/util/simd_dispatch.h).
 
 namespace markerlab::simd {
 

@@ -51,8 +51,9 @@ Eigen::VectorXd straightforwardSystem(const WeightSolver& solver, const std::vec
 }
 
 // The frame's weights the straightforward way, in `mode`: the set's Gram rebuilt, the system
-// of straightforwardSystem, a fresh factorisation (none) or a fresh BoxQpSolver carrying the
-// warm start wRef, stateRef (bounded, nonneg). False if the solve hit its iteration cap.
+// of straightforwardSystem, a fresh factorisation (none) or a fresh
+// reference::StraightforwardBoxQp carrying the warm start wRef, stateRef (bounded, nonneg).
+// False if the solve hit its iteration cap.
 bool straightforwardWeights(const WeightSolver& solver, const std::vector<int>& set,
                             const Eigen::VectorXd& d, Eigen::VectorXd& wRef,
                             std::vector<signed char>& stateRef) {

@@ -121,12 +121,4 @@ double floatMarginScale(int dims) {
   return 2.0 * K * std::ldexp(1.0, -24) * 1.01;
 }
 
-double doubleDistance(const PointMatrix& points, int i, double pointNorm,
-                      const Eigen::MatrixXd& centroids, const Eigen::VectorXd& centroidNorms,
-                      int c) {
-  double a = 0.0;
-  for (int p = 0; p < static_cast<int>(points.cols()); ++p) a += points(i, p) * centroids(c, p);
-  return (pointNorm + centroidNorms[c]) - 2.0 * a;
-}
-
 }  // namespace markerlab::detail

@@ -27,8 +27,13 @@ double floatMarginScale(int dims);
 
 // A point's double distance to centroid c, as the distance kernels compute it:
 // (|x|^2 + |c|^2) - 2 x.c, x.c summed over the dimensions in order from +0.
-double doubleDistance(const PointMatrix& points, int i, double pointNorm,
-                      const Eigen::MatrixXd& centroids, const Eigen::VectorXd& centroidNorms,
-                      int c);
+// (Inline: it runs k times for every point the float distances leave undecided.)
+inline double doubleDistance(const PointMatrix& points, int i, double pointNorm,
+                             const Eigen::MatrixXd& centroids,
+                             const Eigen::VectorXd& centroidNorms, int c) {
+  double a = 0.0;
+  for (int p = 0; p < static_cast<int>(points.cols()); ++p) a += points(i, p) * centroids(c, p);
+  return (pointNorm + centroidNorms[c]) - 2.0 * a;
+}
 
 }  // namespace markerlab::detail
