@@ -83,14 +83,29 @@ struct SetWeightSolver::State {
   void selectSystem();
   // Weights from c_ and gaps_ (the warm start carried).
   void solveSystem(double* weights);
+  // solveFrames' steps: the next kFrameBlock valid frames from f on into the lanes of
+  // blockFrames_ (invalid ones come out NaN), returning how many; whether the lanes' frames
+  // have the same gaps; the block solved as one system (mode none, same gaps) or frame by
+  // frame in order (the warm start goes from each to the next).
+  int gatherBlock(const RowMajorMatrix& displacementsMm, const std::vector<char>& frameValid,
+                  int& f, RowMajorMatrix& weights);
+  bool lanesShareGaps(int lanes) const;
+  void takeLaneGaps(int lane);  // into gaps_
+  void solveBlockTogether(int lanes, RowMajorMatrix& weights);
+  void solveBlockInOrder(int lanes, RowMajorMatrix& weights);
 
   const WeightSolver& solver_;
   std::vector<int> markers_;
   const Eigen::MatrixXd* system_ = nullptr;
   FreeSetFactorCache* systemCache_ = nullptr;
   const std::vector<double>* systemFactor_ = nullptr;
-  // solveFrames' blocks: the frames' rows of the set, their right-hand sides, their gaps.
+  // solveFrames' blocks: the basis rows of the set, the frames' values of those rows, their
+  // right-hand sides; each lane's frame and its gaps, laneGaps_[laneGapsBegin_[l],
+  // laneGapsBegin_[l + 1]).
+  std::vector<int> blockRows_;
   std::vector<double> blockFrames_, blockSystems_;
+  int frameOfLane_[kFrameBlock] = {};
+  int laneGapsBegin_[kFrameBlock + 1] = {};
   std::vector<int> laneGaps_;
   Eigen::MatrixXd gramOfSet_;  // B_S^T B_S + ridge
   // Cholesky of gramOfSet_ for mode none, as choleskyRowsOf leaves it.
@@ -233,85 +248,100 @@ void SetWeightSolver::State::solveFrames(const RowMajorMatrix& displacementsMm,
   const int n = solver_.shapeCount();
   const int frames = static_cast<int>(displacementsMm.rows());
   weights.resize(frames, n);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!solver_.basisFinite()) {
     // The blocks stand a gap's rows in as zeros, which adds nothing only to a finite basis.
     for (int f = 0; f < frames; ++f) {
       if (frameValid[f])
         solve(displacementsMm.row(f).data(), weights.row(f).data());
       else
-        weights.row(f).setConstant(nan);
+        weights.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     return;
   }
-  const int setSize = static_cast<int>(markers_.size());
-  std::vector<int> rows;
+  blockRows_.clear();
   for (int m : markers_)
-    for (int a = 0; a < 3; ++a) rows.push_back(3 * m + a);
-  const int rowCount = static_cast<int>(rows.size());
-  blockFrames_.assign(static_cast<std::size_t>(rowCount) * kFrameBlock, 0.0);
+    for (int a = 0; a < 3; ++a) blockRows_.push_back(3 * m + a);
+  blockFrames_.assign(blockRows_.size() * kFrameBlock, 0.0);
   blockSystems_.resize(static_cast<std::size_t>(n) * kFrameBlock);
-  int frameOfLane[kFrameBlock];
-  // The gaps of each lane's frame: laneGaps_[laneGapsBegin[l], laneGapsBegin[l + 1]).
-  int laneGapsBegin[kFrameBlock + 1];
-  int f = 0;
-  while (f < frames) {
-    int lanes = 0;
-    laneGaps_.clear();
-    laneGapsBegin[0] = 0;
-    for (; f < frames && lanes < kFrameBlock; ++f) {
-      if (!frameValid[f]) {
-        weights.row(f).setConstant(nan);
-        continue;
-      }
-      const double* frame = displacementsMm.row(f).data();
-      for (int i = 0; i < setSize; ++i) {
-        const int m = markers_[i];
-        const double* d = frame + 3 * m;
-        const bool gap = isGap(d);
-        if (gap) laneGaps_.push_back(m);
-        // A gap's rows as +0: B(r, j) * 0 is +-0, and c_j + +-0 is c_j, since c_j starts at +0
-        // and a sum that starts at +0 is never -0 in round-to-nearest. The sums of the
-        // markers present are then solve()'s.
-        for (int a = 0; a < 3; ++a)
-          blockFrames_[static_cast<std::size_t>(3 * i + a) * kFrameBlock + lanes] =
-              gap ? 0.0 : d[a];
-      }
-      frameOfLane[lanes] = f;
-      laneGapsBegin[++lanes] = static_cast<int>(laneGaps_.size());
-    }
+  for (int f = 0; f < frames;) {
+    const int lanes = gatherBlock(displacementsMm, frameValid, f, weights);
     if (lanes == 0) break;
-    for (int l = lanes; l < kFrameBlock; ++l)  // the lanes no frame fills this time
-      for (int r = 0; r < rowCount; ++r)
-        blockFrames_[static_cast<std::size_t>(r) * kFrameBlock + l] = 0.0;
-    detail::blockRightHandSides(solver_.basis().data(), solver_.basis().rows(), n, rows.data(), rowCount,
-                        blockFrames_.data(), blockSystems_.data());
-    auto takeLaneGaps = [&](int l) {
-      gaps_.assign(laneGaps_.begin() + laneGapsBegin[l], laneGaps_.begin() + laneGapsBegin[l + 1]);
-    };
-    bool sameGaps = solver_.mode() == SolverMode::Unconstrained;
-    for (int l = 1; l < lanes && sameGaps; ++l)
-      sameGaps = laneGapsBegin[l + 1] - laneGapsBegin[l] == laneGapsBegin[1] &&
-                 std::equal(laneGaps_.begin() + laneGapsBegin[l],
-                            laneGaps_.begin() + laneGapsBegin[l + 1], laneGaps_.begin());
-    if (sameGaps) {  // mode none, one system for every lane
-      takeLaneGaps(0);
-      selectSystem();
-      detail::blockSolveRows(systemFactor_->data(), n, blockSystems_.data());
-      for (int l = 0; l < lanes; ++l) {
-        double* w = weights.row(frameOfLane[l]).data();
-        for (int j = 0; j < n; ++j)
-          w[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
-      }
+    detail::blockRightHandSides(solver_.basis().data(), solver_.basis().rows(), n,
+                                blockRows_.data(), static_cast<int>(blockRows_.size()),
+                                blockFrames_.data(), blockSystems_.data());
+    if (solver_.mode() == SolverMode::Unconstrained && lanesShareGaps(lanes))
+      solveBlockTogether(lanes, weights);
+    else
+      solveBlockInOrder(lanes, weights);
+  }
+}
+
+int SetWeightSolver::State::gatherBlock(const RowMajorMatrix& displacementsMm,
+                                        const std::vector<char>& frameValid, int& f,
+                                        RowMajorMatrix& weights) {
+  const int frames = static_cast<int>(displacementsMm.rows());
+  const int setSize = static_cast<int>(markers_.size());
+  int lanes = 0;
+  laneGaps_.clear();
+  laneGapsBegin_[0] = 0;
+  for (; f < frames && lanes < kFrameBlock; ++f) {
+    if (!frameValid[f]) {
+      weights.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
-    // Frame by frame, in order (the warm start goes from each to the next).
-    for (int l = 0; l < lanes; ++l) {
-      for (int j = 0; j < n; ++j)
-        c_[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
-      takeLaneGaps(l);
-      solveSystem(weights.row(frameOfLane[l]).data());
+    const double* frame = displacementsMm.row(f).data();
+    for (int i = 0; i < setSize; ++i) {
+      const int m = markers_[i];
+      const double* d = frame + 3 * m;
+      const bool gap = isGap(d);
+      if (gap) laneGaps_.push_back(m);
+      // A gap's rows as +0: B(r, j) * 0 is +-0, and c_j + +-0 is c_j, since c_j starts at +0
+      // and a sum that starts at +0 is never -0 in round-to-nearest. The sums of the
+      // markers present are then solve()'s.
+      for (int a = 0; a < 3; ++a)
+        blockFrames_[static_cast<std::size_t>(3 * i + a) * kFrameBlock + lanes] = gap ? 0.0 : d[a];
     }
+    frameOfLane_[lanes] = f;
+    laneGapsBegin_[++lanes] = static_cast<int>(laneGaps_.size());
+  }
+  if (lanes > 0)
+    for (int l = lanes; l < kFrameBlock; ++l)  // the lanes no frame fills this time
+      for (std::size_t r = 0; r < blockRows_.size(); ++r) blockFrames_[r * kFrameBlock + l] = 0.0;
+  return lanes;
+}
+
+bool SetWeightSolver::State::lanesShareGaps(int lanes) const {
+  for (int l = 1; l < lanes; ++l)
+    if (laneGapsBegin_[l + 1] - laneGapsBegin_[l] != laneGapsBegin_[1] ||
+        !std::equal(laneGaps_.begin() + laneGapsBegin_[l],
+                    laneGaps_.begin() + laneGapsBegin_[l + 1], laneGaps_.begin()))
+      return false;
+  return true;
+}
+
+void SetWeightSolver::State::takeLaneGaps(int lane) {
+  gaps_.assign(laneGaps_.begin() + laneGapsBegin_[lane],
+               laneGaps_.begin() + laneGapsBegin_[lane + 1]);
+}
+
+void SetWeightSolver::State::solveBlockTogether(int lanes, RowMajorMatrix& weights) {
+  const int n = solver_.shapeCount();
+  takeLaneGaps(0);
+  selectSystem();
+  detail::blockSolveRows(systemFactor_->data(), n, blockSystems_.data());
+  for (int l = 0; l < lanes; ++l) {
+    double* w = weights.row(frameOfLane_[l]).data();
+    for (int j = 0; j < n; ++j) w[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
+  }
+}
+
+void SetWeightSolver::State::solveBlockInOrder(int lanes, RowMajorMatrix& weights) {
+  const int n = solver_.shapeCount();
+  for (int l = 0; l < lanes; ++l) {
+    for (int j = 0; j < n; ++j)
+      c_[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
+    takeLaneGaps(l);
+    solveSystem(weights.row(frameOfLane_[l]).data());
   }
 }
 

@@ -117,8 +117,8 @@ void preparePoints(const PointMatrix& points, int np, int block, KMeansWorkspace
   // The float copies, for the AVX-512 path (whose blocks of 32 points are whole vectors of
   // 16 floats), where every norm is within float's range.
   const double largest = n > 0 ? ws.pointNorms.maxCoeff() : 0.0;
-  ws.floatPoints = block == 32 && detail::floatKernelsBuilt() && std::isfinite(largest) &&
-                   largest <= 1e30;
+  ws.floatPoints =
+      block == 32 && detail::floatKernelsBuilt() && std::isfinite(largest) && largest <= 1e30;
   if (ws.floatPoints) {
     const double scale = detail::floatMarginScale(dims);
     ws.pointsTf.assign(ws.pointsT.begin(), ws.pointsT.end());
@@ -187,8 +187,8 @@ void assignByFloatDistances(const PointMatrix& points, const Eigen::MatrixXd& ce
     floatDistances(ws.pointsTf.data(), np, dims, ws.normsf.data(), ws.centroidsf.data(), k,
                    ws.centroidNormsf.data(), c, ws.distancesf.data());
   }
-  const float marginOfCentroids = static_cast<float>(
-      detail::floatMarginScale(dims) * ws.centroidNorms.maxCoeff() + 1e-30);
+  const float marginOfCentroids =
+      static_cast<float>(detail::floatMarginScale(dims) * ws.centroidNorms.maxCoeff() + 1e-30);
   const int unsure = detail::floatArgmin(ws.distancesf.data(), np, n, k, ws.marginOfPoint.data(),
                                          marginOfCentroids, ws.best.data(), ws.unsure.data());
   for (int u = 0; u < unsure; ++u) {  // decided by the double distances, as the scan does
@@ -245,9 +245,8 @@ void argminOverMoved(const std::vector<int>& assignment, int k, int np, KMeansWo
 
 // The double path: the distances of the moved centroids, then each point's nearest centroid
 // into ws.best and its distance into ws.distanceToOwn.
-void assignByDoubleDistances(const detail::KMeansKernels& kernels,
-                             const Eigen::MatrixXd& centroids, const std::vector<int>& assignment,
-                             int np, KMeansWorkspace& ws) {
+void assignByDoubleDistances(const detail::KMeansKernels& kernels, const Eigen::MatrixXd& centroids,
+                             const std::vector<int>& assignment, int np, KMeansWorkspace& ws) {
   const int k = static_cast<int>(centroids.rows());
   const int dims = static_cast<int>(centroids.cols());
   const int movedCount = static_cast<int>(ws.moved.size());

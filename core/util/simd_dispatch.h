@@ -25,7 +25,9 @@ struct SimdEntryPoints<Kernel, R(Args...)> {
   using Function = R (*)(Args...);
   static R sse2(Args... args) { return Kernel::template run<2>(args...); }
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
-  MARKERLAB_TARGET_AVX2 static R avx2(Args... args) { return Kernel::template run<4>(args...); }
+  MARKERLAB_TARGET_AVX2 static R avx2(Args... args) {
+    return Kernel::template run<4>(args...);
+  }
   MARKERLAB_TARGET_AVX512 static R avx512(Args... args) {
     return Kernel::template run<8>(args...);
   }

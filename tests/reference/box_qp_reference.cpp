@@ -95,9 +95,8 @@ void StraightforwardBoxQp::gradients(const Eigen::MatrixXd& H, const Eigen::Vect
   it_.gradientError = scale * (it_.gradientError + c.cwiseAbs());
 }
 
-int StraightforwardBoxQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
-                                double lower, double upper, Eigen::VectorXd& w,
-                                std::vector<signed char>& state) {
+int StraightforwardBoxQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, double lower,
+                                double upper, Eigen::VectorXd& w, std::vector<signed char>& state) {
   const int n = static_cast<int>(c.size());
   if (factor_.rows() < n) resize(n);
   Steps steps{*this, H, c};

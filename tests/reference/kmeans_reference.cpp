@@ -53,7 +53,8 @@ KMeansResult lloyd(const PointMatrix& points, const std::vector<int>& initialRow
       int nearest = 0;
       double nearestDistance = std::numeric_limits<double>::infinity();
       for (int c = 0; c < k; ++c) {
-        const double d = squaredDistance(points, i, pointNorms[i], r.centroids, c, centroidNorms[c]);
+        const double d =
+            squaredDistance(points, i, pointNorms[i], r.centroids, c, centroidNorms[c]);
         if (d < nearestDistance) nearest = c, nearestDistance = d;  // strictly: ties stay lower
       }
       distanceToOwn[i] = nearestDistance;

@@ -55,8 +55,9 @@ int solveActiveSet(Steps& steps, BoxQpIterate& it, int n, double lower, double u
       for (int i = 0; i < n; ++i) {
         // At the lower bound the objective must not fall when w_i grows (gradient >= 0); at the
         // upper bound it must not fall when w_i shrinks (gradient <= 0).
-        const double violation =
-            state[i] < 0 ? -it.gradient[i] : state[i] > 0 ? it.gradient[i] : 0.0;
+        const double violation = state[i] < 0   ? -it.gradient[i]
+                                 : state[i] > 0 ? it.gradient[i]
+                                                : 0.0;
         if (violation > it.gradientError[i]) state[i] = 0, released = true;
       }
       if (!released) return iteration;

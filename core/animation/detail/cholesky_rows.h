@@ -20,8 +20,7 @@ void choleskySolveRows(const double* u, int n, double* b);
 namespace detail {
 
 // choleskyRowsOf, and with b (not null) the forward half of choleskySolveRows on b.
-bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
-                         double* b);
+bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u, double* b);
 
 // U x = y: x_i = (y_i - sum_{k>i} U(i, k) x_k) / U(i, i), along row i as there.
 inline void backwardSolveRows(const double* u, int n, double* b) {

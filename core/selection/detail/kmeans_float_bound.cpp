@@ -94,9 +94,8 @@ bool floatKernelsBuilt() {
 
 FloatDistanceKernel floatDistanceKernelFor(int dims) {
 #ifdef MARKERLAB_HAVE_AVX2_KERNELS
-  return forDimensions(dims, [](auto d) -> FloatDistanceKernel {
-    return floatDistancesAvx512<decltype(d)::value>;
-  });
+  return forDimensions(
+      dims, [](auto d) -> FloatDistanceKernel { return floatDistancesAvx512<decltype(d)::value>; });
 #else
   (void)dims;
   return nullptr;

@@ -29,8 +29,8 @@ double floatMarginScale(int dims);
 // (|x|^2 + |c|^2) - 2 x.c, x.c summed over the dimensions in order from +0.
 // (Inline: it runs k times for every point the float distances leave undecided.)
 inline double doubleDistance(const PointMatrix& points, int i, double pointNorm,
-                             const Eigen::MatrixXd& centroids,
-                             const Eigen::VectorXd& centroidNorms, int c) {
+                             const Eigen::MatrixXd& centroids, const Eigen::VectorXd& centroidNorms,
+                             int c) {
   double a = 0.0;
   for (int p = 0; p < static_cast<int>(points.cols()); ++p) a += points(i, p) * centroids(c, p);
   return (pointNorm + centroidNorms[c]) - 2.0 * a;

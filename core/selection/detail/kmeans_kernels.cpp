@@ -134,8 +134,8 @@ template <int L, int Dims>
 
 template <int Dims>
 struct Distances {
-  using Signature = void(const double*, int, int, const double*, const double*, int,
-                         const double*, int, int, double*);
+  using Signature = void(const double*, int, int, const double*, const double*, int, const double*,
+                         int, int, double*);
   template <int L>
   [[gnu::always_inline]] static void run(const double* pointsT, int np, int dims,
                                          const double* pointNorms, const double* centroids,
