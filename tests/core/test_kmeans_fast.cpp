@@ -133,6 +133,7 @@ TEST(KMeansFast, SameAsLloydOnExactTiesAndDuplicates) {
       reseededRuns +=
           compareMany(latticeRows(40, q, values, 10 * values + q), {2, 3, 4, 8, 16, 40}, 25,
                       "lattice values=" + std::to_string(values) + " q=" + std::to_string(q));
+  RecordProperty("reseeded_runs", reseededRuns);
   EXPECT_GT(reseededRuns, 0) << "no run re-seeded a cluster: the rule went untested";
 }
 
