@@ -6,7 +6,11 @@ add_library(markerlab_core
   capture/layout_from_take.cpp
   animation/scans.cpp animation/basis.cpp animation/weight_solver.cpp animation/head_model.cpp
   animation/take_weights.cpp
-  selection/pca.cpp selection/kmeans.cpp selection/pfa.cpp selection/greedy.cpp selection/random_layouts.cpp
+  animation/detail/solver_kernels.cpp animation/detail/cholesky_rows.cpp
+  animation/detail/factor_cache.cpp animation/detail/box_qp.cpp
+  selection/pca.cpp selection/kmeans.cpp selection/pfa.cpp selection/greedy.cpp
+  selection/random_layouts.cpp
+  selection/detail/kmeans_kernels.cpp selection/detail/kmeans_float_bound.cpp
   evaluation/evaluation.cpp evaluation/set_error.cpp
   study/study.cpp study/analysis.cpp study/selector_runs.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
