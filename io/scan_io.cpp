@@ -30,13 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string lowerExtension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 // Distinguishes "not there" from "there but not readable" before any parser sees the file, so
 // that neither OpenMesh's nor our own messages have to guess.
 void requireReadableFile(const fs::path& path) {
@@ -421,7 +414,7 @@ void appendCoordinate(std::string& out, double value) {
 }  // namespace
 
 ScanMesh readScan(const std::filesystem::path& path) {
-  const std::string ext = lowerExtension(path);
+  const std::string ext = text_util::lowerExtension(path);
   if (ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl")
     throw FileError(path, "",
                     "unsupported scan format '" + path.extension().string() +

@@ -1,6 +1,6 @@
 #pragma once
-// Small pieces the text take formats (CSV, TRC) share: whole-file reading with FileErrors,
-// lines, exact number parsing and shortest round-trip number printing.
+// Small pieces the readers share (the text formats CSV and TRC most of them): whole-file reading
+// with FileErrors, lines, exact number parsing and shortest round-trip number printing.
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -20,6 +20,15 @@ std::vector<std::string_view> splitLines(const std::string& text);
 std::vector<std::string_view> splitCells(std::string_view line, char separator);
 
 std::string_view trim(std::string_view s);  // spaces and tabs at both ends
+
+std::string upper(std::string s);
+
+// The path's extension in lower case (".c3d"), for choosing a format by it.
+std::string lowerExtension(
+    const std::filesystem::path& path);  // ASCII letters only: names in files are ASCII
+
+// Text from a file for a message: bytes outside printable ASCII as \xNN.
+std::string printable(std::string_view s);
 
 // The whole of `s` as a finite number (from_chars: locale-independent); a leading '+' is
 // allowed. False for anything else, "1.5x" included.
