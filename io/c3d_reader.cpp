@@ -58,6 +58,7 @@ void fillInfo(const c3d::Header& header, const c3d::PointSection& section, long 
   info.dataStartBlock = section.dataStartBlock;
   info.units = section.units;
   info.nonFiniteSamples = nonFinite;
+  info.warnings = section.warnings;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/capture/take.h"
 
@@ -29,12 +30,17 @@ struct C3dInfo {
   // Samples whose residual word says valid but whose coordinates are NaN or infinite (float
   // storage only): they become gaps, and are counted here.
   long nonFiniteSamples = 0;
+  // Where the file contradicts itself and one reading is still supported by its size (the
+  // header's frame range against POINT:FRAMES, a POINT:DATA_START of 0 or past the end
+  // against header word 9): the value taken and both claims, each message naming the file.
+  std::vector<std::string> warnings;
 };
 
 // Throws FileError (naming the place: header word, parameter block and byte, frame) when the
 // file cannot be read as a C3D file with at least one uniquely labelled point and one frame,
 // or when POINT:UNITS is not mm, cm or m (any case, blanks around it; missing or blank = mm).
-// Coordinates in cm or m are converted to mm.
+// Coordinates in cm or m are converted to mm. Contradictions the file's size resolves are
+// read past with a warning (C3dInfo::warnings); when neither claim fits, FileError names both.
 // Invalid samples (negative residual word) become NaN in all three coordinates.
 // residualWords, when given, receives the raw residual word of every sample (frames x points):
 // negative = invalid, 0 = interpolated, otherwise camera mask and residual.

@@ -96,12 +96,24 @@ struct FrameClaim {
   std::string from;
 };
 
+// What the parameters and the header's frame range each say (the header's claim is 0 when
+// its range is empty, or when the parameters count past what its 16-bit words can hold).
+struct FrameClaims {
+  FrameClaim parameters;
+  FrameClaim header;
+  std::string headerRange;  // "1..450"
+};
+
 // POINT:FRAMES is int16 and wraps past 32767 (read unsigned); longer takes keep the true count
-// in POINT:LONG_FRAMES or TRIAL.
-FrameClaim claimedFrames(const Source& src, PointSection& out) {
-  FrameClaim claim{std::round(src.values.number("POINT", "FRAMES").value_or(0.0)), "POINT:FRAMES"};
+// in POINT:LONG_FRAMES or TRIAL. Without POINT:FRAMES (or with 0 there) the header's range
+// stands in for it, as it always has; the two are compared only when both are given.
+FrameClaims claimFrames(const Source& src, PointSection& out) {
+  FrameClaims claims;
+  FrameClaim& claim = claims.parameters;
+  claim = {std::round(src.values.number("POINT", "FRAMES").value_or(0.0)), "POINT:FRAMES"};
   const int headerFirst = src.header.word(4);
   const int headerLast = src.header.word(5);
+  const bool compare = claim.frames != 0.0 && headerLast >= headerFirst;
   if (claim.frames == 0.0 && headerLast >= headerFirst) {
     claim.frames = headerLast - headerFirst + 1;
     claim.from = "header words 4-5";
@@ -125,54 +137,130 @@ FrameClaim claimedFrames(const Source& src, PointSection& out) {
       out.lastFrame = clampToInt(*trialEnd);
     }
   }
-  if (!(claim.frames >= 1.0))  // also NaN
+  if (compare && !(claim.frames > 65535.0)) {
+    claims.header = {static_cast<double>(headerLast - headerFirst + 1), "header words 4-5"};
+    claims.headerRange = std::to_string(headerFirst) + ".." + std::to_string(headerLast);
+  }
+  if (!(claim.frames >= 1.0) && claims.header.frames == 0.0)  // also NaN
     throw FileError(src.path, src.values.place("POINT", "FRAMES", "header words 4-5"),
                     "the file has no frames (POINT:FRAMES is 0 and the header's frames are " +
                         std::to_string(headerFirst) + ".." + std::to_string(headerLast) + ")");
-  return claim;
+  return claims;
 }
 
+bool blockInFile(int block, std::size_t size) {
+  return block >= 2 && static_cast<std::size_t>(block - 1) * kBlock < size;
+}
+
+void setDataStart(int block, PointSection& out) {
+  out.dataStartBlock = block;
+  out.dataOffset = static_cast<std::size_t>(block - 1) * kBlock;
+}
+
+// POINT:DATA_START, else header word 9. A POINT:DATA_START of 0 or outside the file gives way
+// to a header word 9 that lies after the parameters (as BTK and ezc3d read such files), with a
+// warning; when neither is in the file the take is refused, naming both.
 void readDataStart(const Source& src, PointSection& out) {
-  int dataStart = src.header.word(9);
-  if (const auto d = src.values.number("POINT", "DATA_START"); d && *d > 0.0)
-    dataStart = clampToInt(*d);
-  if (dataStart < 2)
-    throw FileError(src.path, src.values.place("POINT", "DATA_START", "header word 9"),
-                    "the point data is said to start at block " + std::to_string(dataStart) +
-                        " (POINT:DATA_START, else header word 9; expected 2 or later)" + src.note);
-  out.dataStartBlock = dataStart;
-  out.dataOffset = static_cast<std::size_t>(dataStart - 1) * kBlock;
-  if (out.dataOffset >= src.header.file->size())
-    throw FileError(src.path, src.values.place("POINT", "DATA_START", "header word 9"),
-                    "the point data is said to start at block " + std::to_string(dataStart) +
-                        ", past the end of the file (" + std::to_string(src.header.blocks()) +
-                        " blocks)");
+  const int headerStart = src.header.word(9);
+  const std::size_t size = src.header.file->size();
+  const std::string blocks = std::to_string(src.header.blocks()) + " blocks";
+  const auto d = src.values.number("POINT", "DATA_START");
+  if (!d) {
+    if (headerStart < 2)
+      throw FileError(src.path, "header word 9",
+                      "the point data is said to start at block " + std::to_string(headerStart) +
+                          " (POINT:DATA_START, else header word 9; expected 2 or later)" +
+                          src.note);
+    if (!blockInFile(headerStart, size))
+      throw FileError(src.path, "header word 9",
+                      "the point data is said to start at block " + std::to_string(headerStart) +
+                          ", past the end of the file (" + blocks + ")");
+    return setDataStart(headerStart, out);
+  }
+  const int parameterStart = *d > 0.0 ? clampToInt(*d) : 0;
+  if (*d > 0.0 && blockInFile(parameterStart, size)) return setDataStart(parameterStart, out);
+  const std::string place = src.values.place("POINT", "DATA_START", "header word 9");
+  const std::string claims = "POINT:DATA_START is " + numberText(*d) + " and header word 9 is " +
+                             std::to_string(headerStart);
+  if (headerStart > src.header.parameterBlock && blockInFile(headerStart, size)) {
+    out.warnings.push_back(src.path.string() + ": " + place + ": " + claims +
+                           "; read the point data from block " + std::to_string(headerStart) +
+                           " (header word 9), the one that lies in the file (" + blocks + ")");
+    return setDataStart(headerStart, out);
+  }
+  throw FileError(src.path, place,
+                  claims +
+                      ": the point data start is in neither (expected a block after the "
+                      "parameters, at most block " +
+                      std::to_string(src.header.blocks()) + ")" + src.note);
+}
+
+std::size_t frameBytesOf(const Source& src, PointSection& out) {
+  out.analogSamplesPerFrame = src.header.word(3);
+  const std::size_t valueBytes = out.floatStorage ? 4 : 2;
+  return (4 * static_cast<std::size_t>(out.points) +
+          static_cast<std::size_t>(out.analogSamplesPerFrame)) *
+         valueBytes;
+}
+
+bool fits(double frames, std::size_t completeFrames) {
+  return frames >= 1.0 && frames <= static_cast<double>(completeFrames);
 }
 
 // Checks the size before anything is allocated: a corrupt count must not become a huge
-// allocation.
-void checkFramesFit(const Source& src, const FrameClaim& claim, PointSection& out) {
-  out.analogSamplesPerFrame = src.header.word(3);
-  const std::size_t valueBytes = out.floatStorage ? 4 : 2;
-  out.frameBytes = (4 * static_cast<std::size_t>(out.points) +
-                    static_cast<std::size_t>(out.analogSamplesPerFrame)) *
-                   valueBytes;
+// allocation. When the parameters and the header's range disagree, the count the file's size
+// supports is taken, with a warning naming both: the one that fits; of two that fit, the one
+// whose frames end with the file (ezc3d and BTK read the header's count), else the parameter.
+void resolveFrames(const Source& src, const FrameClaims& claims, PointSection& out) {
+  out.frameBytes = frameBytesOf(src, out);
   const std::size_t available = src.header.file->size() - out.dataOffset;
   const std::size_t completeFrames = available / out.frameBytes;
-  if (claim.frames > static_cast<double>(completeFrames)) {
-    const double needed = claim.frames * static_cast<double>(out.frameBytes);
+  const FrameClaim& p = claims.parameters;
+  const FrameClaim& h = claims.header;
+  const FrameClaim* taken = &p;
+  std::string other;
+  if (h.frames != 0.0 && h.frames != p.frames) {
+    other = p.from + " says " + numberText(p.frames) + " frames but " + h.from + " (frames " +
+            claims.headerRange + ") say " + numberText(h.frames);
+    // The file's last block is padded: a count "ends with the file" when less than a block is
+    // left after its frames.
+    const auto endsWithFile = [&](double frames) {
+      return fits(frames, completeFrames) &&
+             static_cast<double>(available) - frames * static_cast<double>(out.frameBytes) <
+                 static_cast<double>(kBlock);
+    };
+    std::string why = "both fit; the parameter is kept";
+    if (!fits(p.frames, completeFrames) && fits(h.frames, completeFrames)) {
+      taken = &h;
+      why = "the one that fits";
+    } else if (!endsWithFile(p.frames) && endsWithFile(h.frames)) {
+      taken = &h;
+      why = "the one whose frames end with the file";
+    } else if (!fits(h.frames, completeFrames)) {
+      why = "the one that fits";
+    }
+    if (fits(taken->frames, completeFrames))
+      out.warnings.push_back(
+          src.path.string() + ": " + src.values.place("POINT", "FRAMES", "header words 4-5") +
+          ": " + other + ", and the file has room for " + std::to_string(completeFrames) +
+          " frames from block " + std::to_string(out.dataStartBlock) + "; read " +
+          numberText(taken->frames) + " frames (" + taken->from + "), " + why);
+  }
+  if (!fits(taken->frames, completeFrames)) {
+    const double needed = taken->frames * static_cast<double>(out.frameBytes);
     throw FileError(
         src.path, "frame " + std::to_string(completeFrames),
         "the file ends in frame " + std::to_string(completeFrames) +
-            " (0-based): " + numberText(claim.frames) + " frames (" + claim.from + ") of " +
+            " (0-based): " + numberText(taken->frames) + " frames (" + taken->from + ") of " +
             std::to_string(out.frameBytes) + " bytes (" + std::to_string(out.points) + " points, " +
             std::to_string(out.analogSamplesPerFrame) + " analog samples) need " +
             numberText(needed) + " bytes from block " + std::to_string(out.dataStartBlock) +
             ", but the file has only " + std::to_string(available) +
-            " bytes from there, room for " + std::to_string(completeFrames) +
-            " frames (expected the whole take: truncated, or a wrong frame count?)");
+            " bytes from there, room for " + std::to_string(completeFrames) + " frames" +
+            (other.empty() ? "" : " (" + other + ": neither fits)") +
+            " (expected the whole take: truncated, or a wrong frame count?)");
   }
-  out.frames = static_cast<int>(claim.frames);
+  out.frames = static_cast<int>(taken->frames);
 }
 
 double frameRate(const Source& src) {
@@ -230,9 +318,9 @@ PointSection readPointSection(const fs::path& path, const Header& header,
   out.points = pointCount(src);
   readScale(src, out);
   readUnits(src, out);
-  const FrameClaim claim = claimedFrames(src, out);
+  const FrameClaims claims = claimFrames(src, out);
   readDataStart(src, out);
-  checkFramesFit(src, claim, out);
+  resolveFrames(src, claims, out);
   out.rateHz = frameRate(src);
   readLabels(src, out);
   return out;

@@ -28,6 +28,8 @@ struct PointSection {
   double rateHz = 0.0;
   std::vector<std::string> labels;  // one per point, unique
   int labelCount = 0;               // names in POINT:LABELS, LABELS2, ...: can exceed points
+  // Contradictions read past (see C3dInfo::warnings), each naming the file and both values.
+  std::vector<std::string> warnings;
 };
 
 // Throws FileError naming the parameter (or the header word standing in for it) and what was

@@ -25,6 +25,7 @@
 #include "io/c3d_reader.h"
 #include "io/file_error.h"
 #include "io/take_io.h"
+#include "same_bits.h"
 #include "test_data.h"
 
 using namespace markerlab;
@@ -604,12 +605,88 @@ TEST_F(DamagedC3d, PointsUsedDisagreesWithHeader) {
   EXPECT_TRUE(contains(message, "POINT:USED is 27 but the header says 26")) << message;
 }
 
-TEST_F(DamagedC3d, FrameCountFarLargerThanTheFile) {
+// sample01's header says frames 1..450 (words 4-5), like its POINT:FRAMES; its data start in
+// block 11 (word 9 and POINT:DATA_START), and the file has room for 451 frames of 336 bytes
+// from there (the last block is padded).
+bool sameTake(const Take& a, const Take& b) {
+  return a.markerNames == b.markerNames && a.rateHz == b.rateHz &&
+         ::markerlab::test::sameBits(a.positionsMm, b.positionsMm);
+}
+
+std::string onlyWarning(const C3dInfo& info) {
+  EXPECT_EQ(info.warnings.size(), 1u);
+  return info.warnings.empty() ? std::string() : info.warnings.front();
+}
+
+TEST_F(DamagedC3d, FramesParameterPastTheFileGivesWayToTheHeader) {
   Bytes bytes = good_;
   setIntelI16(bytes, parameter("POINT", "FRAMES").data, 30000);
+  C3dInfo info;
+  const Take take = readC3d(write("frames.c3d", bytes), &info);
+  EXPECT_EQ(take.frameCount(), 450);
+  EXPECT_TRUE(sameTake(take, readC3d(write("reference.c3d", good_))));
+  const std::string warning = onlyWarning(info);
+  for (const char* part : {"frames.c3d: ", "POINT:FRAMES says 30000 frames",
+                           "header words 4-5 (frames 1..450) say 450", "room for 451 frames",
+                           "read 450 frames (header words 4-5)"})
+    EXPECT_TRUE(contains(warning, part)) << part << " in: " << warning;
+}
+
+TEST_F(DamagedC3d, HeaderRangePastTheFileGivesWayToTheFramesParameter) {
+  Bytes bytes = good_;
+  setIntelI16(bytes, 8, 20000);  // header word 5: last frame
+  C3dInfo info;
+  EXPECT_EQ(readC3d(write("header_frames.c3d", bytes), &info).frameCount(), 450);
+  const std::string warning = onlyWarning(info);
+  EXPECT_TRUE(contains(warning,
+                       "POINT:FRAMES says 450 frames but header words 4-5 (frames "
+                       "1..20000) say 20000"))
+      << warning;
+  EXPECT_TRUE(contains(warning, "read 450 frames (POINT:FRAMES), the one that fits")) << warning;
+}
+
+TEST_F(DamagedC3d, OfTwoFrameCountsThatFitTheOneEndingWithTheFileIsTaken) {
+  // Header 1..100 against POINT:FRAMES 450: the 450 frames end in the file's last block.
+  Bytes bytes = good_;
+  setIntelI16(bytes, 8, 100);
+  C3dInfo info;
+  EXPECT_EQ(readC3d(write("short_header.c3d", bytes), &info).frameCount(), 450);
+  std::string warning = onlyWarning(info);
+  EXPECT_TRUE(contains(warning,
+                       "POINT:FRAMES says 450 frames but header words 4-5 (frames "
+                       "1..100) say 100"))
+      << warning;
+  EXPECT_TRUE(contains(warning, "read 450 frames (POINT:FRAMES), both fit")) << warning;
+  // POINT:FRAMES 100 against the header's 1..450: now the header's count ends with the file.
+  bytes = good_;
+  setIntelI16(bytes, parameter("POINT", "FRAMES").data, 100);
+  EXPECT_TRUE(sameTake(readC3d(write("short_parameter.c3d", bytes), &info),
+                       readC3d(write("reference.c3d", good_))));
+  warning = onlyWarning(info);
+  EXPECT_TRUE(contains(warning,
+                       "POINT:FRAMES says 100 frames but header words 4-5 (frames "
+                       "1..450) say 450"))
+      << warning;
+  EXPECT_TRUE(contains(warning,
+                       "read 450 frames (header words 4-5), the one whose frames end "
+                       "with the file"))
+      << warning;
+}
+
+TEST_F(DamagedC3d, FrameCountsThatAgreeGiveNoWarning) {
+  C3dInfo info;
+  EXPECT_EQ(readC3d(write("sound.c3d", good_), &info).frameCount(), 450);
+  EXPECT_TRUE(info.warnings.empty()) << info.warnings.front();
+}
+
+TEST_F(DamagedC3d, FrameCountsThatBothExceedTheFileAreRefusedNamingBoth) {
+  Bytes bytes = good_;
+  setIntelI16(bytes, parameter("POINT", "FRAMES").data, 30000);
+  setIntelI16(bytes, 8, 20000);
   const std::string message = expectFileError(write("frames.c3d", bytes));
-  EXPECT_TRUE(contains(message, "30000")) << message;
-  EXPECT_TRUE(contains(message, "336 bytes")) << message;
+  for (const char* part : {"30000 frames (POINT:FRAMES)", "336 bytes", "room for 451 frames",
+                           "header words 4-5 (frames 1..20000) say 20000", "neither fits"})
+    EXPECT_TRUE(contains(message, part)) << part << " in: " << message;
 }
 
 TEST_F(DamagedC3d, TrialFieldsAreHonouredWhenLarger) {
@@ -630,11 +707,50 @@ TEST_F(DamagedC3d, TrialFieldsAreHonouredWhenLarger) {
   EXPECT_TRUE(contains(message, "4294967295")) << message;
 }
 
-TEST_F(DamagedC3d, DataStartPastTheEnd) {
+TEST_F(DamagedC3d, DataStartPastTheEndGivesWayToTheHeader) {
   Bytes bytes = good_;
   setIntelI16(bytes, parameter("POINT", "DATA_START").data, 5000);
+  C3dInfo info;
+  const Take take = readC3d(write("datastart.c3d", bytes), &info);
+  EXPECT_TRUE(sameTake(take, readC3d(write("reference.c3d", good_))));
+  EXPECT_EQ(info.dataStartBlock, 11);
+  const std::string warning = onlyWarning(info);
+  for (const char* part :
+       {"datastart.c3d: ", "(POINT:DATA_START)", "POINT:DATA_START is 5000 and header word 9 is 11",
+        "from block 11 (header word 9)", "306 blocks"})
+    EXPECT_TRUE(contains(warning, part)) << part << " in: " << warning;
+}
+
+TEST_F(DamagedC3d, DataStartZeroGivesWayToTheHeader) {
+  Bytes bytes = good_;
+  setIntelI16(bytes, parameter("POINT", "DATA_START").data, 0);
+  C3dInfo info;
+  EXPECT_TRUE(sameTake(readC3d(write("datastart0.c3d", bytes), &info),
+                       readC3d(write("reference.c3d", good_))));
+  EXPECT_TRUE(contains(onlyWarning(info), "POINT:DATA_START is 0 and header word 9 is 11"))
+      << onlyWarning(info);
+}
+
+TEST_F(DamagedC3d, DataStartsThatAreBothOutsideTheFileAreRefusedNamingBoth) {
+  for (const int parameterValue : {0, 5000}) {
+    Bytes bytes = good_;
+    setIntelI16(bytes, parameter("POINT", "DATA_START").data, parameterValue);
+    setIntelI16(bytes, 16, 4000);  // header word 9
+    const std::string message = expectFileError(write("datastart.c3d", bytes));
+    EXPECT_TRUE(contains(message, "POINT:DATA_START is " + std::to_string(parameterValue) +
+                                      " and header word 9 is 4000"))
+        << message;
+    EXPECT_TRUE(contains(message, "in neither")) << message;
+  }
+}
+
+TEST_F(DamagedC3d, HeaderDataStartInsideTheParametersIsNoFallback) {
+  // Header word 9 = 2 is the parameter section itself: no data to fall back on.
+  Bytes bytes = good_;
+  setIntelI16(bytes, parameter("POINT", "DATA_START").data, 0);
+  setIntelI16(bytes, 16, 2);
   const std::string message = expectFileError(write("datastart.c3d", bytes));
-  EXPECT_TRUE(contains(message, "block 5000")) << message;
+  EXPECT_TRUE(contains(message, "POINT:DATA_START is 0 and header word 9 is 2")) << message;
 }
 
 TEST_F(DamagedC3d, DuplicateLabel) {
