@@ -21,6 +21,7 @@
 #include "core/util/simd.h"
 #include "io/c3d_reader.h"
 #include "io/file_error.h"
+#include "io/file_kind.h"
 #include "io/json_util.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
@@ -270,130 +271,176 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   return 0;
 }
 
+namespace {
+
+void printLayoutInfo(const fs::path& path) {
+  const Layout layout = readLayout(path);
+  const auto groups = layout.faceGroups();
+  int pairs = 0;
+  for (const auto& g : groups) pairs += g.markers.size() == 2;
+  std::cout << path.string() << ": layout, " << layout.markers.size()
+            << " markers: " << layout.headMarkers().size() << " head, "
+            << layout.faceMarkers().size() << " face (" << pairs << " left/right pairs, "
+            << groups.size() - pairs << " midline)\n";
+  for (const auto& m : layout.markers)
+    std::cout << "  " << std::left << std::setw(24) << m.name
+              << (m.role == MarkerRole::Head ? "head" : "face")
+              << (m.mirror.empty() ? "" : "  mirror " + m.mirror)
+              << (m.vertex ? "  vertex " + std::to_string(*m.vertex) : "") << "\n";
+}
+
+void printStudyInfo(const fs::path& path) {
+  const Study study = readStudy(path);
+  std::cout << path.string() << ": study, " << study.actors.size() << " actors\n";
+  for (const Actor& a : study.actors) {
+    std::cout << "  actor " << a.name << ": " << a.layout.faceMarkers().size() << " face + "
+              << a.layout.headMarkers().size() << " head markers";
+    if (a.scans)
+      std::cout << ", scans: neutral with " << a.scans->vertexCount() << " vertices and "
+                << a.scans->shapes.size() << " shapes";
+    else
+      std::cout << ", plain capture (no scans: judged by reconstruction error)";
+    std::cout << "\n";
+    if (a.basisTake)
+      std::cout << "    basis take " << a.basisTake->source << ": " << a.basisTake->frameCount()
+                << " frames, neutral frame " << a.basis->neutralFrame << "\n";
+    for (const Take& t : a.takes)
+      std::cout << "    take " << t.source << ": " << t.frameCount() << " frames at "
+                << t.rateHz << " Hz\n";
+  }
+}
+
+void printResultsInfo(const fs::path& path) {
+  const ResultsFile r = readResults(path);
+  const AnalysisParameters& p = r.analysis.parameters;
+  std::cout << path.string() << ": results of " << r.tool << ", " << r.analysis.actors.size()
+            << " actors, " << p.pfa.restarts << " restarts, seed " << p.pfa.seed << ", solver "
+            << toString(p.solver) << "\n";
+  if (!r.study.empty()) std::cout << "  study " << r.study << "\n";
+  for (const ActorAnalysis& a : r.analysis.actors) {
+    std::cout << "  actor " << a.name << ": " << a.faceMarkerNames.size()
+              << " face markers, q = " << a.q << ", " << a.sweep.size() << " values of k";
+    if (a.best >= 0) {
+      const SweepPoint& b = a.sweep[a.best];
+      std::cout << "; best set (" << a.bestRule << ") k = " << b.k << ", "
+                << b.faceMarkers.size() << " face markers, "
+                << (a.metric == ErrorMetric::WeightMse ? "weight MSE "
+                                                       : "reconstruction error ")
+                << std::setprecision(4) << b.error
+                << (a.metric == ErrorMetric::WeightMse ? "" : " mm");
+    }
+    std::cout << "\n";
+  }
+}
+
+void printTakeInfo(const fs::path& path) {
+  // Read as analyze reads it, so that the names below are the ones a layout must use.
+  TakeReadInfo read;
+  const Take take = readTakeWithInfo(path, read);
+  std::cout << path.string() << ": take, " << take.markerCount() << " markers, "
+            << take.frameCount() << " frames at " << take.rateHz << " Hz ("
+            << std::setprecision(4) << (take.rateHz > 0 ? take.frameCount() / take.rateHz : 0.0)
+            << " s)\n";
+  if (const auto& c3d = read.c3d)
+    std::cout << "  C3D: " << c3d->processor << ", " << (c3d->floatStorage ? "float" : "integer")
+              << " storage, POINT:SCALE " << c3d->pointScale << ", units "
+              << (c3d->units.empty() ? "(none: mm)" : c3d->units) << ", "
+              << c3d->analogSamplesPerFrame << " analog samples per frame\n";
+  for (const std::string& w : read.warnings) std::cout << "  warning: " << w << "\n";
+  if (!read.subjectPrefix.empty())
+    std::cout << "  subject prefix '" << read.subjectPrefix << "' stripped from "
+              << std::count_if(
+                     read.originalNames.begin(), read.originalNames.end(),
+                     [&](const std::string& n) { return n.starts_with(read.subjectPrefix); })
+              << " of " << read.originalNames.size() << " labels\n";
+  if (read.nonFiniteSamples > 0)
+    std::cout << "  " << read.nonFiniteSamples
+              << " samples marked valid have non-finite coordinates: read as gaps\n";
+  const auto gaps = gapReport(take.positionsMm);
+  long invalid = 0;
+  for (const auto& g : gaps) invalid += g.invalidFrames;
+  std::cout << "  gaps: " << invalid << " invalid of "
+            << static_cast<long>(take.frameCount()) * take.markerCount() << " samples\n";
+  for (int m = 0; m < take.markerCount(); ++m) {
+    std::cout << "  " << std::left << std::setw(24) << take.markerNames[m];
+    if (gaps[m].invalidFrames == 0)
+      std::cout << "no gaps\n";
+    else
+      std::cout << gaps[m].invalidFrames << " invalid frames in " << gaps[m].runs
+                << " gaps, longest " << gaps[m].longestRun << "\n";
+  }
+}
+
+void printScanInfo(const fs::path& path) {
+  const ScanMesh mesh = readScan(path);
+  const Eigen::Vector3d lo = mesh.vertices.colwise().minCoeff(),
+                        hi = mesh.vertices.colwise().maxCoeff();
+  std::cout << path.string() << ": scan, " << mesh.vertices.rows() << " vertices, "
+            << mesh.triangles.rows() << " triangles, bounding box (" << lo.transpose() << ") .. ("
+            << hi.transpose() << ") mm\n";
+}
+
+}  // namespace
+
+// By content, as the readers choose (file_kind.h): a TRC take named .txt or a results file
+// with any name is shown for what it is; scans (whose readers go by extension) and JSON
+// without a MarkerLab format in its first bytes by extension.
 int infoCommand(const std::vector<std::string>& args) {
   if (args.size() != 1) usageError("info needs exactly one FILE");
   const fs::path path = args[0];
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
+  switch (fileKindOf(path)) {
+    case FileKind::Layout:
+      printLayoutInfo(path);
+      return 0;
+    case FileKind::Study:
+      printStudyInfo(path);
+      return 0;
+    case FileKind::Results:
+      printResultsInfo(path);
+      return 0;
+    case FileKind::C3dTake:
+    case FileKind::TrcTake:
+    case FileKind::CsvTake:
+      printTakeInfo(path);
+      return 0;
+    default:
+      break;
+  }
   if (ext == ".json") {
     const auto j = json_util::readJsonFile(path);
     const std::string format = j.is_object() && j.contains("format") && j["format"].is_string()
                                    ? j["format"].get<std::string>()
                                    : "";
     if (format == "markerlab-layout") {
-      const Layout layout = readLayout(path);
-      const auto groups = layout.faceGroups();
-      int pairs = 0;
-      for (const auto& g : groups) pairs += g.markers.size() == 2;
-      std::cout << path.string() << ": layout, " << layout.markers.size()
-                << " markers: " << layout.headMarkers().size() << " head, "
-                << layout.faceMarkers().size() << " face (" << pairs << " left/right pairs, "
-                << groups.size() - pairs << " midline)\n";
-      for (const auto& m : layout.markers)
-        std::cout << "  " << std::left << std::setw(24) << m.name
-                  << (m.role == MarkerRole::Head ? "head" : "face")
-                  << (m.mirror.empty() ? "" : "  mirror " + m.mirror)
-                  << (m.vertex ? "  vertex " + std::to_string(*m.vertex) : "") << "\n";
+      printLayoutInfo(path);
       return 0;
     }
     if (format == "markerlab-study") {
-      const Study study = readStudy(path);
-      std::cout << path.string() << ": study, " << study.actors.size() << " actors\n";
-      for (const Actor& a : study.actors) {
-        std::cout << "  actor " << a.name << ": " << a.layout.faceMarkers().size() << " face + "
-                  << a.layout.headMarkers().size() << " head markers";
-        if (a.scans)
-          std::cout << ", scans: neutral with " << a.scans->vertexCount() << " vertices and "
-                    << a.scans->shapes.size() << " shapes";
-        else
-          std::cout << ", plain capture (no scans: judged by reconstruction error)";
-        std::cout << "\n";
-        if (a.basisTake)
-          std::cout << "    basis take " << a.basisTake->source << ": " << a.basisTake->frameCount()
-                    << " frames, neutral frame " << a.basis->neutralFrame << "\n";
-        for (const Take& t : a.takes)
-          std::cout << "    take " << t.source << ": " << t.frameCount() << " frames at "
-                    << t.rateHz << " Hz\n";
-      }
+      printStudyInfo(path);
       return 0;
     }
     if (format == "markerlab-results") {
-      const ResultsFile r = readResults(path);
-      const AnalysisParameters& p = r.analysis.parameters;
-      std::cout << path.string() << ": results of " << r.tool << ", " << r.analysis.actors.size()
-                << " actors, " << p.pfa.restarts << " restarts, seed " << p.pfa.seed << ", solver "
-                << toString(p.solver) << "\n";
-      if (!r.study.empty()) std::cout << "  study " << r.study << "\n";
-      for (const ActorAnalysis& a : r.analysis.actors) {
-        std::cout << "  actor " << a.name << ": " << a.faceMarkerNames.size()
-                  << " face markers, q = " << a.q << ", " << a.sweep.size() << " values of k";
-        if (a.best >= 0) {
-          const SweepPoint& b = a.sweep[a.best];
-          std::cout << "; best set (" << a.bestRule << ") k = " << b.k << ", "
-                    << b.faceMarkers.size() << " face markers, "
-                    << (a.metric == ErrorMetric::WeightMse ? "weight MSE "
-                                                           : "reconstruction error ")
-                    << std::setprecision(4) << b.error
-                    << (a.metric == ErrorMetric::WeightMse ? "" : " mm");
-        }
-        std::cout << "\n";
-      }
+      printResultsInfo(path);
       return 0;
     }
     throw FileError(path, "format",
                     "expected \"markerlab-layout\", \"markerlab-study\" or \"markerlab-results\"");
   }
   if (ext == ".c3d" || ext == ".csv" || ext == ".trc") {
-    // Read as analyze reads it, so that the names below are the ones a layout must use.
-    TakeReadInfo read;
-    const Take take = readTakeWithInfo(path, read);
-    std::cout << path.string() << ": take, " << take.markerCount() << " markers, "
-              << take.frameCount() << " frames at " << take.rateHz << " Hz ("
-              << std::setprecision(4) << (take.rateHz > 0 ? take.frameCount() / take.rateHz : 0.0)
-              << " s)\n";
-    if (const auto& c3d = read.c3d)
-      std::cout << "  C3D: " << c3d->processor << ", " << (c3d->floatStorage ? "float" : "integer")
-                << " storage, POINT:SCALE " << c3d->pointScale << ", units "
-                << (c3d->units.empty() ? "(none: mm)" : c3d->units) << ", "
-                << c3d->analogSamplesPerFrame << " analog samples per frame\n";
-    if (!read.subjectPrefix.empty())
-      std::cout << "  subject prefix '" << read.subjectPrefix << "' stripped from "
-                << std::count_if(
-                       read.originalNames.begin(), read.originalNames.end(),
-                       [&](const std::string& n) { return n.starts_with(read.subjectPrefix); })
-                << " of " << read.originalNames.size() << " labels\n";
-    if (read.nonFiniteSamples > 0)
-      std::cout << "  " << read.nonFiniteSamples
-                << " samples marked valid have non-finite coordinates: read as gaps\n";
-    const auto gaps = gapReport(take.positionsMm);
-    long invalid = 0;
-    for (const auto& g : gaps) invalid += g.invalidFrames;
-    std::cout << "  gaps: " << invalid << " invalid of "
-              << static_cast<long>(take.frameCount()) * take.markerCount() << " samples\n";
-    for (int m = 0; m < take.markerCount(); ++m) {
-      std::cout << "  " << std::left << std::setw(24) << take.markerNames[m];
-      if (gaps[m].invalidFrames == 0)
-        std::cout << "no gaps\n";
-      else
-        std::cout << gaps[m].invalidFrames << " invalid frames in " << gaps[m].runs
-                  << " gaps, longest " << gaps[m].longestRun << "\n";
-    }
+    printTakeInfo(path);
     return 0;
   }
   if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") {
-    const ScanMesh mesh = readScan(path);
-    const Eigen::Vector3d lo = mesh.vertices.colwise().minCoeff(),
-                          hi = mesh.vertices.colwise().maxCoeff();
-    std::cout << path.string() << ": scan, " << mesh.vertices.rows() << " vertices, "
-              << mesh.triangles.rows() << " triangles, bounding box (" << lo.transpose() << ") .. ("
-              << hi.transpose() << ") mm\n";
+    printScanInfo(path);
     return 0;
   }
-  throw FileError(
-      path, "",
-      "unknown kind of file '" + ext +
-          "' (expected .c3d, .csv, .obj, .ply, .off, .stl, .layout.json or .study.json)");
+  throw FileError(path, "",
+                  "unknown kind of file: " + describeFile(path) +
+                      " (expected a C3D, TRC or CSV take, a .obj, .ply, .off or .stl scan, or a "
+                      "MarkerLab layout, study or results file)");
 }
 
 namespace {

@@ -86,6 +86,7 @@ int exportTakeCommand(std::vector<std::string> args) {
   refuseToOverwrite(outPath, force);
   TakeReadInfo info;
   Take take = readTakeWithInfo(takePath, info);
+  for (const std::string& w : info.warnings) std::cerr << "warning: " << w << "\n";
   if (!info.subjectPrefix.empty())
     std::cerr << "note: subject prefix '" << info.subjectPrefix << "' removed from the labels\n";
   if (layoutPath) {

@@ -3,6 +3,7 @@
 #include "atomic_file.h"
 #include "core/util/error.h"
 #include "file_error.h"
+#include "file_kind.h"
 #include "json_util.h"
 
 namespace markerlab {
@@ -10,6 +11,7 @@ namespace markerlab {
 using json_util::Json;
 
 Layout readLayout(const std::filesystem::path& path) {
+  refuseOtherKind(path, FileKind::Layout);
   const Json j = json_util::readJsonFile(path);
   json_util::requireFormat(j, path, "markerlab-layout");
   const Json& markers = json_util::field(j, "markers", path, "");

@@ -10,6 +10,7 @@
 #include "atomic_file.h"
 #include "core/util/error.h"
 #include "file_error.h"
+#include "file_kind.h"
 #include "json_util.h"
 
 namespace markerlab {
@@ -355,6 +356,7 @@ ActorAnalysis readActorResults(const Json& o, const fs::path& path, const std::s
 }  // namespace
 
 ResultsFile readResults(const fs::path& path) {
+  refuseOtherKind(path, FileKind::Results);
   const Json j = json_util::readJsonFile(path);
   json_util::requireFormat(j, path, "markerlab-results");
   ResultsFile out;

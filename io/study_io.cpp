@@ -13,6 +13,7 @@
 #include "core/util/parallel.h"
 #include "csv_take.h"
 #include "file_error.h"
+#include "file_kind.h"
 #include "json_util.h"
 #include "layout_io.h"
 #include "scan_io.h"
@@ -286,6 +287,8 @@ Actor readActor(const Json& a, const fs::path& path, const std::string& place, F
 }  // namespace
 
 Study readStudy(const fs::path& path, const Progress* progress, int threads) {
+  // A layout or a results file opened as a study: say what it is rather than what is missing.
+  refuseOtherKind(path, FileKind::Study);
   const Json j = json_util::readJsonFile(path);
   json_util::requireFormat(j, path, "markerlab-study");
   FileCache files(j, path, threads, progress);

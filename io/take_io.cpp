@@ -5,28 +5,50 @@
 #include <unordered_set>
 #include <vector>
 
-#include "c3d_reader.h"
 #include "c3d_writer.h"
 #include "csv_take.h"
 #include "file_error.h"
+#include "file_kind.h"
+#include "take_reader.h"
+#include "text_util.h"
 #include "trc_take.h"
 
 namespace markerlab {
 namespace {
 
-std::string lowerExtension(const std::filesystem::path& path) {
-  std::string extension = path.extension().string();
-  for (char& c : extension)
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  return extension;
+// "unsupported take format '.bvh'", or `withoutExtension` for a name without one.
+std::string extensionFault(const std::filesystem::path& path, const std::string& withoutExtension) {
+  return path.extension().empty() ? withoutExtension
+                                  : "unsupported take format '" + path.extension().string() + "'";
 }
 
 [[noreturn]] void unsupported(const std::filesystem::path& path, const std::string& what) {
   throw FileError(path, "",
-                  (path.extension().empty()
-                       ? std::string("a take file needs an extension")
-                       : "unsupported take format '" + path.extension().string() + "'") +
+                  extensionFault(path, "a take file needs an extension") +
                       " (expected .c3d, .trc or .csv" + what + ")");
+}
+
+// By content; else by extension, so that a damaged take gets its reader's exact message.
+const TakeReader& chooseReader(const std::filesystem::path& path, TakeReadInfo& info) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(path, "", "no such file");
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(path, "", "is a folder, not a take file");
+  const std::string first = firstBytes(path);
+  const TakeReader* byExtension = takeReaderByExtension(path);
+  if (const TakeReader* byContent = takeReaderByContent(path, first)) {
+    if (byExtension && byExtension != byContent)
+      info.warnings.push_back(path.string() + ": read as " + std::string(byContent->name) +
+                              " by its content, although its extension says " +
+                              std::string(byExtension->name));
+    return *byContent;
+  }
+  if (byExtension) return *byExtension;
+  throw FileError(path, "",
+                  extensionFault(path, "a take file without an extension") +
+                      ", and the content is " + describeFile(path) +
+                      ", not a take (expected a C3D, TRC or CSV take, by content or by the "
+                      "extension .c3d, .trc or .csv)");
 }
 
 }  // namespace
@@ -60,23 +82,10 @@ std::string stripSubjectPrefix(Take& take) {
 }
 
 Take readTakeWithInfo(const std::filesystem::path& path, TakeReadInfo& info) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw FileError(path, "", "no such file");
-  const std::string extension = lowerExtension(path);
-  Take take;
   info = TakeReadInfo{};
-  if (extension == ".c3d") {
-    C3dInfo c3d;
-    take = readC3d(path, &c3d);
-    info.nonFiniteSamples = c3d.nonFiniteSamples;
-    info.c3d = c3d;
-  } else if (extension == ".trc") {
-    take = readTrcTake(path);
-  } else if (extension == ".csv") {
-    take = readCsvTake(path);
-  } else {
-    unsupported(path, "");
-  }
+  const TakeReader& reader = chooseReader(path, info);
+  Take take = reader.read(path, info);
+  info.format = reader.name;
   info.originalNames = take.markerNames;
   info.subjectPrefix = stripSubjectPrefix(take);
   return take;
@@ -88,7 +97,7 @@ Take readTake(const std::filesystem::path& path) {
 }
 
 void writeTake(const std::filesystem::path& path, const Take& take) {
-  const std::string extension = lowerExtension(path);
+  const std::string extension = text_util::lowerExtension(path);
   if (extension == ".c3d")
     writeC3d(path, take);
   else if (extension == ".trc")

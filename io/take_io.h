@@ -21,13 +21,20 @@ struct TakeReadInfo {
   // C3D float storage: samples marked valid whose coordinates are NaN or infinite (read as
   // gaps).
   long nonFiniteSamples = 0;
-  std::optional<C3dInfo> c3d;  // what the C3D reader reported, for a .c3d file
+  std::optional<C3dInfo> c3d;  // what the C3D reader reported, for a C3D file
+  std::string format;          // the reader that read it: "C3D", "TRC" or "CSV"
+  // What the file got wrong but could still be read despite (a C3D header contradicting its
+  // parameters, a take whose content is not what its extension says), each naming the file:
+  // for the user to see, never silently dropped by a caller that shows messages.
+  std::vector<std::string> warnings;
 };
 
-// By extension, case-insensitive: .c3d (readC3d), .trc (readTrcTake), .csv (readCsvTake,
-// 100 Hz unless the file says otherwise). A subject prefix common to every label is removed
-// (see TakeReadInfo), so that layouts name markers without it. Throws FileError for a missing
-// file or an unsupported extension.
+// C3D (readC3d), TRC (readTrcTake) or CSV (readCsvTake, 100 Hz unless the file says
+// otherwise), chosen by the file's content (take_reader.h), else by its extension (.c3d,
+// .trc, .csv, any case): a TRC file named .txt reads. A subject prefix common to every label
+// is removed (see TakeReadInfo), so that layouts name markers without it. Throws FileError for
+// a missing file, or one that is none of the three by content or extension (saying what it
+// looks like).
 Take readTake(const std::filesystem::path& path);
 Take readTakeWithInfo(const std::filesystem::path& path, TakeReadInfo& info);
 

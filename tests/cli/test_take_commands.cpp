@@ -177,3 +177,45 @@ TEST_F(TakeCommands, InfoRefusesUnknownC3dUnits) {
   EXPECT_TRUE(has(r.output, "(POINT:UNITS): POINT:UNITS is 'inch' (expected mm, cm or m"))
       << r.output;
 }
+
+namespace {
+
+const char* kCsvTake =
+    "# rate_hz=50\nframe,a_X,a_Y,a_Z,b_X,b_Y,b_Z\n0,1,2,3,4,5,6\n1,1.5,2,3,4,5,6\n2,2,2,3,4,5,6\n";
+
+}  // namespace
+
+TEST_F(TakeCommands, InfoKnowsFilesByTheirContent) {
+  write("take.csv", kCsvTake);
+  CliResult r = cli("export-take " + at("take.csv") + " -o " + at("take.trc"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  fs::rename(at("take.trc"), at("take.txt"));
+  r = cli("info " + at("take.txt"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "take.txt: take, 2 markers, 3 frames at 50 Hz")) << r.output;
+
+  write("notes.txt", "HIERARCHY\nROOT Hips\n");
+  r = cli("info " + at("notes.txt"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(has(r.output, "notes.txt: unknown kind of file: text beginning 'HIERARCHY'"))
+      << r.output;
+}
+
+TEST_F(TakeCommands, InfoPrintsTheWarningsOfAFileThatContradictsItself) {
+  write("take.csv", kCsvTake);
+  ASSERT_EQ(cli("export-take " + at("take.csv") + " -o " + at("take.c3d")).status, 0);
+  // Header word 5 (bytes 9-10, Intel): last frame 20000, far past the file's 3 frames.
+  std::fstream c3d(at("take.c3d"), std::ios::in | std::ios::out | std::ios::binary);
+  c3d.seekp(8);
+  const char lastFrame[2] = {static_cast<char>(20000 & 0xFF), static_cast<char>(20000 >> 8)};
+  c3d.write(lastFrame, 2);
+  c3d.close();
+  const CliResult r = cli("info " + at("take.c3d"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "take.c3d: take, 2 markers, 3 frames at 50 Hz")) << r.output;
+  EXPECT_TRUE(has(r.output, "warning: " + at("take.c3d") + ": ")) << r.output;
+  EXPECT_TRUE(has(r.output, "POINT:FRAMES says 3 frames but header words 4-5 (frames 1..20000) "
+                            "say 20000"))
+      << r.output;
+  EXPECT_TRUE(has(r.output, "read 3 frames (POINT:FRAMES)")) << r.output;
+}

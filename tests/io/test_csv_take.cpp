@@ -218,7 +218,8 @@ TEST_F(CsvTake, ReadTakeRejectsOtherFormatsAndMissingFiles) {
     readTake(xyz);
     FAIL();
   } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("unsupported take format '.xyz' (expected .c3d, .trc or .csv)"),
+    EXPECT_NE(std::string(e.what()).find("take.xyz: unsupported take format '.xyz', and the content is text beginning "
+                                        "'whatever', not a take"),
               std::string::npos)
         << e.what();
   }
