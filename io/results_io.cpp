@@ -10,6 +10,7 @@
 #include "atomic_file.h"
 #include "core/util/error.h"
 #include "file_error.h"
+#include "file_kind.h"
 #include "json_util.h"
 
 namespace markerlab {
@@ -602,6 +603,7 @@ void reorderShapes(SelectedSet& s, const std::vector<std::string>& saved,
 }  // namespace
 
 ResultsFile readResults(const fs::path& path) {
+  refuseOtherKind(path, FileKind::Results);
   const Json j = json_util::readJsonFile(path);
   json_util::requireFormat(j, path, "markerlab-results");
   ResultsFile out;
