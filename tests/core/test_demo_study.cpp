@@ -12,8 +12,10 @@
 #include <set>
 #include <tuple>
 
-#include "demo/demo_study.h"
 #include "core/util/error.h"
+#include "demo/demo_study.h"
+#include "demo/detail/capture.h"
+#include "demo/detail/capture_settings.h"
 
 using namespace markerlab;
 
