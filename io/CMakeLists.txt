@@ -1,6 +1,7 @@
 # markerlab_io: readers and writers of every file format, on top of core.
 add_library(markerlab_io
-  atomic_file.cpp text_util.cpp c3d_writer.cpp trc_take.cpp json_util.cpp layout_io.cpp study_io.cpp results_io.cpp c3d_reader.cpp csv_take.cpp take_io.cpp scan_io.cpp weights_csv.cpp)
+  atomic_file.cpp text_util.cpp c3d_writer.cpp trc_take.cpp json_util.cpp layout_io.cpp study_io.cpp results_io.cpp c3d_reader.cpp csv_take.cpp take_io.cpp scan_io.cpp weights_csv.cpp
+  csv_writer.cpp)
 target_include_directories(markerlab_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_io PUBLIC markerlab_core PRIVATE nlohmann_json::nlohmann_json OpenMeshCore)
 target_compile_options(markerlab_io PRIVATE ${MARKERLAB_WARNINGS})

@@ -19,7 +19,8 @@ markerlab_test(markerlab_core_tests LIBS markerlab_core markerlab_demo LABELS co
 markerlab_test(markerlab_io_tests LIBS markerlab_io markerlab_demo LABELS io SOURCES
   io/test_atomic_file.cpp io/test_c3d.cpp io/test_csv_take.cpp io/test_scan_io.cpp
   io/test_weights_csv.cpp io/test_study_io.cpp io/test_take_formats.cpp
-  io/test_layout_from_take.cpp io/test_layout_faults.cpp io/test_results_io.cpp)
+  io/test_layout_from_take.cpp io/test_layout_faults.cpp io/test_results_io.cpp
+  io/test_csv_writer.cpp)
 
 # The pipeline on the shared real and virtual data (skips without it).
 markerlab_test(markerlab_analysis_tests LIBS markerlab_io LABELS analysis SOURCES
