@@ -4,11 +4,13 @@
 // status bar with progress and Cancel. All science runs on the job runner's thread.
 #include <QMainWindow>
 #include <QPoint>
+#include <functional>
 #include <map>
 #include <memory>
 
-#include "analysis_job.h"
+#include "gui/analysis_job.h"
 
+class QDockWidget;
 class QLabel;
 class QPlainTextEdit;
 class QProgressBar;
@@ -22,6 +24,7 @@ namespace markerlab::gui {
 class AnimationView;
 class CurveChart;
 class HeadScene;
+class RecentFiles;
 class VtkView;
 
 class MainWindow : public QMainWindow {
@@ -83,15 +86,43 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  // The constructor's steps (main_window.cpp, job_wiring.cpp, main_menus.cpp).
+  void buildHeadPanel();
+  QDockWidget* buildDocks();  // returns the curves' dock, for its first width
+  void buildStatusBar();
+  void sendVtkMessagesToLog();
+  void connectWorker();
   void buildMenus();
+  void restoreWindowLayout(QDockWidget* curves);
+
+  // What the worker reports (job_wiring.cpp).
+  void onStudyLoaded(std::shared_ptr<const LoadedStudy> study);
+  void onJobFailed(const QString& message);
+  void onActorAnalysed(std::shared_ptr<const ActorAnalysis> analysis);
+  void onResultsOpened(const QString& path, const AnalysisParameters& parameters);
+  void onAnalysisFinished(bool cancelled, double seconds);
+  void endJob();  // the runner free again, progress and Cancel hidden
   // Marks the runner busy with a load; false (and an error shown) while another job runs.
   bool beginLoading(const QString& title, const QString& path);
+
+  // The menus and what their entries ask before they act (main_menus.cpp).
+  void buildFileMenu();
+  void buildExportMenu(QMenu* file);
+  void addExportAction(QMenu* menu, const QString& title, const QString& filter,
+                       std::function<void(const QString&)> write);
+  void buildAnalysisMenu();
+  void buildViewMenu();
+  void buildHelpMenu();
+  void askAndSaveResults();
+  void askAndExportChartPng();
+  void askAndExportHeadPng();
+
   void log(const QString& line);
   void showError(const QString& title, const QString& message);
+
+  // The current actor on the head, the slider and the tree (actor_display.cpp).
   void refreshTree();
   void refreshHead();
-  void addRecent(const QString& path);
-  void rebuildRecentMenu();
   const Actor* actorNamed(const QString& name) const;
   int actorIndex(const QString& name) const;
   const SweepPoint* currentPoint() const;
@@ -117,7 +148,7 @@ class MainWindow : public QMainWindow {
   QPlainTextEdit* log_;
   QProgressBar* progress_;
   QPushButton* cancel_;
-  QMenu* recentMenu_;
+  std::unique_ptr<RecentFiles> recent_;  // File › Open recent
 };
 
 }  // namespace markerlab::gui

@@ -1,0 +1,101 @@
+// The window's exports: the selection as a layout or a table, the curves, the results and
+// the head as a figure. Each file is written to a temporary file renamed into place.
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
+#include <QByteArray>
+#include <QString>
+#include <QSaveFile>
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "gui/figures.h"
+#include "gui/main_window.h"
+#include "gui/vtk_view.h"
+#include "io/layout_io.h"
+#include "io/results_io.h"
+
+namespace markerlab::gui {
+
+namespace {
+
+void saveText(const QString& path, const QByteArray& text) {
+  QSaveFile file(path);  // a temporary file renamed into place on commit
+  if (!file.open(QIODevice::WriteOnly) || file.write(text) != text.size() || !file.commit())
+    throw std::runtime_error(path.toStdString() +
+                             ": cannot write: " + file.errorString().toStdString());
+}
+
+}  // namespace
+
+void MainWindow::exportSelectionLayout(const QString& path) const {
+  const Actor* actor = actorNamed(currentActor_);
+  auto r = result(currentActor_);
+  const SweepPoint* p = currentPoint();
+  if (!actor || !r || !p)
+    throw std::runtime_error("no selection to export: run the analysis first");
+  // The chosen face markers plus every head marker: ready for the next capture session.
+  Layout out;
+  std::vector<char> keep(actor->layout.markers.size(), 0);
+  for (int m : p->faceMarkers) keep[r->faceMarkerLayoutIndex[m]] = 1;
+  for (std::size_t m = 0; m < actor->layout.markers.size(); ++m)
+    if (keep[m] || actor->layout.markers[m].role == MarkerRole::Head)
+      out.markers.push_back(actor->layout.markers[m]);
+  saveText(path, QByteArray::fromStdString(layoutToJson(out)));
+}
+
+void MainWindow::exportSelectionCsv(const QString& path) const {
+  const Actor* actor = actorNamed(currentActor_);
+  auto r = result(currentActor_);
+  const SweepPoint* p = currentPoint();
+  if (!actor || !r || !p)
+    throw std::runtime_error("no selection to export: run the analysis first");
+  QByteArray csv = "actor,k,marker,mirror,frequency,selected\n";
+  for (std::size_t i = 0; i < r->faceMarkerNames.size(); ++i) {
+    const bool selected = std::find(p->faceMarkers.begin(), p->faceMarkers.end(),
+                                    static_cast<int>(i)) != p->faceMarkers.end();
+    const LayoutMarker& m = actor->layout.markers[r->faceMarkerLayoutIndex[i]];
+    csv += QString("%1,%2,%3,%4,%5,%6\n")
+               .arg(currentActor_)
+               .arg(currentK_)
+               .arg(QString::fromStdString(m.name), QString::fromStdString(m.mirror))
+               .arg(p->frequency[i], 0, 'g', 17)
+               .arg(selected ? 1 : 0)
+               .toUtf8();
+  }
+  saveText(path, csv);
+}
+
+void MainWindow::exportCurveCsv(const QString& path) const {
+  StudyAnalysis analysis;
+  if (loaded_)
+    for (const Actor& a : loaded_->study.actors)
+      if (auto r = result(QString::fromStdString(a.name))) analysis.actors.push_back(*r);
+  if (analysis.actors.empty())
+    throw std::runtime_error("no curves to export: run the analysis first");
+  saveText(path, QByteArray::fromStdString(curveToCsv(analysis)));
+}
+
+void MainWindow::saveResults(const QString& folder) const {
+  if (results_.empty()) throw std::runtime_error("no results to save: run the analysis first");
+  StudyAnalysis analysis;
+  analysis.parameters = parameters_;
+  for (const Actor& a : loaded_->study.actors)
+    if (auto r = result(QString::fromStdString(a.name))) analysis.actors.push_back(*r);
+  // The study is named in the file, so that File › Open results can show it again.
+  const std::string study =
+      loaded_->source.startsWith("built-in") ? kBuiltinDemoStudy : loaded_->source.toStdString();
+  writeResults(folder.toStdString(), analysis, "markerlab " MARKERLAB_GUI_VERSION, true, study);
+}
+
+void MainWindow::exportHeadPng(const QString& path, int width, int height, bool scalarBar) {
+  const int index = actorIndex(currentActor_);
+  if (index < 0) throw std::runtime_error("no head to export: open a study first");
+  // Offscreen at the asked size with the view's camera: what the researcher sees, larger.
+  auto r = result(currentActor_);
+  renderHeadPng(loaded_->heads[index], loaded_->study.actors[index].layout, r.get(), currentPoint(),
+                path.toStdString(), width, height, scalarBar,
+                headView_->renderer()->GetActiveCamera());
+}
+
+}  // namespace markerlab::gui
