@@ -3,7 +3,6 @@
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
 #include <QByteArray>
-#include <QString>
 #include <QSaveFile>
 #include <algorithm>
 #include <stdexcept>
@@ -12,6 +11,7 @@
 #include "gui/figures.h"
 #include "gui/main_window.h"
 #include "gui/vtk_view.h"
+#include "io/csv_writer.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
 
@@ -44,26 +44,25 @@ void MainWindow::exportSelectionLayout(const QString& path) const {
   saveText(path, QByteArray::fromStdString(layoutToJson(out)));
 }
 
+// One row per face marker of the layout, quoted where a name needs it, so that a spreadsheet
+// reads an actor called "Ada, take 2" as one cell.
 void MainWindow::exportSelectionCsv(const QString& path) const {
   const Actor* actor = actorNamed(currentActor_);
   auto r = result(currentActor_);
   const SweepPoint* p = currentPoint();
   if (!actor || !r || !p)
     throw std::runtime_error("no selection to export: run the analysis first");
-  QByteArray csv = "actor,k,marker,mirror,frequency,selected\n";
+  std::string csv = csvRow({"actor", "k", "marker", "mirror", "frequency", "selected"});
+  const std::string actorName = currentActor_.toStdString();
+  const std::string k = std::to_string(currentK_);
   for (std::size_t i = 0; i < r->faceMarkerNames.size(); ++i) {
     const bool selected = std::find(p->faceMarkers.begin(), p->faceMarkers.end(),
                                     static_cast<int>(i)) != p->faceMarkers.end();
     const LayoutMarker& m = actor->layout.markers[r->faceMarkerLayoutIndex[i]];
-    csv += QString("%1,%2,%3,%4,%5,%6\n")
-               .arg(currentActor_)
-               .arg(currentK_)
-               .arg(QString::fromStdString(m.name), QString::fromStdString(m.mirror))
-               .arg(p->frequency[i], 0, 'g', 17)
-               .arg(selected ? 1 : 0)
-               .toUtf8();
+    csv +=
+        csvRow({actorName, k, m.name, m.mirror, csvNumber(p->frequency[i]), selected ? "1" : "0"});
   }
-  saveText(path, csv);
+  saveText(path, QByteArray::fromStdString(csv));
 }
 
 void MainWindow::exportCurveCsv(const QString& path) const {

@@ -13,7 +13,10 @@
 #include <QTest>
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
+#include "demo/demo_study.h"
 #include "gui/animation_view.h"
 #include "gui/chart_export.h"
 #include "gui/curve_chart.h"
@@ -24,6 +27,7 @@
 #include "image_compare.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
+#include "io/study_io.h"
 
 extern bool markerlabHaveDisplay;
 
@@ -85,6 +89,33 @@ void expectSameSweep(const ActorAnalysis& want, const ActorAnalysis& got) {
     EXPECT_EQ(got.sweep[s].frequency, want.sweep[s].frequency);
     EXPECT_EQ(got.sweep[s].error, want.sweep[s].error);
   }
+}
+
+// RFC 4180 text as rows of fields, "\n" ending each row. Written here, apart from
+// io/csv_writer, so that the test reads the export as a spreadsheet would.
+std::vector<std::vector<std::string>> parseCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1);
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted && c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+      field += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (!quoted && (c == ',' || c == '\n')) {
+      rows.back().push_back(field);
+      field.clear();
+      if (c == '\n') rows.emplace_back();
+    } else {
+      field += c;
+    }
+  }
+  EXPECT_FALSE(quoted) << "a quoted field is not closed";
+  EXPECT_TRUE(rows.back().empty() && field.empty()) << "the last row has no line end";
+  rows.pop_back();
+  return rows;
 }
 
 }  // namespace
@@ -425,4 +456,51 @@ TEST_F(MainWindowTest, TheHeadsStillDrawAfterTheirDockIsFloated) {
   dock->setFloating(false);
   QTest::qWait(100);
   EXPECT_GT(headPixels(view->frame()), 500) << "nothing drawn once docked again";
+}
+
+TEST_F(MainWindowTest, TheSelectionCsvKeepsANameWithACommaAndQuotesInOneCell) {
+  // One demo actor under a name a spreadsheet would split at the comma.
+  Study study = makeDemoStudy();
+  study.actors.resize(1);
+  const std::string name = "Lovelace, \"Ada\"";
+  study.actors[0].name = name;
+  const QString dir = tempDir("csv");
+  const std::filesystem::path file = writeStudyFiles(study, dir.toStdString(), "comma");
+  QSignalSpy loaded(window_.get(), &MainWindow::studyLoaded);
+  window_->openStudy(QString::fromStdString(file.string()));
+  ASSERT_TRUE(waitFor(loaded, 60000)) << "the study did not load";
+  ASSERT_EQ(window_->currentActor().toStdString(), name);
+  analyse(3, 6);
+
+  window_->exportSelectionCsv(dir + "/selection.csv");
+  QFile csv(dir + "/selection.csv");
+  ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
+  const std::vector<std::vector<std::string>> rows = parseCsv(csv.readAll().toStdString());
+  auto r = window_->result(window_->currentActor());
+  ASSERT_TRUE(r);
+  const SweepPoint* p = nullptr;
+  for (const SweepPoint& point : r->sweep)
+    if (point.k == window_->currentK()) p = &point;
+  ASSERT_NE(p, nullptr);
+  ASSERT_EQ(rows.size(), 1 + r->faceMarkerNames.size());
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"actor", "k", "marker", "mirror", "frequency", "selected"}));
+  // Three restarts: every frequency is 0, 1/3, 2/3 or 1, written with 6 significant digits.
+  const Layout& layout = window_->study()->study.actors.front().layout;
+  const char* const thirds[] = {"0", "0.333333", "0.666667", "1"};
+  int selected = 0;
+  for (std::size_t i = 0; i < r->faceMarkerNames.size(); ++i) {
+    const std::vector<std::string>& row = rows[i + 1];
+    ASSERT_EQ(row.size(), 6u) << "row " << i + 1;
+    EXPECT_EQ(row[0], name);
+    EXPECT_EQ(row[1], std::to_string(window_->currentK()));
+    EXPECT_EQ(row[2], r->faceMarkerNames[i]);
+    EXPECT_EQ(row[3], layout.markers[r->faceMarkerLayoutIndex[i]].mirror);
+    const long third = std::lround(3 * p->frequency[i]);
+    ASSERT_NEAR(3 * p->frequency[i], static_cast<double>(third), 1e-12);
+    EXPECT_EQ(row[4], thirds[third]) << r->faceMarkerNames[i];
+    selected += row[5] == "1";
+  }
+  EXPECT_EQ(selected, static_cast<int>(p->faceMarkers.size()));
+  QDir(dir).removeRecursively();
 }
