@@ -1,8 +1,6 @@
 // The command line as a script sees it: exit status and the message on stderr.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
-
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +9,7 @@
 #include <string>
 
 #include "cli/cli_run.h"
+#include "temp_folder.h"
 
 namespace fs = std::filesystem;
 
@@ -25,23 +24,7 @@ CliRun run(const std::string& arguments) {
   return markerlab::test::runCli(arguments);
 }
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+class Cli : public markerlab::test::TempFolderTest {};
 
 const char* kLayout = R"({"format": "markerlab-layout", "version": 1, "markers": [
   {"name": "H1", "role": "head"}, {"name": "H2", "role": "head"}, {"name": "H3", "role": "head"},

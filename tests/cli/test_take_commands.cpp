@@ -11,7 +11,7 @@
 #include <string>
 
 #include "cli/cli_run.h"
-#include "io/temp_folder.h"
+#include "temp_folder.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;

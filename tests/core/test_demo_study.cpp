@@ -14,6 +14,7 @@
 
 #include "demo/demo_study.h"
 #include "core/util/error.h"
+#include "same_bits.h"
 
 using namespace markerlab;
 
@@ -25,11 +26,7 @@ const DemoStudy& demo() {
   return d;
 }
 
-template <typename Matrix>
-bool sameBits(const Matrix& a, const Matrix& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(typename Matrix::Scalar) * a.size()) == 0;
-}
+using markerlab::test::sameBits;
 
 bool sameTake(const Take& a, const Take& b) {
   return a.source == b.source && a.markerNames == b.markerNames && a.rateHz == b.rateHz &&

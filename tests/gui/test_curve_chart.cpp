@@ -17,7 +17,6 @@
 #include <QScatterSeries>
 #include <QSignalSpy>
 #include <QStandardPaths>
-#include <QTemporaryDir>
 #include <QTest>
 #include <QValueAxis>
 #include <QXmlStreamReader>
@@ -30,6 +29,7 @@
 #include "gui/chart_export.h"
 #include "gui/curve_chart.h"
 #include "gui/curve_model.h"
+#include "temp_folder.h"
 
 using namespace markerlab;
 using namespace markerlab::gui;
@@ -40,7 +40,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Whatever main() the test executable has: a QApplication is made once, here, unless one
 // exists. Headless by default; a display (xvfb-run) or QT_QPA_PLATFORM set by the caller wins.
-class CurveChartTest : public ::testing::Test {
+class CurveChartTest : public markerlab::test::TempFolderTest {
  protected:
   static void SetUpTestSuite() {
     if (QApplication::instance()) return;
@@ -290,7 +290,7 @@ TEST(CurveModel, DescribesAPoint) {
 class ChartExportTest : public CurveChartTest {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(dir.isValid());
+    CurveChartTest::SetUp();
     chart.resize(640, 480);
     chart.setCurve(ada());
     chart.setCurve(ben());
@@ -298,8 +298,8 @@ class ChartExportTest : public CurveChartTest {
     chart.show();  // so that the chart has the widget's size, which an export must restore
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&chart));
   }
-  QString path(const QString& name) const { return dir.filePath(name); }
-  QTemporaryDir dir;
+  QDir folder() const { return QDir(QString::fromStdString(dir_.string())); }
+  QString path(const QString& name) const { return folder().filePath(name); }
   CurveChart chart;
 };
 
@@ -339,7 +339,7 @@ TEST_F(ChartExportTest, SvgParsesAndHoldsTheSeriesAndTitles) {
     EXPECT_TRUE(text.contains(t)) << t << " not in " << text.toStdString();
   EXPECT_FALSE(text.contains("Selected"));
   // No temporary file is left next to the figure.
-  EXPECT_EQ(QDir(dir.path()).entryList(QDir::Files), QStringList{"curve.svg"});
+  EXPECT_EQ(folder().entryList(QDir::Files), QStringList{"curve.svg"});
 }
 
 // Qt Charts deletes the graphics of removed series and axes from the event loop; an export
@@ -433,5 +433,5 @@ TEST_F(ChartExportTest, FailureNamesTheFileAndLeavesNothing) {
   EXPECT_THROW(exportChartPdf(chart.chart(), path("zero.pdf"), 0, 65), std::runtime_error);
   EXPECT_THROW(exportChartPng(chart.chart(), path("zero.png"), 85, 65, 0), std::runtime_error);
   EXPECT_THROW(exportChartSvg(nullptr, path("none.svg")), std::runtime_error);
-  EXPECT_TRUE(QDir(dir.path()).entryList(QDir::Files).isEmpty());
+  EXPECT_TRUE(folder().entryList(QDir::Files).isEmpty());
 }

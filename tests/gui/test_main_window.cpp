@@ -24,6 +24,7 @@
 #include "image_compare.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
+#include "temp_folder.h"
 
 extern bool markerlabHaveDisplay;
 
@@ -37,9 +38,10 @@ bool waitFor(QSignalSpy& spy, int ms) {
   return spy.count() > 0 || spy.wait(ms);
 }
 
-class MainWindowTest : public ::testing::Test {
+class MainWindowTest : public markerlab::test::TempFolderTest {
  protected:
   void SetUp() override {
+    TempFolderTest::SetUp();
     if (!markerlabHaveDisplay) GTEST_SKIP() << "no X display: run the GUI tests under xvfb-run";
     window_ = std::make_unique<MainWindow>();
     window_->resize(1400, 900);
@@ -65,12 +67,11 @@ class MainWindowTest : public ::testing::Test {
     QTest::qWait(100);
     return window_->headView()->frame().convertToFormat(QImage::Format_RGB32);
   }
+  // A fresh folder in the test's own.
   QString tempDir(const QString& what) {
-    const QString dir = QDir::tempPath() + "/markerlab_gui_" + what + "_" +
-                        QString::number(QCoreApplication::applicationPid());
-    QDir(dir).removeRecursively();
-    QDir().mkpath(dir);
-    return dir;
+    const std::filesystem::path dir = dir_ / what.toStdString();
+    std::filesystem::create_directories(dir);
+    return QString::fromStdString(dir.string());
   }
   std::unique_ptr<MainWindow> window_;
 };
@@ -182,9 +183,7 @@ TEST_F(MainWindowTest, CancelStopsWithinASecondAndKeepsEarlierResults) {
 
 TEST_F(MainWindowTest, ExportsReadBack) {
   analyse(5);
-  const QString dir = QDir::tempPath() + "/markerlab_gui_exports_" +
-                      QString::number(QCoreApplication::applicationPid());
-  QDir().mkpath(dir);
+  const QString dir = tempDir("exports");
   window_->exportSelectionLayout(dir + "/selection.layout.json");
   const Layout layout = readLayout((dir + "/selection.layout.json").toStdString());
   auto r = window_->result(window_->currentActor());
@@ -217,7 +216,6 @@ TEST_F(MainWindowTest, ExportsReadBack) {
   QFile csv(dir + "/curve.csv");
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
   EXPECT_TRUE(csv.readLine().startsWith("actor,k,markers,mse"));
-  QDir(dir).removeRecursively();
 }
 
 TEST_F(MainWindowTest, AnimationMorphsBothHeadsAndFindsTheWorstFrame) {
@@ -272,7 +270,6 @@ TEST_F(MainWindowTest, SavedResultsOpenAgainWithoutRerunning) {
   other.selectK(r->sweep.front().k);
   ASSERT_TRUE(waitFor(ready, 20000));
   EXPECT_GT(other.animation()->errorAt(other.animation()->worstFrame()), 0.0);
-  QDir(dir).removeRecursively();
 }
 
 TEST_F(MainWindowTest, ResultsWhoseStudyIsGoneAreRefusedAndTheStudyStays) {
@@ -293,7 +290,6 @@ TEST_F(MainWindowTest, ResultsWhoseStudyIsGoneAreRefusedAndTheStudyStays) {
   EXPECT_EQ(window_->study()->study.actors.size(), 3u);
   EXPECT_TRUE(window_->result("Ada"));  // the results shown before stay too
   EXPECT_FALSE(window_->busy());
-  QDir(dir).removeRecursively();
 }
 
 TEST_F(MainWindowTest, HoveringAMarkerShowsItsNameMirrorAndFrequency) {
@@ -388,7 +384,6 @@ TEST_F(MainWindowTest, HeadAndChartMatchTheirBaselines) {
                  150);
   const QString chart = markerlab::test::compareWithBaseline(QImage(dir + "/chart.png"), "chart");
   EXPECT_TRUE(chart.isEmpty()) << chart.toStdString();
-  QDir(dir).removeRecursively();
 }
 
 TEST(ImageCompare, MeasuresTheDifferenceOfEveryChannel) {

@@ -1,12 +1,12 @@
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "io/atomic_file.h"
 #include "io/file_error.h"
+#include "temp_folder.h"
 
 using namespace markerlab;
 namespace fs = std::filesystem;
@@ -18,22 +18,20 @@ static std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-TEST(AtomicFile, ReplacesContentAndLeavesNoTemporaryFile) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("markerlab_atomic_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path target = dir / "results.json";
+class AtomicFile : public test::TempFolderTest {};
+
+TEST_F(AtomicFile, ReplacesContentAndLeavesNoTemporaryFile) {
+  const fs::path target = dir_ / "results.json";
   writeFileAtomically(target, "first");
   writeFileAtomically(target, "second, longer");
   EXPECT_EQ(slurp(target), "second, longer");
   int entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++entries;
   EXPECT_EQ(entries, 1);
-  fs::remove_all(dir);
 }
 
-TEST(AtomicFile, MissingFolderIsAnErrorNamingThePath) {
-  const fs::path target = fs::temp_directory_path() / "markerlab_no_such_folder" / "x.json";
+TEST_F(AtomicFile, MissingFolderIsAnErrorNamingThePath) {
+  const fs::path target = dir_ / "markerlab_no_such_folder" / "x.json";
   try {
     writeFileAtomically(target, "x");
     FAIL();

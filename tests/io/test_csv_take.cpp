@@ -1,8 +1,6 @@
 // CSV takes (write, read back, and what a bad file is told) and readTake's dispatch.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +11,7 @@
 #include "io/csv_take.h"
 #include "io/file_error.h"
 #include "io/take_io.h"
+#include "temp_folder.h"
 
 using namespace markerlab;
 namespace fs = std::filesystem;
@@ -21,25 +20,8 @@ namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-class CsvTake : public ::testing::Test {
+class CsvTake : public test::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_csv_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
   // The FileError message for reading `text`; fails the test when there is none.
   std::string errorFor(const std::string& text) {
     const fs::path path = write("bad.csv", text);
@@ -53,7 +35,6 @@ class CsvTake : public ::testing::Test {
     ADD_FAILURE() << "expected FileError for:\n" << text;
     return {};
   }
-  fs::path dir_;
 };
 
 Take sampleTake() {

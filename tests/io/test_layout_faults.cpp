@@ -11,7 +11,7 @@
 #include "io/file_error.h"
 #include "io/layout_io.h"
 #include "io/study_io.h"
-#include "io/temp_folder.h"
+#include "temp_folder.h"
 
 using namespace markerlab;
 namespace fs = std::filesystem;

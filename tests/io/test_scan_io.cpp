@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -16,6 +15,7 @@
 
 #include "io/file_error.h"
 #include "io/scan_io.h"
+#include "temp_folder.h"
 #include "test_data.h"
 
 using namespace markerlab;
@@ -23,29 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh folder per test, removed afterwards, so that parallel test runs never collide.
-class ScanIo : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_scan_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(dir_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& contents) const {
-    const fs::path p = dir_ / name;
-    std::ofstream out(p, std::ios::binary);
-    out << contents;
-    return p;
-  }
-  fs::path dir_;
-};
+class ScanIo : public test::TempFolderTest {};
 
 std::string errorOf(const fs::path& path) {
   try {

@@ -1,6 +1,5 @@
 // Study and layout files: every inconsistency is an error naming the file and the culprit.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "io/scan_io.h"
 #include "io/study_io.h"
 #include "same_bits.h"
+#include "temp_folder.h"
 
 using namespace markerlab;
 namespace fs = std::filesystem;
@@ -24,14 +24,10 @@ namespace {
 
 // A tiny but complete study on disk: 3 head + 3 face markers, a 4-vertex scan with two
 // shapes, a 10-frame basis take and a 10-frame performance, all as plain text files.
-class StudyFiles : public ::testing::Test {
+class StudyFiles : public test::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_study_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempFolderTest::SetUp();
     write("a.layout.json", R"({"format": "markerlab-layout", "version": 1, "markers": [
       {"name": "H1", "role": "head"}, {"name": "H2", "role": "head"}, {"name": "H3", "role": "head"},
       {"name": "F_L", "role": "face", "mirror": "F_R", "vertex": 0},
@@ -57,12 +53,6 @@ class StudyFiles : public ::testing::Test {
     write("calibration.csv", csv);
     write("performance.csv", csv);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
   fs::path study(const std::string& basisFrames = R"("open": 3, "smile": 7)",
                  const std::string& shapes = R"("open": "open.obj", "smile": "smile.obj")") {
     return write("s.study.json", R"({"format": "markerlab-study", "version": 1, "actors": [
@@ -82,7 +72,6 @@ class StudyFiles : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
 };
 
 bool contains(const std::string& text, const std::string& part) {
@@ -303,10 +292,11 @@ TEST_F(SharedStudyFiles, TheFirstFaultInStudyOrderIsReportedOnAnyThreadCount) {
         << errorOf(missing, threads);
 }
 
-TEST(StudyRoundTrip, TheDemoStudyWrittenAndReadBackIsTheSameStudy) {
+class StudyRoundTrip : public test::TempFolderTest {};
+
+TEST_F(StudyRoundTrip, TheDemoStudyWrittenAndReadBackIsTheSameStudy) {
   const Study demo = makeDemoStudy();
-  const fs::path dir = fs::temp_directory_path() / ("markerlab_demo_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = dir_ / "demo";
   const Study back = readStudy(writeStudyFiles(demo, dir));
   ASSERT_EQ(back.actors.size(), demo.actors.size());
   for (std::size_t a = 0; a < demo.actors.size(); ++a) {
@@ -327,7 +317,6 @@ TEST(StudyRoundTrip, TheDemoStudyWrittenAndReadBackIsTheSameStudy) {
     ASSERT_TRUE(y.truth.at(0).has_value());
     EXPECT_EQ(x.truth[0]->values, y.truth[0]->values);
   }
-  fs::remove_all(dir);
 }
 
 TEST(Results, JsonHasTheFieldsOfTheFormatSpecAndNoNaN) {

@@ -19,7 +19,7 @@
 #include "io/file_error.h"
 #include "io/take_io.h"
 #include "io/trc_take.h"
-#include "io/temp_folder.h"
+#include "temp_folder.h"
 #include "test_data.h"
 
 using namespace markerlab;

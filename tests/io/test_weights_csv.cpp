@@ -1,8 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -13,6 +11,8 @@
 
 #include "io/file_error.h"
 #include "io/weights_csv.h"
+#include "same_bits.h"
+#include "temp_folder.h"
 #include "test_data.h"
 
 using namespace markerlab;
@@ -20,25 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class WeightsCsv : public ::testing::Test {
+class WeightsCsv : public test::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("markerlab_weights_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& contents) const {
-    const fs::path p = dir_ / name;
-    std::ofstream out(p, std::ios::binary);
-    out << contents;
-    return p;
-  }
   // The message of the FileError reading `contents` throws.
   std::string errorOf(const std::string& contents) const {
     const fs::path p = write("bad.weights.csv", contents);
@@ -53,7 +36,6 @@ class WeightsCsv : public ::testing::Test {
     ADD_FAILURE() << "no FileError for:\n" << contents;
     return "";
   }
-  fs::path dir_;
 };
 
 ::testing::AssertionResult contains(const std::string& text, const std::string& part) {
@@ -61,9 +43,7 @@ class WeightsCsv : public ::testing::Test {
   return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
 }
 
-bool sameBits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
+using test::sameBits;
 
 void expectIdentical(const WeightTable& a, const WeightTable& b) {
   EXPECT_EQ(a.shapeNames, b.shapeNames);
