@@ -1,6 +1,8 @@
 // The whole analysis on the virtual actors, whose ground-truth weights are known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include "core/capture/stabilizer.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
+#include "plain_weight_solve.h"
 #include "same_bits.h"
 #include "test_data.h"
 
@@ -30,6 +33,41 @@ ActorAnalysis shortSweep(const std::filesystem::path& data, int actor, int resta
   p.pfa.restarts = restarts;
   p.pfa.kMax = kMax;
   return analyzeActor(virtualStudy(data).actors.at(actor), p);
+}
+
+// The analysis the poster's claims are checked on: all three actors, 40 restarts, one thread.
+const StudyAnalysis& posterAnalysis(const std::filesystem::path& data) {
+  static const StudyAnalysis analysis = [&] {
+    AnalysisParameters p;
+    p.pfa.restarts = 40;
+    p.pfa.threads = 1;
+    return analyzeStudy(virtualStudy(data), p);
+  }();
+  return analysis;
+}
+
+// The weights of a set on every take, solved in the test (plain_weight_solve.h), bounded as
+// in the analysis's default mode.
+std::vector<Eigen::MatrixXd> plainSetWeights(const ActorAnalysis& a, const std::vector<int>& set) {
+  std::vector<Eigen::MatrixXd> weights;
+  for (std::size_t t = 0; t < a.displacementsMm.size(); ++t)
+    weights.push_back(test::plainTakeWeights(a.basis->shapesMm, a.displacementsMm[t],
+                                             a.frameUsed[t], set, 0.0, 1.0));
+  return weights;
+}
+
+// The poster's weight MSE of a set, from weights solved in the test: over all takes' finite
+// entries, against the complete set's weights solved in the test as well.
+double plainSetMse(const std::vector<Eigen::MatrixXd>& set,
+                   const std::vector<Eigen::MatrixXd>& complete) {
+  double sum = 0.0;
+  long count = 0;
+  for (std::size_t t = 0; t < set.size(); ++t) {
+    long n = 0;
+    sum += test::meanSquaredDifference(set[t], complete[t], &n) * n;
+    count += n;
+  }
+  return sum / count;
 }
 
 }  // namespace
@@ -73,49 +111,105 @@ TEST(VirtualActors, FixedWindowsReproduceTheIndependentReferenceFigures) {
     }
 }
 
-TEST(VirtualActors, AnalysisGivesThePostersCurveAndIsIndependentOfThreads) {
+TEST(VirtualActors, AnalysisIsIndependentOfThreads) {
   MARKERLAB_REQUIRE_DATA(data);
-  const Study& study = virtualStudy(data);
   AnalysisParameters p;
   p.pfa.restarts = 40;
-  p.pfa.threads = 1;
-  const StudyAnalysis one = analyzeStudy(study, p);
   p.pfa.threads = 2;
-  const StudyAnalysis two = analyzeStudy(study, p);
-  const std::string a = resultsToJson(one, "test"), b = resultsToJson(two, "test");
-  EXPECT_EQ(a, b);  // byte-identical
+  const StudyAnalysis& one = posterAnalysis(data);
+  const StudyAnalysis two = analyzeStudy(virtualStudy(data), p);
+  EXPECT_EQ(resultsToJson(one, "test"), resultsToJson(two, "test"));  // byte-identical
   EXPECT_EQ(curveToCsv(one), curveToCsv(two));
-  ASSERT_EQ(one.actors.size(), 3u);
-  for (const ActorAnalysis& actor : one.actors) {
-    ASSERT_GE(actor.sweep.size(), 2u) << actor.name;
-    const int complete = static_cast<int>(actor.faceMarkerNames.size());
-    EXPECT_TRUE(actor.sweepComplete) << actor.name;
-    // The sweep ends with the complete set, whose weights are the reference: MSE exactly 0.
-    EXPECT_EQ(static_cast<int>(actor.sweep.back().faceMarkers.size()), complete);
-    EXPECT_EQ(actor.sweep.back().error, 0.0) << actor.name;
-    // The smallest set is worse than the largest incomplete one (the curve need not be
-    // monotone in between: the poster's is not).
+}
+
+// The poster claims that half the markers keep the animation quality ("we can reduce the
+// number of facial motion capture markers by 50%, while retaining the overall animation
+// quality"), and its Figure 2 shows an error that falls, not monotonically, towards the
+// complete set. Checked on the virtual actors, with every asserted value recomputed from
+// weights solved in the test.
+TEST(VirtualActors, AnalysisBearsOutThePostersClaims) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const StudyAnalysis& analysis = posterAnalysis(data);
+  ASSERT_EQ(analysis.actors.size(), 3u);
+  for (const ActorAnalysis& actor : analysis.actors) {
+    SCOPED_TRACE(actor.name);
+    ASSERT_TRUE(actor.sweepComplete);
+    ASSERT_GE(actor.sweep.size(), 2u);
+    const std::size_t complete = actor.faceMarkerNames.size();
+    ASSERT_EQ(complete, 66u);  // the data README's layout
+
+    // The complete set ends the sweep. The analysis takes its error as 0 without solving it
+    // again (its weights are the reference): solved again here, it is the reference.
+    ASSERT_EQ(actor.sweep.back().faceMarkers.size(), complete);
+    const std::vector<Eigen::MatrixXd> all = plainSetWeights(actor, actor.sweep.back().faceMarkers);
+    double largest = 0.0;
+    for (std::size_t t = 0; t < all.size(); ++t) {
+      ASSERT_TRUE((all[t].array().isNaN() == actor.referenceWeights[t].array().isNaN()).all());
+      largest = std::max(largest, (all[t] - actor.referenceWeights[t])
+                                      .unaryExpr([](double d) { return std::isnan(d) ? 0.0 : d; })
+                                      .cwiseAbs()
+                                      .maxCoeff());
+    }
+    EXPECT_LT(largest, 1e-7) << "the reference weights are not the bounded least-squares answer";
+    EXPECT_NEAR(actor.sweep.back().error, plainSetMse(actor.referenceWeights, all), 1e-14);
+
+    // Half the markers or fewer: the largest such set of the sweep.
+    const SweepPoint* half = nullptr;
+    for (const SweepPoint& s : actor.sweep)
+      if (2 * s.faceMarkers.size() <= complete &&
+          (!half || s.faceMarkers.size() > half->faceMarkers.size()))
+        half = &s;
+    ASSERT_NE(half, nullptr);
+    const double halfMse = plainSetMse(plainSetWeights(actor, half->faceMarkers), all);
+    EXPECT_NEAR(half->error, halfMse, 1e-9 + 1e-6 * halfMse);
+    // The error falls overall with more markers (not monotonically: the poster's curve is
+    // not either): the smallest set is worse than the half set, which is worse than the
+    // largest incomplete set.
     const SweepPoint* smallest = &actor.sweep.front();
     const SweepPoint* largestIncomplete = nullptr;
-    for (const auto& s : actor.sweep) {
+    for (const SweepPoint& s : actor.sweep) {
       if (s.faceMarkers.size() < smallest->faceMarkers.size()) smallest = &s;
-      if (static_cast<int>(s.faceMarkers.size()) < complete &&
+      if (s.faceMarkers.size() < complete &&
           (!largestIncomplete || s.faceMarkers.size() > largestIncomplete->faceMarkers.size()))
         largestIncomplete = &s;
     }
     ASSERT_NE(largestIncomplete, nullptr);
-    EXPECT_GT(smallest->error, largestIncomplete->error) << actor.name;
-    // Frequencies are fractions of the restarts, and a pair shares one frequency.
+    const double smallestMse = plainSetMse(plainSetWeights(actor, smallest->faceMarkers), all);
+    const double largestMse =
+        plainSetMse(plainSetWeights(actor, largestIncomplete->faceMarkers), all);
+    EXPECT_NEAR(smallest->error, smallestMse, 1e-9 + 1e-6 * smallestMse);
+    EXPECT_NEAR(largestIncomplete->error, largestMse, 1e-9 + 1e-6 * largestMse);
+    EXPECT_GT(smallestMse, halfMse);
+    EXPECT_GT(halfMse, largestMse);
+
+    // "About half the markers give a small error", as the numbers measured here (40 restarts,
+    // seed and options the defaults; the largest set of at most 33 of the 66 markers) make it:
+    // MSE 0.0158 (A, 33 markers), 0.0184 (B, 32), 0.0251 (C, 33), from 4 markers' 0.067,
+    // 0.076, 0.091. Asserted: under 0.03, and under a third of the smallest set's error
+    // (measured 0.24-0.28 of it). The poster's stronger words, "retaining the overall
+    // animation quality", do not hold here: the half set's RMS weight error against the
+    // complete set (0.13-0.16) is about twice the complete set's own against the truth
+    // (0.063-0.084, CompleteSetRecoversTheGroundTruthWeights).
+    EXPECT_LT(halfMse, 0.03) << half->faceMarkers.size() << " markers";
+    EXPECT_LT(halfMse, smallestMse / 3) << half->faceMarkers.size() << " markers";
+
+    // Frequencies are fractions of the restarts.
     for (const auto& s : actor.sweep)
       for (double f : s.frequency) {
         EXPECT_GE(f, 0.0);
         EXPECT_LE(f, 1.0);
       }
     ASSERT_GE(actor.best, 0);
-    EXPECT_LT(static_cast<int>(actor.sweep[actor.best].faceMarkers.size()), complete);
-    std::printf("actor %s: q %d, %zu k values, best k %d with %zu markers, MSE %.5f\n",
-                actor.name.c_str(), actor.q, actor.sweep.size(), actor.sweep[actor.best].k,
-                actor.sweep[actor.best].faceMarkers.size(), actor.sweep[actor.best].error);
+    EXPECT_LT(actor.sweep[actor.best].faceMarkers.size(), complete);
+    ASSERT_TRUE(actor.truthRmse.has_value());
+    std::printf(
+        "actor %s: q %d, %zu k values; %zu markers MSE %.3g, half set %zu markers MSE %.3g "
+        "(RMSE %.3g, truth RMSE %.3g), %zu markers MSE %.3g; best %zu markers MSE %.3g; "
+        "complete set max |w - reference| %.2g\n",
+        actor.name.c_str(), actor.q, actor.sweep.size(), smallest->faceMarkers.size(),
+        smallestMse, half->faceMarkers.size(), halfMse, std::sqrt(halfMse), *actor.truthRmse,
+        largestIncomplete->faceMarkers.size(), largestMse,
+        actor.sweep[actor.best].faceMarkers.size(), actor.sweep[actor.best].error, largest);
   }
 }
 
