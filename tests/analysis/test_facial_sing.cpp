@@ -1,7 +1,10 @@
 // Stabilisation on a real capture: c3d.org's Facial-Sing (OptiTrack, 6 head + 31 face markers).
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "core/study/analysis.h"
 #include "core/capture/marker_data.h"
@@ -32,6 +35,72 @@ double meanSpreadMm(const FrameMatrix& positions, const std::vector<int>& face) 
       ++count;
     }
   return sum / count;
+}
+
+// The PCA input the analysis builds for a plain capture, built again from the take: the
+// stabilised face markers with gaps up to maxGapFrames filled, complete frames only, in time
+// order.
+FrameMatrix completeFaceFrames(const Take& take, const Layout& layout, int maxGapFrames) {
+  const FrameMatrix ordered = inLayoutOrder(take, layout);
+  const std::vector<int> head = layout.headMarkers();
+  const StabilisedTake s = stabilise(ordered, head, referenceHead(ordered, head, -1, take.source));
+  FrameMatrix face = markerBlocks(s.positionsMm, layout.faceMarkers());
+  fillShortGaps(face, maxGapFrames);
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index r = 0; r < face.rows(); ++r)
+    if (s.frameValid[r] && face.row(r).allFinite()) rows.push_back(r);
+  FrameMatrix complete(static_cast<Eigen::Index>(rows.size()), face.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i) complete.row(i) = face.row(rows[i]);
+  return complete;
+}
+
+// An affine least-squares map from the selected markers (and 1) to `outputs` (columns of
+// `face`), fitted on the first half of the frames with Eigen's SVD, and the squared error of
+// its prediction of the second half. NaN when the first half has fewer frames than inputs.
+double heldOutSquaredError(const FrameMatrix& face, const std::vector<int>& selected,
+                           const std::vector<int>& outputs) {
+  const Eigen::Index train = face.rows() / 2, test = face.rows() - train;
+  const Eigen::Index inputs = 1 + 3 * static_cast<Eigen::Index>(selected.size());
+  if (train < inputs) return std::nan("");
+  Eigen::MatrixXd x(face.rows(), inputs), y(face.rows(), 3 * outputs.size());
+  x.col(0).setOnes();
+  for (std::size_t s = 0; s < selected.size(); ++s)
+    x.middleCols(1 + 3 * s, 3) = face.middleCols(3 * selected[s], 3);
+  for (std::size_t o = 0; o < outputs.size(); ++o)
+    y.middleCols(3 * o, 3) = face.middleCols(3 * outputs[o], 3);
+  const Eigen::MatrixXd map = x.topRows(train)
+                                  .bdcSvd(Eigen::ComputeThinU | Eigen::ComputeThinV)
+                                  .solve(y.topRows(train));
+  return (x.bottomRows(test) * map - y.bottomRows(test)).squaredNorm();
+}
+
+// The reconstruction error as evaluation.h defines it, computed here: the markers not
+// selected predicted by heldOutSquaredError's map, the selected ones reproduced exactly, as
+// the RMS 3D distance over the held-out frames and all face markers.
+double reconstructionErrorByHand(const FrameMatrix& face, const std::vector<int>& selected) {
+  const int markers = static_cast<int>(face.cols() / 3);
+  std::vector<int> others;
+  for (int m = 0; m < markers; ++m)
+    if (std::find(selected.begin(), selected.end(), m) == selected.end()) others.push_back(m);
+  if (others.empty()) return 0.0;
+  const Eigen::Index test = face.rows() - face.rows() / 2;
+  return std::sqrt(heldOutSquaredError(face, selected, others) /
+                   (static_cast<double>(test) * markers));
+}
+
+// Every sweep point's error is the one computed by hand (NaN where it is NaN).
+void expectErrorsByHand(const ActorAnalysis& a, const FrameMatrix& face) {
+  for (const SweepPoint& s : a.sweep) {
+    const double byHand = reconstructionErrorByHand(face, s.faceMarkers);
+    if (std::isnan(byHand)) {
+      EXPECT_TRUE(std::isnan(s.error)) << s.faceMarkers.size() << " markers";
+      continue;
+    }
+    // 1e-5: most errors agree to 1e-10, but a map with as many inputs as frames to fit on (13
+    // markers on 40 frames) solves a square system, whose rounding the SVD and the analysis's
+    // QR spread differently (6e-6 apart).
+    EXPECT_NEAR(s.error, byHand, 1e-5 * (1.0 + byHand)) << s.faceMarkers.size() << " markers";
+  }
 }
 
 }  // namespace
@@ -79,8 +148,21 @@ TEST(FacialSing, PlainCaptureIsJudgedByReconstructionError) {
   EXPECT_LT(a.framesIncomplete, 500);
   EXPECT_EQ(a.framesUsed + a.framesIncomplete, 3000);
   ASSERT_TRUE(a.sweepComplete);
-  // The complete set predicts itself; a handful of markers cannot predict 31 to a millimetre.
-  EXPECT_LT(a.sweep.back().error, 1e-6);
+  const FrameMatrix face = completeFaceFrames(study.actors[0].takes[0], study.actors[0].layout,
+                                              p.maxGapFrames);
+  ASSERT_EQ(face.rows(), a.framesUsed);
+  expectErrorsByHand(a, face);
+  // The analysis takes the complete set's error as 0 without a fit. With 1500 frames to fit
+  // on, a map from all 31 markers to all 31 is determined, and it predicts the held-out half
+  // exactly: the 0 is what the fit gives.
+  std::vector<int> all(31);
+  std::iota(all.begin(), all.end(), 0);
+  ASSERT_EQ(a.sweep.back().faceMarkers, all);
+  const double heldOutFrames = static_cast<double>(face.rows() - face.rows() / 2);
+  const double fitted = std::sqrt(heldOutSquaredError(face, all, all) / (heldOutFrames * 31));
+  EXPECT_LT(fitted, 1e-6);
+  EXPECT_NEAR(a.sweep.back().error, fitted, 1e-6);
+  // A handful of markers cannot predict 31 to a millimetre.
   EXPECT_GT(a.sweep.front().error, 2.0);
   EXPECT_LT(a.sweep[a.best].error, a.sweep.front().error);
   std::printf("Facial-Sing: q %d, %zu k values, best %zu markers at %.3f mm\n", a.q, a.sweep.size(),
@@ -96,7 +178,12 @@ TEST(FacialSing, AShortPlainCaptureLeavesLargeSetsUndeterminedInsteadOfFailing) 
   p.pfa.restarts = 10;
   const ActorAnalysis a = analyzeActor(study.actors[0], p);
   ASSERT_TRUE(a.sweepComplete);
-  EXPECT_EQ(a.sweep.back().error, 0.0);  // the complete set predicts itself
+  // Every error as computed by hand. The complete set's 0 here comes from evaluation.h's rule
+  // that selected markers are reproduced, not fitted (40 frames cannot determine its map);
+  // PlainCaptureIsJudgedByReconstructionError shows a fit agrees where one is determined.
+  const FrameMatrix face = completeFaceFrames(take, study.actors[0].layout, p.maxGapFrames);
+  ASSERT_EQ(face.rows(), a.framesUsed);
+  expectErrorsByHand(a, face);
   bool undetermined = false;
   for (const auto& s : a.sweep)
     if (s.faceMarkers.size() * 3 + 1 > 40 && s.faceMarkers.size() < 31) {
