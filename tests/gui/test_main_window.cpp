@@ -11,8 +11,11 @@
 #include <QMouseEvent>
 #include <QSignalSpy>
 #include <QTest>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "gui/animation_view.h"
 #include "gui/chart_export.h"
@@ -24,6 +27,7 @@
 #include "image_compare.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
+#include "plain_weight_solve.h"
 #include "temp_folder.h"
 
 extern bool markerlabHaveDisplay;
@@ -331,28 +335,33 @@ TEST_F(MainWindowTest, TheAnimationSolvesWithTheRunsSolver) {
   QSignalSpy ready(animation, &AnimationView::setWeightsReady);
   window_->selectK(r->sweep.front().k);
   ASSERT_TRUE(waitFor(ready, 20000));
-  // An independent solve of the same frames in each mode.
-  const Eigen::MatrixXd& all = r->referenceWeights[0];
-  auto errorsWith = [&](SolverMode mode) {
-    const WeightSolver solver(r->basis->shapesMm, mode);
-    const Eigen::MatrixXd w = solveTakeWeights(solver, r->displacementsMm[0], r->frameUsed[0], set);
-    std::vector<double> e(all.rows(), std::nan(""));
-    for (int f = 0; f < all.rows(); ++f)
-      if ((w.row(f) - all.row(f)).allFinite())
-        e[f] = (w.row(f) - all.row(f)).array().square().mean();
-    return e;
-  };
-  const std::vector<double> none = errorsWith(SolverMode::Unconstrained),
-                            bounded = errorsWith(SolverMode::Bounded);
-  int compared = 0, differ = 0;
-  for (int f = 0; f < static_cast<int>(none.size()); ++f) {
-    if (!std::isfinite(none[f])) continue;
+  // The set's and the complete set's weights solved in the test (plain least squares on the
+  // normal equations, plain_weight_solve.h), and the view's per-frame error from them.
+  const double unbounded = std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd setWeights = test::plainTakeWeights(
+      r->basis->shapesMm, r->displacementsMm[0], r->frameUsed[0], set, -unbounded, unbounded);
+  const Eigen::MatrixXd all = test::plainTakeWeights(
+      r->basis->shapesMm, r->displacementsMm[0], r->frameUsed[0],
+      r->sweep.back().faceMarkers, -unbounded, unbounded);
+  ASSERT_EQ(r->sweep.back().faceMarkers.size(), r->faceMarkerNames.size());
+  int compared = 0, outside = 0;
+  double largestDifference = 0.0;
+  for (int f = 0; f < static_cast<int>(all.rows()); ++f) {
+    const Eigen::RowVectorXd d = setWeights.row(f) - all.row(f);
+    if (!d.allFinite()) continue;
     ++compared;
-    EXPECT_NEAR(animation->errorAt(f), none[f], 1e-12 * (1 + none[f])) << "frame " << f;
-    differ += std::abs(bounded[f] - none[f]) > 1e-9 * (1 + none[f]);
+    const double error = d.array().square().mean();
+    // Two solves written differently round differently: 3e-10 apart at most here.
+    const double difference = std::abs(animation->errorAt(f) - error) / (1 + error);
+    largestDifference = std::max(largestDifference, difference);
+    EXPECT_LT(difference, 1e-8) << "frame " << f;
+    // A weight outside [0, 1]: a bounded solve could not have given these weights.
+    outside += (setWeights.row(f).array() < 0.0).any() || (setWeights.row(f).array() > 1.0).any();
   }
   EXPECT_GT(compared, 100);
-  EXPECT_GT(differ, 0) << "the modes agree on this take, so the test proves nothing";
+  EXPECT_GT(outside, 0) << "no weight of the set leaves [0, 1], so the test proves nothing";
+  std::printf("%d frames, %d with weights outside [0, 1], largest relative error difference %.3g\n",
+              compared, outside, largestDifference);
 }
 
 // Rendering drift is caught against committed pictures: the head of the demo's first actor
