@@ -16,6 +16,7 @@
 #include "demo/demo_study.h"
 #include "demo/detail/capture.h"
 #include "demo/detail/capture_settings.h"
+#include "same_bits.h"
 
 using namespace markerlab;
 
@@ -27,11 +28,7 @@ const DemoStudy& demo() {
   return d;
 }
 
-template <typename Matrix>
-bool sameBits(const Matrix& a, const Matrix& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(typename Matrix::Scalar) * a.size()) == 0;
-}
+using markerlab::test::sameBits;
 
 bool sameTake(const Take& a, const Take& b) {
   return a.source == b.source && a.markerNames == b.markerNames && a.rateHz == b.rateHz &&

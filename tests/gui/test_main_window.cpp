@@ -11,10 +11,13 @@
 #include <QMouseEvent>
 #include <QSignalSpy>
 #include <QTest>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
+#include <limits>
 
 #include "demo/demo_study.h"
 #include "gui/animation_view.h"
@@ -28,6 +31,8 @@
 #include "io/layout_io.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
+#include "plain_weight_solve.h"
+#include "temp_folder.h"
 
 extern bool markerlabHaveDisplay;
 
@@ -41,9 +46,10 @@ bool waitFor(QSignalSpy& spy, int ms) {
   return spy.count() > 0 || spy.wait(ms);
 }
 
-class MainWindowTest : public ::testing::Test {
+class MainWindowTest : public markerlab::test::TempFolderTest {
  protected:
   void SetUp() override {
+    TempFolderTest::SetUp();
     if (!markerlabHaveDisplay) GTEST_SKIP() << "no X display: run the GUI tests under xvfb-run";
     window_ = std::make_unique<MainWindow>();
     window_->resize(1400, 900);
@@ -69,12 +75,11 @@ class MainWindowTest : public ::testing::Test {
     QTest::qWait(100);
     return window_->headView()->frame().convertToFormat(QImage::Format_RGB32);
   }
+  // A fresh folder in the test's own.
   QString tempDir(const QString& what) {
-    const QString dir = QDir::tempPath() + "/markerlab_gui_" + what + "_" +
-                        QString::number(QCoreApplication::applicationPid());
-    QDir(dir).removeRecursively();
-    QDir().mkpath(dir);
-    return dir;
+    const std::filesystem::path dir = dir_ / what.toStdString();
+    std::filesystem::create_directories(dir);
+    return QString::fromStdString(dir.string());
   }
   std::unique_ptr<MainWindow> window_;
 };
@@ -213,9 +218,7 @@ TEST_F(MainWindowTest, CancelStopsWithinASecondAndKeepsEarlierResults) {
 
 TEST_F(MainWindowTest, ExportsReadBack) {
   analyse(5);
-  const QString dir = QDir::tempPath() + "/markerlab_gui_exports_" +
-                      QString::number(QCoreApplication::applicationPid());
-  QDir().mkpath(dir);
+  const QString dir = tempDir("exports");
   window_->exportSelectionLayout(dir + "/selection.layout.json");
   const Layout layout = readLayout((dir + "/selection.layout.json").toStdString());
   auto r = window_->result(window_->currentActor());
@@ -248,7 +251,6 @@ TEST_F(MainWindowTest, ExportsReadBack) {
   QFile csv(dir + "/curve.csv");
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
   EXPECT_TRUE(csv.readLine().startsWith("actor,k,markers,mse"));
-  QDir(dir).removeRecursively();
 }
 
 TEST_F(MainWindowTest, AnimationMorphsBothHeadsAndFindsTheWorstFrame) {
@@ -303,7 +305,6 @@ TEST_F(MainWindowTest, SavedResultsOpenAgainWithoutRerunning) {
   other.selectK(r->sweep.front().k);
   ASSERT_TRUE(waitFor(ready, 20000));
   EXPECT_GT(other.animation()->errorAt(other.animation()->worstFrame()), 0.0);
-  QDir(dir).removeRecursively();
 }
 
 TEST_F(MainWindowTest, ResultsWhoseStudyIsGoneAreRefusedAndTheStudyStays) {
@@ -324,7 +325,6 @@ TEST_F(MainWindowTest, ResultsWhoseStudyIsGoneAreRefusedAndTheStudyStays) {
   EXPECT_EQ(window_->study()->study.actors.size(), 3u);
   EXPECT_TRUE(window_->result("Ada"));  // the results shown before stay too
   EXPECT_FALSE(window_->busy());
-  QDir(dir).removeRecursively();
 }
 
 TEST_F(MainWindowTest, HoveringAMarkerShowsItsNameMirrorAndFrequency) {
@@ -366,28 +366,33 @@ TEST_F(MainWindowTest, TheAnimationSolvesWithTheRunsSolver) {
   QSignalSpy ready(animation, &AnimationView::setWeightsReady);
   window_->selectK(r->sweep.front().k);
   ASSERT_TRUE(waitFor(ready, 20000));
-  // An independent solve of the same frames in each mode.
-  const Eigen::MatrixXd& all = r->referenceWeights[0];
-  auto errorsWith = [&](SolverMode mode) {
-    const WeightSolver solver(r->basis->shapesMm, mode);
-    const Eigen::MatrixXd w = solveTakeWeights(solver, r->displacementsMm[0], r->frameUsed[0], set);
-    std::vector<double> e(all.rows(), std::nan(""));
-    for (int f = 0; f < all.rows(); ++f)
-      if ((w.row(f) - all.row(f)).allFinite())
-        e[f] = (w.row(f) - all.row(f)).array().square().mean();
-    return e;
-  };
-  const std::vector<double> none = errorsWith(SolverMode::Unconstrained),
-                            bounded = errorsWith(SolverMode::Bounded);
-  int compared = 0, differ = 0;
-  for (int f = 0; f < static_cast<int>(none.size()); ++f) {
-    if (!std::isfinite(none[f])) continue;
+  // The set's and the complete set's weights solved in the test (plain least squares on the
+  // normal equations, plain_weight_solve.h), and the view's per-frame error from them.
+  const double unbounded = std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd setWeights = test::plainTakeWeights(
+      r->basis->shapesMm, r->displacementsMm[0], r->frameUsed[0], set, -unbounded, unbounded);
+  const Eigen::MatrixXd all = test::plainTakeWeights(
+      r->basis->shapesMm, r->displacementsMm[0], r->frameUsed[0],
+      r->sweep.back().faceMarkers, -unbounded, unbounded);
+  ASSERT_EQ(r->sweep.back().faceMarkers.size(), r->faceMarkerNames.size());
+  int compared = 0, outside = 0;
+  double largestDifference = 0.0;
+  for (int f = 0; f < static_cast<int>(all.rows()); ++f) {
+    const Eigen::RowVectorXd d = setWeights.row(f) - all.row(f);
+    if (!d.allFinite()) continue;
     ++compared;
-    EXPECT_NEAR(animation->errorAt(f), none[f], 1e-12 * (1 + none[f])) << "frame " << f;
-    differ += std::abs(bounded[f] - none[f]) > 1e-9 * (1 + none[f]);
+    const double error = d.array().square().mean();
+    // Two solves written differently round differently: 3e-10 apart at most here.
+    const double difference = std::abs(animation->errorAt(f) - error) / (1 + error);
+    largestDifference = std::max(largestDifference, difference);
+    EXPECT_LT(difference, 1e-8) << "frame " << f;
+    // A weight outside [0, 1]: a bounded solve could not have given these weights.
+    outside += (setWeights.row(f).array() < 0.0).any() || (setWeights.row(f).array() > 1.0).any();
   }
   EXPECT_GT(compared, 100);
-  EXPECT_GT(differ, 0) << "the modes agree on this take, so the test proves nothing";
+  EXPECT_GT(outside, 0) << "no weight of the set leaves [0, 1], so the test proves nothing";
+  std::printf("%d frames, %d with weights outside [0, 1], largest relative error difference %.3g\n",
+              compared, outside, largestDifference);
 }
 
 // Rendering drift is caught against committed pictures: the head of the demo's first actor
@@ -419,7 +424,6 @@ TEST_F(MainWindowTest, HeadAndChartMatchTheirBaselines) {
                  150);
   const QString chart = markerlab::test::compareWithBaseline(QImage(dir + "/chart.png"), "chart");
   EXPECT_TRUE(chart.isEmpty()) << chart.toStdString();
-  QDir(dir).removeRecursively();
 }
 
 TEST(ImageCompare, MeasuresTheDifferenceOfEveryChannel) {
