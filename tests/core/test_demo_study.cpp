@@ -23,7 +23,7 @@ using namespace markerlab;
 namespace {
 
 // One study for the tests that only look; generating it takes a fraction of a second.
-const DemoStudy& demo() {
+const DemoStudy& sharedDemo() {
   static const DemoStudy d = makeDemoStudyWithTruth();
   return d;
 }
@@ -110,7 +110,7 @@ double rotationAngleDeg(const Eigen::Matrix3d& r) {
 }  // namespace
 
 TEST(DemoStudy, SameSeedGivesTheSameStudyBitForBit) {
-  const Study& a = demo().study;
+  const Study& a = sharedDemo().study;
   const Study b = makeDemoStudy(DemoOptions{2026});
   ASSERT_EQ(a.actors.size(), b.actors.size());
   EXPECT_EQ(a.source, b.source);
@@ -119,7 +119,7 @@ TEST(DemoStudy, SameSeedGivesTheSameStudyBitForBit) {
 }
 
 TEST(DemoStudy, AnotherSeedGivesOtherTakes) {
-  const Study& a = demo().study;
+  const Study& a = sharedDemo().study;
   const Study b = makeDemoStudy(DemoOptions{1});
   ASSERT_EQ(a.actors.size(), b.actors.size());
   for (std::size_t i = 0; i < a.actors.size(); ++i) {
@@ -142,7 +142,7 @@ TEST(DemoStudy, DefaultStudyHasItsKnownFingerprint) {
         hash = (hash ^ ((bits >> (8 * byte)) & 0xFF)) * 0x100000001b3ULL;
     }
   };
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     add(actor.scans->neutral.data(), actor.scans->neutral.size());
     for (const auto& shape : actor.scans->shapes) add(shape.data(), shape.size());
     add(actor.basisTake->positionsMm.data(), actor.basisTake->positionsMm.size());
@@ -153,7 +153,7 @@ TEST(DemoStudy, DefaultStudyHasItsKnownFingerprint) {
 }
 
 TEST(DemoStudy, EveryActorPassesValidation) {
-  const Study& study = demo().study;
+  const Study& study = sharedDemo().study;
   EXPECT_EQ(study.source, "demo/demo.study.json");
   ASSERT_EQ(study.actors.size(), 3u);
   std::set<std::string> names;
@@ -180,7 +180,7 @@ TEST(DemoStudy, EveryActorPassesValidation) {
 }
 
 TEST(DemoStudy, HeadIsAClosedMirrorSymmetricMesh) {
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     SCOPED_TRACE(actor.name);
     const Scans& scans = *actor.scans;
     EXPECT_GE(scans.vertexCount(), 3000);
@@ -228,7 +228,7 @@ TEST(DemoStudy, HeadIsAClosedMirrorSymmetricMesh) {
 }
 
 TEST(DemoStudy, LayoutIsSymmetricWithPairsOnMirrorVertices) {
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     SCOPED_TRACE(actor.name);
     const Layout& layout = actor.layout;
     const Scans& scans = *actor.scans;
@@ -262,7 +262,7 @@ TEST(DemoStudy, LayoutIsSymmetricWithPairsOnMirrorVertices) {
 }
 
 TEST(DemoStudy, MarkersSitOnNeighbouringVerticesFromActorToActor) {
-  const auto& actors = demo().study.actors;
+  const auto& actors = sharedDemo().study.actors;
   for (std::size_t i = 1; i < actors.size(); ++i) {
     ASSERT_EQ(actors[i].layout.markers.size(), actors[0].layout.markers.size());
     int moved = 0;
@@ -280,7 +280,7 @@ TEST(DemoStudy, MarkersSitOnNeighbouringVerticesFromActorToActor) {
 }
 
 TEST(DemoStudy, LeftAndRightShapesAreExactMirrorImages) {
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     SCOPED_TRACE(actor.name);
     const Scans& scans = *actor.scans;
     const std::vector<int> mirror = mirrorVertices(scans);
@@ -298,7 +298,7 @@ TEST(DemoStudy, LeftAndRightShapesAreExactMirrorImages) {
 }
 
 TEST(DemoStudy, HeadMarkersAndSkullStayRigidInEveryShape) {
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     SCOPED_TRACE(actor.name);
     const Scans& scans = *actor.scans;
     double headFrontY = 0.0;
@@ -323,7 +323,7 @@ TEST(DemoStudy, HeadMarkersAndSkullStayRigidInEveryShape) {
 }
 
 TEST(DemoStudy, ShapesMoveTheFaceLikeARealFaceAndAreIndependentAtTheMarkers) {
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     SCOPED_TRACE(actor.name);
     const Scans& scans = *actor.scans;
     const std::vector<int> face = actor.layout.faceMarkers();
@@ -353,10 +353,10 @@ TEST(DemoStudy, ShapesMoveTheFaceLikeARealFaceAndAreIndependentAtTheMarkers) {
 }
 
 TEST(DemoStudy, BasisFramesHoldEachShapeAtFullWeight) {
-  for (std::size_t a = 0; a < demo().study.actors.size(); ++a) {
-    const Actor& actor = demo().study.actors[a];
+  for (std::size_t a = 0; a < sharedDemo().study.actors.size(); ++a) {
+    const Actor& actor = sharedDemo().study.actors[a];
     SCOPED_TRACE(actor.name);
-    const WeightTable& w = demo().truth[a].calibration.weights;
+    const WeightTable& w = sharedDemo().truth[a].calibration.weights;
     const int shapeCount = static_cast<int>(actor.scans->shapeNames.size());
     ASSERT_EQ(w.shapeNames, actor.scans->shapeNames);
     ASSERT_EQ(w.values.rows(), actor.basisTake->frameCount());
@@ -382,7 +382,7 @@ TEST(DemoStudy, BasisFramesHoldEachShapeAtFullWeight) {
 }
 
 TEST(DemoStudy, PerformanceIsSparseSmoothAndPlaysEveryShape) {
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     SCOPED_TRACE(actor.name);
     const WeightTable& w = *actor.truth[0];
     ASSERT_EQ(w.shapeNames, actor.scans->shapeNames);
@@ -405,12 +405,12 @@ TEST(DemoStudy, PerformanceIsSparseSmoothAndPlaysEveryShape) {
     for (int s = 0; s < w.values.cols(); ++s)
       EXPECT_GE(w.values.col(s).maxCoeff(), 0.3) << w.shapeNames[s] << " is played";
   }
-  const auto& actors = demo().study.actors;
+  const auto& actors = sharedDemo().study.actors;
   EXPECT_FALSE(sameWeights(*actors[0].truth[0], *actors[1].truth[0]));
 }
 
 TEST(DemoStudy, HeadMovesSmoothlyWithinAFewDegreesAndMillimetres) {
-  const auto& d = demo();
+  const auto& d = sharedDemo();
   std::set<std::tuple<double, double, double>> placements;
   for (std::size_t a = 0; a < d.study.actors.size(); ++a) {
     SCOPED_TRACE(d.study.actors[a].name);
@@ -449,7 +449,7 @@ TEST(DemoStudy, HeadMovesSmoothlyWithinAFewDegreesAndMillimetres) {
 // Undoing the known head pose of a captured frame gives the morph of the scans with the
 // true weights, up to the 0.2 mm noise.
 TEST(DemoStudy, CaptureIsTheMorphWithTheTrueWeightsPlusNoise) {
-  const auto& d = demo();
+  const auto& d = sharedDemo();
   for (std::size_t a = 0; a < d.study.actors.size(); ++a) {
     const Actor& actor = d.study.actors[a];
     SCOPED_TRACE(actor.name);
@@ -500,7 +500,7 @@ TEST(DemoStudy, CaptureIsTheMorphWithTheTrueWeightsPlusNoise) {
 }
 
 TEST(DemoStudy, GapsAreShortOcclusionsOfFaceMarkersAwayFromTheBasisFrames) {
-  for (const auto& actor : demo().study.actors) {
+  for (const auto& actor : sharedDemo().study.actors) {
     SCOPED_TRACE(actor.name);
     for (const Take* take : {&actor.takes[0], &*actor.basisTake}) {
       SCOPED_TRACE(take->source);
@@ -543,7 +543,7 @@ TEST(DemoStudy, GapsAreShortOcclusionsOfFaceMarkersAwayFromTheBasisFrames) {
 }
 
 TEST(DemoStudy, TakesListMarkersInOtherOrdersThanTheLayout) {
-  const auto& actors = demo().study.actors;
+  const auto& actors = sharedDemo().study.actors;
   std::vector<std::string> layoutOrder;
   for (const auto& m : actors[0].layout.markers) layoutOrder.push_back(m.name);
   EXPECT_EQ(actors[0].takes[0].markerNames, layoutOrder);
@@ -558,7 +558,7 @@ TEST(DemoStudy, TakesListMarkersInOtherOrdersThanTheLayout) {
 }
 
 TEST(DemoStudy, MarkerPositionsRejectWhatTheyCannotPlace) {
-  const Actor& actor = demo().study.actors[0];
+  const Actor& actor = sharedDemo().study.actors[0];
   const Eigen::VectorXd tooFew = Eigen::VectorXd::Zero(3);
   EXPECT_THROW(demoMarkerPositionsMm(*actor.scans, actor.layout, tooFew, HeadPose{}), InputError);
   Layout layout = actor.layout;

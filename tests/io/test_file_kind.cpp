@@ -16,7 +16,7 @@
 #include "io/study_io.h"
 #include "io/take_io.h"
 #include "io/take_reader.h"
-#include "io/temp_folder.h"
+#include "temp_folder.h"
 #include "io/trc_take.h"
 #include "same_bits.h"
 
