@@ -58,7 +58,8 @@ class Search {
   // The best candidate and its error: ranked by the screening error where there is one, the
   // best few of them judged by the error. Ties go to the first candidate.
   std::pair<std::size_t, double> best(const std::vector<Units>& candidates) {
-    if (!screen_ || static_cast<int>(candidates.size()) <= options_.verifyTop) {
+    if (!screen_ || static_cast<int>(candidates.size()) <= options_.verifyTop ||
+        markersOf(candidates.front(), sizes_) < options_.screenFromMarkers) {
       const std::vector<double> e = errors(candidates);
       const std::size_t b = lowest(e);
       return {b, e[b]};
@@ -106,8 +107,9 @@ class Search {
         if (set.size() > 1)
           for (int u : set) removed.push_back(without(set, u));
         for (int v : outside) added.push_back(with(set, v));
-        const std::vector<double> removedError = errors(removed, true);
-        const std::vector<double> addedError = errors(added, true);
+        const bool screening = markersOf(set, sizes_) >= options_.screenFromMarkers;
+        const std::vector<double> removedError = errors(removed, screening);
+        const std::vector<double> addedError = errors(added, screening);
         std::vector<int> byRemoval(removed.size()), byAddition(added.size());
         std::iota(byRemoval.begin(), byRemoval.end(), 0);
         std::iota(byAddition.begin(), byAddition.end(), 0);

@@ -18,7 +18,10 @@ struct GreedyOptions {
   int forwardUnits = 6;        // forward selection up to this many units (0: none)
   // With a cheaper screening error: at each step the candidates are ranked by it and only the
   // best `verifyTop` are judged by the error itself, which alone decides.
-  int verifyTop = 3;
+  int verifyTop = 4;
+  // The screen ranks only sets of at least this many markers: a smaller set's unconstrained
+  // solve is underdetermined and ranks badly, so those candidates are all judged exactly.
+  int screenFromMarkers = 0;
 };
 
 // The error of a set of units (ascending unit indices, never empty). Called from several

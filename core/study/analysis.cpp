@@ -491,6 +491,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     screenEvaluator.emplace(*screenSolver, out.displacementsMm, out.frameUsed, screenReference);
   }
   detail::SetJudge judge;
+  if (weights) judge.shapes = evaluator->shapeCount();
   if (screenEvaluator)
     judge.screen = [&](const std::vector<int>& markers, const FrameSelection* frames) {
       return screenEvaluator->evaluate(markers, frames);

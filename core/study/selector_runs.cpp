@@ -45,6 +45,7 @@ std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& 
                                    const AnalysisParameters& parameters, const Progress* progress) {
   GreedyOptions options = parameters.greedyOptions;
   options.threads = parameters.pfa.threads;
+  options.screenFromMarkers = (judge.shapes + 2) / 3;
   const UnitSetError error = [&](const std::vector<int>& set) {
     return judge.judge(units.faceMarkersOf(set), screen).mse();
   };

@@ -112,6 +112,27 @@ TEST(Greedy, MatchesExhaustiveSearchMostlyAndNeverLosesToPlainElimination) {
   EXPECT_GE(optimal, cases * 9 / 10) << optimal << " of " << cases;
 }
 
+TEST(Greedy, AMisleadingScreenNeverMakesACountWorseThanPlainElimination) {
+  // The screen ranks candidates by the error times up to +-50 % noise (a hash of the set): the
+  // error alone must decide, and the reported errors must be the error's own.
+  const Problem p = makeProblem(10, 5);
+  const UnitSetError error = [&](const std::vector<int>& set) { return p.error(set); };
+  const UnitSetError screen = [&](const std::vector<int>& set) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (int u : set) h = (h ^ static_cast<std::uint64_t>(u)) * 1099511628211ULL;
+    return p.error(set) * (0.5 + static_cast<double>(h % 1000) / 1000.0);
+  };
+  GreedyOptions options;
+  options.verifyTop = 2;
+  const GreedyPath path = greedySelection(p.sizes, error, options, nullptr, 0.0, 1.0, &screen);
+  EXPECT_GT(path.screenEvaluations, 0);
+  for (int c = 1; c < 10; ++c) {
+    EXPECT_DOUBLE_EQ(path.chosenError[c], p.error(path.chosen[c]));
+    EXPECT_DOUBLE_EQ(path.eliminatedError[c], p.error(path.eliminated[c]));
+    EXPECT_LE(path.chosenError[c], path.eliminatedError[c]);
+  }
+}
+
 TEST(Greedy, OutputDoesNotDependOnTheThreadCount) {
   const Problem p = makeProblem(10, 99);
   const UnitSetError error = [&](const std::vector<int>& set) { return p.error(set); };

@@ -13,6 +13,7 @@ namespace markerlab::detail {
 struct SetJudge {
   std::function<SetError(const std::vector<int>& faceMarkers, const FrameSelection* frames)> judge;
   bool weights = true;  // weight MSE with per-shape RMSE, else reconstruction mm
+  int shapes = 0;       // weights per frame (0 for reconstruction)
   // A cheaper error that ranks the greedy search's candidates (empty: `judge` ranks them):
   // the unconstrained solve against the complete set's unconstrained weights.
   std::function<SetError(const std::vector<int>& faceMarkers, const FrameSelection* frames)> screen;

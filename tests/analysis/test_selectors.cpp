@@ -1,0 +1,143 @@
+// The selectors beside PFA on the virtual actors (issue 11's targets), with the tool's
+// default settings but 40 PFA restarts: greedy below PFA and below the random band's 10th
+// percentile, its error at 35 markers in sample and held out, and the per-shape errors that
+// make up each set's MSE.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/study/analysis.h"
+#include "io/study_io.h"
+#include "test_data.h"
+
+using namespace markerlab;
+
+namespace {
+
+const Study& virtualStudy(const std::filesystem::path& data) {
+  static const Study study = readStudy(data / "virtual-actors" / "virtual.study.json");
+  return study;
+}
+
+const StudyAnalysis& selectorAnalysis(const std::filesystem::path& data) {
+  static const StudyAnalysis analysis = [&] {
+    AnalysisParameters p = AnalysisParameters::toolDefaults();
+    p.pfa.restarts = 40;
+    return analyzeStudy(virtualStudy(data), p);
+  }();
+  return analysis;
+}
+
+// The set of a selector with exactly `count` face markers, if it has one.
+const SelectedSet* withCount(const ActorAnalysis& a, const std::string& selector, int count) {
+  const std::vector<SelectedSet>* sets = a.selection(selector);
+  if (!sets) return nullptr;
+  const SelectedSet* best = nullptr;
+  for (const SelectedSet& s : *sets)
+    if (static_cast<int>(s.faceMarkers.size()) == count && (!best || s.error < best->error))
+      best = &s;
+  return best;
+}
+
+}  // namespace
+
+TEST(Selectors, GreedyIsBelowPfaAndTheRandomBandAtEveryCount) {
+  MARKERLAB_REQUIRE_DATA(data);
+  for (const ActorAnalysis& a : selectorAnalysis(data).actors) {
+    const std::vector<SelectedSet>* greedy = a.selection("greedy");
+    ASSERT_NE(greedy, nullptr) << a.name;
+    int compared = 0;
+    for (const SelectedSet& g : *greedy) {
+      const int count = static_cast<int>(g.faceMarkers.size());
+      if (const SelectedSet* pfa = withCount(a, "pfa", count)) {
+        EXPECT_LE(g.error, pfa->error * 1.02) << a.name << " at " << count << " markers";
+        ++compared;
+      }
+      // The band is estimated on every n-th frame (AnalysisParameters::randomFrames), greedy's
+      // error on all of them: where the 10th percentile is below 1e-4 (an RMSE of a hundredth
+      // of an expression, near the complete set) that sampling difference exceeds 2 %.
+      for (const RandomBandPoint& r : a.randomBand)
+        if (r.count == count && r.p10 >= 1e-4) {
+          EXPECT_LE(g.error, r.p10 * 1.02) << a.name << " at " << count << " markers";
+          EXPECT_LE(r.p10, r.median);
+          EXPECT_LE(r.median, r.p90);
+          EXPECT_EQ(r.draws, 100);
+          ++compared;
+        }
+    }
+    EXPECT_GT(compared, 30) << a.name;
+  }
+}
+
+TEST(Selectors, GreedyAt35MarkersMeetsTheTargetInSampleAndHeldOut) {
+  MARKERLAB_REQUIRE_DATA(data);
+  for (const ActorAnalysis& a : selectorAnalysis(data).actors) {
+    // 35 markers, or the nearest count the greedy path has (it removes 1 or 2 at a time).
+    const SelectedSet* at35 = withCount(a, "greedy", 35);
+    if (!at35) at35 = withCount(a, "greedy", 36);
+    ASSERT_NE(at35, nullptr) << a.name;
+    EXPECT_LE(at35->error, 0.002) << a.name;
+    ASSERT_TRUE(at35->errorHeldout) << a.name;
+    EXPECT_LE(*at35->errorHeldout, 0.003) << a.name;
+  }
+}
+
+TEST(Selectors, SquaredShapeErrorsAverageToTheSetsMse) {
+  MARKERLAB_REQUIRE_DATA(data);
+  for (const ActorAnalysis& a : selectorAnalysis(data).actors)
+    for (const auto& [selector, sets] : a.selections)
+      for (const SelectedSet& s : sets) {
+        ASSERT_EQ(s.shapeRmse.size(), a.basis->shapeNames.size());
+        double mean = 0.0;
+        for (double r : s.shapeRmse) mean += r * r;
+        mean /= static_cast<double>(s.shapeRmse.size());
+        EXPECT_NEAR(mean, s.error, 1e-12 + 1e-9 * s.error) << a.name << " " << selector;
+      }
+}
+
+TEST(Selectors, TheBestSetIsTheFewestMarkersUnderTheHeldOutRmseLimit) {
+  MARKERLAB_REQUIRE_DATA(data);
+  for (const ActorAnalysis& a : selectorAnalysis(data).actors) {
+    ASSERT_TRUE(a.recommended) << a.name;
+    const Recommendation& r = *a.recommended;
+    EXPECT_EQ(r.rule, "rmse");
+    ASSERT_TRUE(r.thresholdMet) << a.name;
+    ASSERT_TRUE(r.set.errorHeldout);
+    EXPECT_LE(std::sqrt(*r.set.errorHeldout), 0.05);
+    // No set of any selector with fewer markers meets the limit held out.
+    for (const auto& [selector, sets] : a.selections)
+      for (const SelectedSet& s : sets)
+        if (s.errorHeldout && std::sqrt(*s.errorHeldout) <= 0.05) {
+          EXPECT_GE(s.faceMarkers.size(), r.set.faceMarkers.size()) << a.name << " " << selector;
+        }
+  }
+}
+
+TEST(Selectors, OutputDoesNotDependOnTheThreadCount) {
+  MARKERLAB_REQUIRE_DATA(data);
+  AnalysisParameters p = AnalysisParameters::toolDefaults();
+  p.pfa.restarts = 10;
+  p.pfa.kMax = 12;
+  p.randomDraws = 10;
+  p.screenFrames = 60;
+  p.pfa.threads = 1;
+  const ActorAnalysis one = analyzeActor(virtualStudy(data).actors.at(1), p);
+  p.pfa.threads = 3;
+  const ActorAnalysis three = analyzeActor(virtualStudy(data).actors.at(1), p);
+  ASSERT_EQ(one.selections.size(), three.selections.size());
+  for (std::size_t i = 0; i < one.selections.size(); ++i) {
+    const auto& x = one.selections[i].second;
+    const auto& y = three.selections[i].second;
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t s = 0; s < x.size(); ++s) {
+      EXPECT_EQ(x[s].faceMarkers, y[s].faceMarkers);
+      EXPECT_EQ(x[s].error, y[s].error);
+      EXPECT_EQ(x[s].errorHeldout, y[s].errorHeldout);
+    }
+  }
+  ASSERT_EQ(one.randomBand.size(), three.randomBand.size());
+  for (std::size_t i = 0; i < one.randomBand.size(); ++i)
+    EXPECT_EQ(one.randomBand[i].median, three.randomBand[i].median);
+}
