@@ -133,6 +133,7 @@ AnalysisParameters parseParameters(std::vector<std::string>& args) {
   if (auto v = takeOption(args, "--best-rmse"))
     p.bestRule.rmse = parseNumber("--best-rmse", *v, 0.0, 1e30);
   if (takeFlag(args, "--absolute-rows")) p.pfa.absoluteRows = true;
+  if (takeFlag(args, "--sweep-to-k-max")) p.pfa.stopWhenComplete = false;
   if (auto v = takeOption(args, "--selectors")) {
     // PFA always runs: it is the reproduction, and `sweep` is its curve.
     p.greedy = false;

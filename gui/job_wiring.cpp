@@ -12,6 +12,7 @@
 #include "gui/curve_model.h"
 #include "gui/main_window.h"
 #include "gui/recent_files.h"
+#include "io/file_kind.h"
 
 namespace markerlab::gui {
 
@@ -143,10 +144,10 @@ void MainWindow::openResults(const QString& path) {
 }
 
 bool MainWindow::isResultsFile(const QString& path) {
-  // The format name sits in the first lines of every file MarkerLab writes.
-  QFile file(path);
-  if (!file.open(QIODevice::ReadOnly)) return QFileInfo(path).fileName().endsWith("results.json");
-  return file.read(4096).contains("\"markerlab-results\"");
+  // By content, as the CLI's `info` decides (io/file_kind); a file that cannot be read is
+  // judged by its name, and opening it then reports why it cannot be read.
+  if (!QFileInfo(path).isReadable()) return QFileInfo(path).fileName().endsWith("results.json");
+  return fileKindOf(path.toStdString()) == FileKind::Results;
 }
 
 void MainWindow::openFile(const QString& path) {

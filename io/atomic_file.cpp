@@ -18,8 +18,12 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
     throw FileError(path, "", "cannot write: folder " + folder.string() + " does not exist");
   // A unique name per call so that two writers of the same target never share a temp file.
   std::random_device rd;
-  const fs::path temp =
-      folder / ("." + path.filename().string() + ".tmp" + std::to_string(rd() & 0xFFFFFF));
+  // Appended piece by piece: GCC 12's -Wrestrict misreads "literal" + std::string&& at -O3.
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp";
+  name += std::to_string(rd() & 0xFFFFFF);
+  const fs::path temp = folder / name;
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     if (!out)

@@ -144,6 +144,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
   par["basis_window"] = p.basisWindow.fixed ? Json(p.basisWindow.fixedHalfWidth) : Json("hold");
   par["hold_tolerance_mm"] = p.basisWindow.holdToleranceMm;
   par["absolute_rows"] = p.pfa.absoluteRows;
+  if (!p.pfa.stopWhenComplete) par["stop_when_complete"] = false;
   par["best_rule"] = toString(p.bestRule.kind);
   if (p.bestRule.kind == BestSetRuleKind::Threshold)
     par["best_threshold"] = p.bestRule.threshold;
@@ -361,6 +362,9 @@ AnalysisParameters readParameters(const Json& j, const fs::path& path) {
       throw FileError(path, place + ".absolute_rows", "expected true or false");
     p.pfa.absoluteRows = par["absolute_rows"].get<bool>();
   }
+  if (par.contains("stop_when_complete"))
+    p.pfa.stopWhenComplete =
+        par["stop_when_complete"].is_boolean() && par["stop_when_complete"].get<bool>();
   if (par.contains("best_threshold"))
     p.bestRule.threshold = numberOrNull(par, "best_threshold", path, place);
   if (par.contains("knee_error_weight"))

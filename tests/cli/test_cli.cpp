@@ -70,7 +70,7 @@ TEST_F(Cli, LayoutMarkerMissingFromATakeNamesMarkerAndTake) {
   csv += "\n";
   for (int f = 0; f < 5; ++f) {
     csv += std::to_string(f);
-    for (int c = 0; c < 15; ++c) csv += "," + std::to_string(c * 10 + f);
+    for (int c = 0; c < 15; ++c) csv += ',' + std::to_string(c * 10 + f);
     csv += "\n";
   }
   write("take.csv", csv);
@@ -94,7 +94,7 @@ TEST_F(Cli, FailedAnalysisKeepsTheEarlierResultsEvenWithForce) {
   csv += "\n";
   for (int f = 0; f < 5; ++f) {
     csv += std::to_string(f) + ",NaN,NaN,NaN";  // H1 missing throughout
-    for (int c = 3; c < 18; ++c) csv += "," + std::to_string(c * 10 + f);
+    for (int c = 3; c < 18; ++c) csv += ',' + std::to_string(c * 10 + f);
     csv += "\n";
   }
   write("take.csv", csv);

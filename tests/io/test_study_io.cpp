@@ -45,9 +45,9 @@ class StudyFiles : public test::TempFolderTest {
     for (int f = 0; f < 10; ++f) {
       csv += std::to_string(f);
       for (const auto& h : head)
-        for (double v : h) csv += "," + std::to_string(v);
+        for (double v : h) csv += ',' + std::to_string(v);
       for (int m = 0; m < 3; ++m)
-        for (int a = 0; a < 3; ++a) csv += "," + std::to_string(10.0 * m + a + 0.5 * f * (m == a));
+        for (int a = 0; a < 3; ++a) csv += ',' + std::to_string(10.0 * m + a + 0.5 * f * (m == a));
       csv += "\n";
     }
     write("calibration.csv", csv);

@@ -76,7 +76,7 @@ void expectEqualTakes(const Take& expected, const Take& actual, bool floatRounde
 Take synthetic(int markers, int frames, double rate = 120.0) {
   Take t;
   t.rateHz = rate;
-  for (int m = 0; m < markers; ++m) t.markerNames.push_back("M" + std::to_string(m));
+  for (int m = 0; m < markers; ++m) t.markerNames.push_back('M' + std::to_string(m));
   t.positionsMm.resize(frames, 3 * markers);
   for (int f = 0; f < frames; ++f)
     for (int m = 0; m < markers; ++m) {
