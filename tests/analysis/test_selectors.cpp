@@ -41,10 +41,17 @@ const SelectedSet* withCount(const ActorAnalysis& a, const std::string& selector
   return best;
 }
 
+void greedyAt35MeetsTheTarget(const StudyAnalysis& analysis);
+void squaredShapeErrorsAverageToTheMse(const StudyAnalysis& analysis);
+void bestSetIsTheFewestMarkersUnderTheLimit(const StudyAnalysis& analysis);
+
 }  // namespace
 
-TEST(Selectors, GreedyIsBelowPfaAndTheRandomBandAtEveryCount) {
+// One test for everything judged on the shared analysis: each test is its own process under
+// ctest, and the analysis of the three actors takes a minute.
+TEST(Selectors, OnTheVirtualActorsWithTheToolsDefaults) {
   MARKERLAB_REQUIRE_DATA(data);
+  SCOPED_TRACE("greedy below PFA and the random band at every count");
   for (const ActorAnalysis& a : selectorAnalysis(data).actors) {
     const std::vector<SelectedSet>* greedy = a.selection("greedy");
     ASSERT_NE(greedy, nullptr) << a.name;
@@ -69,11 +76,16 @@ TEST(Selectors, GreedyIsBelowPfaAndTheRandomBandAtEveryCount) {
     }
     EXPECT_GT(compared, 30) << a.name;
   }
+  greedyAt35MeetsTheTarget(selectorAnalysis(data));
+  squaredShapeErrorsAverageToTheMse(selectorAnalysis(data));
+  bestSetIsTheFewestMarkersUnderTheLimit(selectorAnalysis(data));
 }
 
-TEST(Selectors, GreedyAt35MarkersMeetsTheTargetInSampleAndHeldOut) {
-  MARKERLAB_REQUIRE_DATA(data);
-  for (const ActorAnalysis& a : selectorAnalysis(data).actors) {
+namespace {
+
+void greedyAt35MeetsTheTarget(const StudyAnalysis& analysis) {
+  SCOPED_TRACE("greedy at 35 markers in sample and held out");
+  for (const ActorAnalysis& a : analysis.actors) {
     // 35 markers, or the nearest count the greedy path has (it removes 1 or 2 at a time).
     const SelectedSet* at35 = withCount(a, "greedy", 35);
     if (!at35) at35 = withCount(a, "greedy", 36);
@@ -84,9 +96,9 @@ TEST(Selectors, GreedyAt35MarkersMeetsTheTargetInSampleAndHeldOut) {
   }
 }
 
-TEST(Selectors, SquaredShapeErrorsAverageToTheSetsMse) {
-  MARKERLAB_REQUIRE_DATA(data);
-  for (const ActorAnalysis& a : selectorAnalysis(data).actors)
+void squaredShapeErrorsAverageToTheMse(const StudyAnalysis& analysis) {
+  SCOPED_TRACE("the squares of shape_rmse average to the MSE");
+  for (const ActorAnalysis& a : analysis.actors)
     for (const auto& [selector, sets] : a.selections)
       for (const SelectedSet& s : sets) {
         ASSERT_EQ(s.shapeRmse.size(), a.basis->shapeNames.size());
@@ -97,9 +109,9 @@ TEST(Selectors, SquaredShapeErrorsAverageToTheSetsMse) {
       }
 }
 
-TEST(Selectors, TheBestSetIsTheFewestMarkersUnderTheHeldOutRmseLimit) {
-  MARKERLAB_REQUIRE_DATA(data);
-  for (const ActorAnalysis& a : selectorAnalysis(data).actors) {
+void bestSetIsTheFewestMarkersUnderTheLimit(const StudyAnalysis& analysis) {
+  SCOPED_TRACE("the best set: the fewest markers under the held-out RMSE limit");
+  for (const ActorAnalysis& a : analysis.actors) {
     ASSERT_TRUE(a.recommended) << a.name;
     const Recommendation& r = *a.recommended;
     EXPECT_EQ(r.rule, "rmse");
@@ -114,6 +126,8 @@ TEST(Selectors, TheBestSetIsTheFewestMarkersUnderTheHeldOutRmseLimit) {
         }
   }
 }
+
+}  // namespace
 
 TEST(Selectors, OutputDoesNotDependOnTheThreadCount) {
   MARKERLAB_REQUIRE_DATA(data);
