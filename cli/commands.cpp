@@ -21,6 +21,8 @@
 #include "core/util/parallel.h"
 #include "core/util/simd.h"
 #include "io/c3d_reader.h"
+#include "core/study/layout_score.h"
+#include "io/evaluation_io.h"
 #include "io/file_error.h"
 #include "io/file_kind.h"
 #include "io/json_util.h"
@@ -513,6 +515,70 @@ void extendTake(Take& take, int frames) {
 }
 
 }  // namespace
+
+int evaluateCommand(std::vector<std::string> args) {
+  std::vector<std::string> layouts;
+  while (auto v = takeOption(args, "--layout")) layouts.push_back(*v);
+  const auto outOption = takeOption(args, "--out");
+  const bool force = takeFlag(args, "--force");
+  const bool quiet = takeFlag(args, "--quiet");
+  const AnalysisParameters parameters = parseParameters(args);
+  if (args.size() != 1)
+    usageError(args.empty() ? "evaluate needs a STUDY.json" : "unexpected argument '" + args[1] + "'");
+  if (layouts.empty()) usageError("evaluate needs at least one --layout L.layout.json");
+  const fs::path studyPath = args[0];
+  if (outOption && !force && fs::exists(fs::path(*outOption) / "evaluation.json"))
+    throw FileError(fs::path(*outOption) / "evaluation.json", "",
+                    "exists already; choose another folder or pass --force");
+  std::vector<std::pair<std::string, Layout>> read;
+  for (const std::string& l : layouts) read.emplace_back(l, readLayout(l));
+  ProgressPrinter printer(quiet);
+  Progress progress([&](const ProgressStep& s) { printer(s); });
+  const Study study = readStudy(studyPath, &progress, parameters.pfa.threads);
+  std::vector<ActorAnalysis> prepared;
+  prepared.reserve(study.actors.size());
+  std::vector<ActorEvaluation> out;
+  for (const Actor& actor : study.actors) {
+    prepared.push_back(prepareActor(actor, parameters, &progress));
+    const ActorAnalysis& a = prepared.back();
+    ActorEvaluation e;
+    e.actor = &a;
+    for (const auto& [file, layout] : read) {
+      // Every face marker of the layout must be one of the actor's; its head markers are not
+      // needed (the actor's own stabilise every frame).
+      std::vector<int> set;
+      for (const LayoutMarker& m : layout.markers) {
+        if (m.role != MarkerRole::Face) continue;
+        const auto it = std::find(a.faceMarkerNames.begin(), a.faceMarkerNames.end(), m.name);
+        if (it == a.faceMarkerNames.end())
+          throw FileError(file, "markers",
+                          "face marker '" + m.name + "' is not a face marker of actor '" +
+                              actor.name + "'");
+        set.push_back(static_cast<int>(it - a.faceMarkerNames.begin()));
+      }
+      std::sort(set.begin(), set.end());
+      set.erase(std::unique(set.begin(), set.end()), set.end());
+      e.compared.push_back({file, scoreLayout(actor, a, set, parameters, &progress)});
+    }
+    out.push_back(std::move(e));
+  }
+  printer.finish();
+  std::cout << "actor       layout                              markers  weight MSE  held out"
+               "   random %\n";
+  for (const ActorEvaluation& e : out)
+    for (const ScoredLayout& s : e.compared)
+      std::cout << std::left << std::setw(12) << e.actor->name << std::setw(36)
+                << fs::path(s.layout).filename().string() << std::right << std::setw(7)
+                << s.score.set.faceMarkers.size() << std::setw(12) << std::setprecision(4)
+                << s.score.set.error << std::setw(10)
+                << (s.score.set.errorHeldout ? *s.score.set.errorHeldout : NAN) << std::setw(11)
+                << std::setprecision(3) << s.score.randomPercentile << "\n";
+  if (outOption) {
+    writeEvaluation(*outOption, out, kTool, studyPath.string(), force);
+    std::cout << "wrote " << (fs::path(*outOption) / "evaluation.json").string() << "\n";
+  }
+  return 0;
+}
 
 int benchCommand(std::vector<std::string> args) {
   const bool quiet = !takeFlag(args, "--progress");

@@ -25,6 +25,7 @@ const char* kUsage =
 Usage:
   markerlab-cli analyze STUDY.json --out DIR [options]
   markerlab-cli demo --out DIR [options]
+  markerlab-cli evaluate STUDY.json --layout L.layout.json [--layout ...] [--out DIR] [options]
   markerlab-cli info FILE
   markerlab-cli export-take TAKE [--layout LAYOUT.json] -o OUT.c3d|.trc|.csv [--force]
   markerlab-cli layout-from TAKE [--head NAME]... [-o LAYOUT.json] [--force]
@@ -35,6 +36,9 @@ analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sw
          evaluation. Writes DIR/results.json and DIR/curve.csv (and figures with --figures).
 demo     Writes the built-in demo study (three synthetic actors) under DIR/study and analyses
          it into DIR. Needs no files.
+evaluate Scores layouts as analyze scores its sets: per actor the weight MSE against the
+         complete set, held out per fold, per shape, and the share of random layouts of the
+         same size that do better. With --out, DIR/evaluation.json.
 info     Tells what a take (.c3d, .csv), scan (.obj, .ply, .off, .stl), layout (.layout.json),
          study (.study.json) or results.json holds.
 export-take  Writes a take (.c3d, .trc, .csv) as C3D, TRC or CSV (by OUT's extension),
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
     if (command == "export-take") return markerlab::cli::exportTakeCommand(args);
     if (command == "layout-from") return markerlab::cli::layoutFromCommand(args);
     if (command == "bench") return markerlab::cli::benchCommand(args);
+    if (command == "evaluate") return markerlab::cli::evaluateCommand(args);
     std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";
     return 1;
   } catch (const markerlab::Cancelled&) {

@@ -275,25 +275,13 @@ PcaInput pcaInput(std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnaly
 }
 
 // Features -> groups: three features per face marker, one group per pair or midline marker.
-FeatureGroups featureGroupsOf(const Layout& layout, detail::SelectionUnits& units) {
-  const std::vector<int> face = layout.faceMarkers();
-  const std::vector<MarkerGroup> groups = layout.faceGroups();
-  std::vector<int> facePosition(layout.markers.size(), -1);
-  for (std::size_t i = 0; i < face.size(); ++i) facePosition[face[i]] = static_cast<int>(i);
+FeatureGroups featureGroupsOf(const detail::SelectionUnits& units, int faceCount) {
   FeatureGroups featureGroups;
-  featureGroups.groupCount = static_cast<int>(groups.size());
-  featureGroups.groupOfFeature.resize(3 * face.size());
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    std::vector<int> markers;
-    for (int m : groups[g].markers) {
-      markers.push_back(facePosition[m]);
-      for (int a = 0; a < 3; ++a)
-        featureGroups.groupOfFeature[3 * facePosition[m] + a] = static_cast<int>(g);
-    }
-    std::sort(markers.begin(), markers.end());
-    units.sizes.push_back(static_cast<int>(markers.size()));
-    units.markers.push_back(std::move(markers));
-  }
+  featureGroups.groupCount = static_cast<int>(units.markers.size());
+  featureGroups.groupOfFeature.resize(3 * static_cast<std::size_t>(faceCount));
+  for (std::size_t g = 0; g < units.markers.size(); ++g)
+    for (int m : units.markers[g])
+      for (int a = 0; a < 3; ++a) featureGroups.groupOfFeature[3 * m + a] = static_cast<int>(g);
   return featureGroups;
 }
 
@@ -444,8 +432,8 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   report("PCA", 0.08);
   const PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
   out.framesUsed = static_cast<int>(input.samples.rows());
-  detail::SelectionUnits units;
-  const FeatureGroups featureGroups = featureGroupsOf(layout, units);
+  const detail::SelectionUnits units = detail::selectionUnits(layout);
+  const FeatureGroups featureGroups = featureGroupsOf(units, faceCount);
 
   out.timings.preparation = seconds(started);
   const auto pfaStarted = Clock::now();

@@ -17,6 +17,21 @@ std::vector<int> SelectionUnits::faceMarkersOf(const std::vector<int>& units) co
   return out;
 }
 
+SelectionUnits selectionUnits(const Layout& layout) {
+  const std::vector<int> face = layout.faceMarkers();
+  std::vector<int> facePosition(layout.markers.size(), -1);
+  for (std::size_t i = 0; i < face.size(); ++i) facePosition[face[i]] = static_cast<int>(i);
+  SelectionUnits units;
+  for (const MarkerGroup& g : layout.faceGroups()) {
+    std::vector<int> markers;
+    for (int m : g.markers) markers.push_back(facePosition[m]);
+    std::sort(markers.begin(), markers.end());
+    units.sizes.push_back(static_cast<int>(markers.size()));
+    units.markers.push_back(std::move(markers));
+  }
+  return units;
+}
+
 std::vector<SetError> judgeSets(const SetJudge& judge, const std::vector<std::vector<int>>& sets,
                                 const FrameSelection* frames, int threads,
                                 const Progress* progress) {

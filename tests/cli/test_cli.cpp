@@ -8,7 +8,10 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/cli_run.h"
+#include "io/results_io.h"
 #include "temp_folder.h"
 
 namespace fs = std::filesystem;
@@ -285,4 +288,48 @@ TEST_F(Cli, BenchExtendsEveryPerformanceTakeToTheFramesAsked) {
   for (const char* actor : {"Ada", "Ben", "Cleo"})
     EXPECT_NE(r.output.find(std::string("\n") + actor + " "), std::string::npos) << r.output;
   EXPECT_EQ(run("bench --frames 0").status, 1);
+}
+
+TEST_F(Cli, EvaluateGivesTheNumbersAnalyzeGaveItsSets) {
+  using namespace markerlab;
+  const fs::path out = dir_ / "demo";
+  const CliRun r = run("demo --out " + out.string() + " --restarts 5 --seed 3 --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const ResultsFile results = readResults(out / "results.json");
+  const ActorAnalysis& ada = results.analysis.actors.at(0);
+  const std::vector<SelectedSet>* greedy = ada.selection("greedy");
+  ASSERT_NE(greedy, nullptr);
+  const SelectedSet& set = greedy->at(9);
+  // The set as a layout of face markers alone (midline: evaluate needs no mirrors).
+  std::string layout = R"({"format": "markerlab-layout", "version": 1, "markers": [)";
+  for (std::size_t i = 0; i < set.faceMarkers.size(); ++i)
+    layout += std::string(i ? "," : "") + R"({"name": ")" + ada.faceMarkerNames[set.faceMarkers[i]] +
+              R"(", "role": "face"})";
+  layout += "]}";
+  write("set.layout.json", layout);
+  const fs::path evaluation = dir_ / "evaluation";
+  const CliRun e = run("evaluate " + (out / "study" / "demo.study.json").string() + " --layout " +
+                       (dir_ / "set.layout.json").string() + " --restarts 5 --seed 3 --quiet --out " +
+                       evaluation.string());
+  ASSERT_EQ(e.status, 0) << e.output;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(evaluation / "evaluation.json"));
+  EXPECT_EQ(j["format"], "markerlab-evaluation");
+  const nlohmann::json& compared = j["actors"][0]["compared"][0];
+  EXPECT_EQ(j["actors"][0]["name"], "Ada");
+  EXPECT_EQ(compared["count"], set.faceMarkers.size());
+  // The same set on the same frames with the same solver: the same bits.
+  EXPECT_EQ(compared["mse"].get<double>(), set.error);
+  for (std::size_t s = 0; s < set.shapeRmse.size(); ++s)
+    EXPECT_EQ(compared["shape_rmse"][ada.savedShapeNames[s]].get<double>(), set.shapeRmse[s]);
+  const double percentile = compared["random_percentile"].get<double>();
+  EXPECT_GE(percentile, 0.0);
+  EXPECT_LE(percentile, 100.0);
+  // A layout marker the actor does not have: exit 1, naming the marker and the file.
+  write("bad.layout.json", R"({"format": "markerlab-layout", "version": 1, "markers": [
+    {"name": "Chin", "role": "face"}, {"name": "NoSuchMarker", "role": "face"}]})");
+  const CliRun bad = run("evaluate " + (out / "study" / "demo.study.json").string() +
+                         " --layout " + (dir_ / "bad.layout.json").string() + " --quiet");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("bad.layout.json"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("'NoSuchMarker'"), std::string::npos) << bad.output;
 }

@@ -26,6 +26,9 @@ struct SelectionUnits {
   std::vector<int> faceMarkersOf(const std::vector<int>& units) const;  // ascending
 };
 
+// The layout's face markers in units, in the order of Layout::faceGroups.
+SelectionUnits selectionUnits(const Layout& layout);
+
 // Greedy sets at every unit count below the complete one, each chosen on `training` (nullptr:
 // every frame) with the search screened on `screen`; `error` and `shapeRmse` over `training`.
 std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& units,
