@@ -45,4 +45,16 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
   }
 }
 
+std::filesystem::path outputFileIn(const std::filesystem::path& folder, std::string_view name,
+                                   bool overwrite) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (!fs::is_directory(folder)) throw FileError(folder, "", "cannot create the output folder");
+  const fs::path path = folder / name;
+  if (!overwrite && fs::exists(path))
+    throw FileError(path, "", "exists already; choose another folder or pass --force");
+  return path;
+}
+
 }  // namespace markerlab

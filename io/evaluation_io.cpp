@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
-#include "io/file_error.h"
 
 namespace markerlab {
 
@@ -60,13 +59,8 @@ std::string evaluationToJson(const std::vector<ActorEvaluation>& actors, const s
 
 void writeEvaluation(const fs::path& folder, const std::vector<ActorEvaluation>& actors,
                      const std::string& tool, const std::string& study, bool overwrite) {
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (!fs::is_directory(folder)) throw FileError(folder, "", "cannot create the output folder");
-  const fs::path path = folder / "evaluation.json";
-  if (!overwrite && fs::exists(path))
-    throw FileError(path, "", "exists already; choose another folder or pass --force");
-  writeFileAtomically(path, evaluationToJson(actors, tool, study));
+  writeFileAtomically(outputFileIn(folder, "evaluation.json", overwrite),
+                      evaluationToJson(actors, tool, study));
 }
 
 }  // namespace markerlab

@@ -267,12 +267,8 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
 
 void writeResults(const fs::path& folder, const StudyAnalysis& analysis, const std::string& tool,
                   bool overwrite, const std::string& study) {
+  const fs::path results = outputFileIn(folder, "results.json", overwrite);
   std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (!fs::is_directory(folder)) throw FileError(folder, "", "cannot create the output folder");
-  const fs::path results = folder / "results.json";
-  if (!overwrite && fs::exists(results))
-    throw FileError(results, "", "exists already; choose another folder or pass --force");
   // Everything is serialised before anything is written, so a fault leaves no partial pair.
   // The study is named relative to the results folder where it can be, so that a folder
   // holding both can be moved or shared as a whole.
