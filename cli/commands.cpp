@@ -271,7 +271,16 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
   const bool figures = takeFlag(args, "--figures");
+  std::vector<std::string> compare;
+  while (auto v = takeOption(args, "--compare")) compare.push_back(*v);
   AnalysisParameters parameters = parseParameters(args);
+  for (const std::string& file : compare) {
+    LayoutToCompare layout;
+    layout.source = file;
+    for (const LayoutMarker& m : readLayout(file).markers)
+      if (m.role == MarkerRole::Face) layout.faceMarkers.push_back(m.name);
+    parameters.compare.push_back(std::move(layout));
+  }
   if (!outOption) usageError("--out DIR is required");
   if (figures) {
 #ifdef MARKERLAB_HAVE_FIGURES

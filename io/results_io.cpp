@@ -211,6 +211,18 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
       o["sweep"].push_back(std::move(e));
     }
     if (!a.selections.empty()) o["selections"] = selectionsJson(a);
+    if (!a.compared.empty()) {
+      Json compared = Json::array();
+      for (const ComparedLayout& c : a.compared) {
+        Json e;
+        e["layout"] = c.source;
+        const Json set = selectedJson(a, c.set);
+        for (auto it = set.begin(); it != set.end(); ++it) e[it.key()] = it.value();
+        if (c.randomDraws > 0) e["random_percentile"] = number(c.randomPercentile);
+        compared.push_back(std::move(e));
+      }
+      o["compared"] = std::move(compared);
+    }
     if (a.recommended) {
       o["best"] = recommendationJson(a, *a.recommended);
       if (a.best >= 0) {

@@ -10,6 +10,7 @@
 #include "core/util/error.h"
 #include "core/evaluation/set_error.h"
 #include "core/study/detail/selector_runs.h"
+#include "core/study/layout_score.h"
 #include "core/util/parallel.h"
 #include "core/selection/pca.h"
 #include "core/capture/stabilizer.h"
@@ -558,6 +559,22 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   out.best = chooseBestSet(curve, faceCount, pfaRule, &out.bestThresholdMet);
   out.bestRule = toString(pfaRule.kind);
   out.recommended = detail::recommend(out, parameters);
+  if (weights)
+    for (const LayoutToCompare& toCompare : parameters.compare) {
+      std::vector<int> set;
+      for (const std::string& name : toCompare.faceMarkers) {
+        const auto it = std::find(out.faceMarkerNames.begin(), out.faceMarkerNames.end(), name);
+        if (it == out.faceMarkerNames.end())
+          throw InputError(toCompare.source + ": face marker '" + name +
+                           "' is not a face marker of actor '" + actor.name + "'");
+        set.push_back(static_cast<int>(it - out.faceMarkerNames.begin()));
+      }
+      std::sort(set.begin(), set.end());
+      set.erase(std::unique(set.begin(), set.end()), set.end());
+      const LayoutScore score = scoreLayout(actor, out, set, parameters, progress);
+      out.compared.push_back(
+          {toCompare.source, score.set, score.randomPercentile, score.randomDraws});
+    }
   for (const auto& t : takes) out.takes.push_back(t.summary);
   report("done", 1.0);
   return out;

@@ -18,6 +18,12 @@
 
 namespace markerlab {
 
+// A layout to put on the curves beside the selectors (`analyze --compare`).
+struct LayoutToCompare {
+  std::string source;                   // its file, as given
+  std::vector<std::string> faceMarkers;  // the names of its face markers
+};
+
 struct AnalysisParameters {
   PfaOptions pfa;          // restarts, seed, threads, k range, |A| variant
   double variance = 0.98;  // PCA: the poster's 98 %
@@ -37,6 +43,8 @@ struct AnalysisParameters {
   int randomFrames = 60;  // the chance band's errors: every n-th frame, about this many
   // Blocked folds over time within every take for the held-out error (1: in-sample only).
   int folds = 1;
+
+  std::vector<LayoutToCompare> compare;  // scored on every actor like the selectors' sets
 
   // What `analyze` and the desktop tool run: PFA, greedy and 100 random layouts per count,
   // 2 folds, and the best set by held-out RMSE <= 0.05 over all selectors.
@@ -82,6 +90,14 @@ struct RandomBandPoint {
   double median = 0.0, p10 = 0.0, p90 = 0.0;
 };
 
+// A compared layout as scored on one actor (core/study/layout_score).
+struct ComparedLayout {
+  std::string source;
+  SelectedSet set;
+  double randomPercentile = 0.0;  // % of random layouts of its size with a lower error
+  int randomDraws = 0;
+};
+
 struct Recommendation {
   std::string selector;  // "pfa" or "greedy"
   SelectedSet set;
@@ -118,6 +134,7 @@ struct ActorAnalysis {
   int screenFrameStride = 1;   // the greedy search saw every n-th frame
   int folds = 1;
   std::optional<Recommendation> recommended;  // the best set over all selectors
+  std::vector<ComparedLayout> compared;       // the parameters' layouts, scored
   // Read back from results.json: the shape order of its shape_rmse entries.
   std::vector<std::string> savedShapeNames;
   const std::vector<SelectedSet>* selection(const std::string& selector) const;

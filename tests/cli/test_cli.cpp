@@ -324,6 +324,17 @@ TEST_F(Cli, EvaluateGivesTheNumbersAnalyzeGaveItsSets) {
   const double percentile = compared["random_percentile"].get<double>();
   EXPECT_GE(percentile, 0.0);
   EXPECT_LE(percentile, 100.0);
+  // analyze --compare puts the same layout on the curves with the same numbers.
+  const fs::path withLayout = dir_ / "compared";
+  const CliRun c = run("analyze " + (out / "study" / "demo.study.json").string() + " --compare " +
+                       (dir_ / "set.layout.json").string() +
+                       " --restarts 5 --seed 3 --quiet --out " + withLayout.string());
+  ASSERT_EQ(c.status, 0) << c.output;
+  const nlohmann::json written = nlohmann::json::parse(std::ifstream(withLayout / "results.json"));
+  const nlohmann::json& onCurve = written["actors"][0]["compared"][0];
+  EXPECT_EQ(onCurve["mse"].get<double>(), set.error);
+  EXPECT_EQ(onCurve["mse_heldout"].get<double>(), compared["mse_heldout"].get<double>());
+  EXPECT_EQ(onCurve["random_percentile"].get<double>(), percentile);
   // A layout marker the actor does not have: exit 1, naming the marker and the file.
   write("bad.layout.json", R"({"format": "markerlab-layout", "version": 1, "markers": [
     {"name": "Chin", "role": "face"}, {"name": "NoSuchMarker", "role": "face"}]})");
