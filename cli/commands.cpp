@@ -250,6 +250,15 @@ std::string worstShapesText(const ActorAnalysis& a) {
   return out.str();
 }
 
+// A layout file's face markers by name, for `analyze --compare` and `evaluate`.
+LayoutToCompare layoutToCompare(const std::string& file) {
+  LayoutToCompare layout;
+  layout.source = file;
+  for (const LayoutMarker& m : readLayout(file).markers)
+    if (m.role == MarkerRole::Face) layout.faceMarkers.push_back(m.name);
+  return layout;
+}
+
 void printSummary(const StudyAnalysis& analysis) {
   for (const ActorAnalysis& a : analysis.actors) {
     std::cout << "actor " << a.name << ": " << a.faceMarkerNames.size() << " face + "
@@ -274,13 +283,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   std::vector<std::string> compare;
   while (auto v = takeOption(args, "--compare")) compare.push_back(*v);
   AnalysisParameters parameters = parseParameters(args);
-  for (const std::string& file : compare) {
-    LayoutToCompare layout;
-    layout.source = file;
-    for (const LayoutMarker& m : readLayout(file).markers)
-      if (m.role == MarkerRole::Face) layout.faceMarkers.push_back(m.name);
-    parameters.compare.push_back(std::move(layout));
-  }
+  for (const std::string& file : compare) parameters.compare.push_back(layoutToCompare(file));
   if (!outOption) usageError("--out DIR is required");
   if (figures) {
 #ifdef MARKERLAB_HAVE_FIGURES
@@ -539,8 +542,8 @@ int evaluateCommand(std::vector<std::string> args) {
   if (outOption && !force && fs::exists(fs::path(*outOption) / "evaluation.json"))
     throw FileError(fs::path(*outOption) / "evaluation.json", "",
                     "exists already; choose another folder or pass --force");
-  std::vector<std::pair<std::string, Layout>> read;
-  for (const std::string& l : layouts) read.emplace_back(l, readLayout(l));
+  std::vector<LayoutToCompare> read;
+  for (const std::string& l : layouts) read.push_back(layoutToCompare(l));
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
   const Study study = readStudy(studyPath, &progress, parameters.pfa.threads);
@@ -552,22 +555,10 @@ int evaluateCommand(std::vector<std::string> args) {
     const ActorAnalysis& a = prepared.back();
     ActorEvaluation e;
     e.actor = &a;
-    for (const auto& [file, layout] : read) {
-      // Every face marker of the layout must be one of the actor's; its head markers are not
-      // needed (the actor's own stabilise every frame).
-      std::vector<int> set;
-      for (const LayoutMarker& m : layout.markers) {
-        if (m.role != MarkerRole::Face) continue;
-        const auto it = std::find(a.faceMarkerNames.begin(), a.faceMarkerNames.end(), m.name);
-        if (it == a.faceMarkerNames.end())
-          throw FileError(file, "markers",
-                          "face marker '" + m.name + "' is not a face marker of actor '" +
-                              actor.name + "'");
-        set.push_back(static_cast<int>(it - a.faceMarkerNames.begin()));
-      }
-      std::sort(set.begin(), set.end());
-      set.erase(std::unique(set.begin(), set.end()), set.end());
-      e.compared.push_back({file, scoreLayout(actor, a, set, parameters, &progress)});
+    // The layout's head markers are not needed: the actor's own stabilise every frame.
+    for (const LayoutToCompare& layout : read) {
+      const std::vector<int> set = layoutFaceMarkers(a, layout);
+      e.compared.push_back({layout.source, scoreLayout(actor, a, set, parameters, &progress)});
     }
     out.push_back(std::move(e));
   }

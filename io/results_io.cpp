@@ -223,19 +223,13 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
       }
       o["compared"] = std::move(compared);
     }
-    if (a.recommended) {
-      o["best"] = recommendationJson(a, *a.recommended);
-      if (a.best >= 0) {
-        Json best = setJson(a, a.sweep[a.best]);
-        best["rule"] = a.bestRule;
-        if (!a.bestThresholdMet) best["threshold_met"] = false;
-        o["pfa_best"] = std::move(best);
-      }
-    } else if (a.best >= 0) {
+    // PFA's own best is "best" until a recommendation over all selectors takes that name.
+    if (a.recommended) o["best"] = recommendationJson(a, *a.recommended);
+    if (a.best >= 0) {
       Json best = setJson(a, a.sweep[a.best]);
       best["rule"] = a.bestRule;
       if (!a.bestThresholdMet) best["threshold_met"] = false;
-      o["best"] = std::move(best);
+      o[a.recommended ? "pfa_best" : "best"] = std::move(best);
     }
     j["actors"].push_back(std::move(o));
   }
@@ -547,15 +541,7 @@ ActorAnalysis readActorResults(const Json& o, const fs::path& path, const std::s
     const Json& e = sweep[i];
     SweepPoint s;
     s.k = static_cast<int>(json_util::integerField(e, "k", path, sp));
-    for (const std::string& name :
-         nameList(json_util::field(e, "markers", path, sp), path, sp + ".markers")) {
-      auto it = faceIndex.find(name);
-      if (it == faceIndex.end())
-        throw FileError(path, sp + ".markers",
-                        "'" + name + "' is not one of the actor's face markers");
-      s.faceMarkers.push_back(it->second);
-    }
-    std::sort(s.faceMarkers.begin(), s.faceMarkers.end());
+    s.faceMarkers = markersByName(e, faceIndex, path, sp);
     s.error = numberOrNull(e, errorKey, path, sp);
     const Json& freq = json_util::field(e, "frequencies", path, sp);
     if (!freq.is_object()) throw FileError(path, sp + ".frequencies", "expected an object");

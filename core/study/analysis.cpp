@@ -561,16 +561,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   out.recommended = detail::recommend(out, parameters);
   if (weights)
     for (const LayoutToCompare& toCompare : parameters.compare) {
-      std::vector<int> set;
-      for (const std::string& name : toCompare.faceMarkers) {
-        const auto it = std::find(out.faceMarkerNames.begin(), out.faceMarkerNames.end(), name);
-        if (it == out.faceMarkerNames.end())
-          throw InputError(toCompare.source + ": face marker '" + name +
-                           "' is not a face marker of actor '" + actor.name + "'");
-        set.push_back(static_cast<int>(it - out.faceMarkerNames.begin()));
-      }
-      std::sort(set.begin(), set.end());
-      set.erase(std::unique(set.begin(), set.end()), set.end());
+      const std::vector<int> set = layoutFaceMarkers(out, toCompare);
       const LayoutScore score = scoreLayout(actor, out, set, parameters, progress);
       out.compared.push_back(
           {toCompare.source, score.set, score.randomPercentile, score.randomDraws});

@@ -1,5 +1,6 @@
 #include "core/study/layout_score.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/evaluation/set_error.h"
@@ -8,6 +9,20 @@
 #include "core/util/error.h"
 
 namespace markerlab {
+
+std::vector<int> layoutFaceMarkers(const ActorAnalysis& actor, const LayoutToCompare& layout) {
+  std::vector<int> set;
+  for (const std::string& name : layout.faceMarkers) {
+    const auto it = std::find(actor.faceMarkerNames.begin(), actor.faceMarkerNames.end(), name);
+    if (it == actor.faceMarkerNames.end())
+      throw InputError(layout.source + ": face marker '" + name +
+                       "' is not a face marker of actor '" + actor.name + "'");
+    set.push_back(static_cast<int>(it - actor.faceMarkerNames.begin()));
+  }
+  std::sort(set.begin(), set.end());
+  set.erase(std::unique(set.begin(), set.end()), set.end());
+  return set;
+}
 
 LayoutScore scoreLayout(const Actor& actor, const ActorAnalysis& prepared,
                         const std::vector<int>& faceMarkers, const AnalysisParameters& parameters,

@@ -14,6 +14,10 @@ struct LayoutScore {
   int randomFrameStride = 1;       // the percentile compares errors on every n-th frame
 };
 
+// The layout's face markers as ascending indices into the actor's face markers. Throws
+// InputError naming the layout's file and the marker when the actor does not have one.
+std::vector<int> layoutFaceMarkers(const ActorAnalysis& actor, const LayoutToCompare& layout);
+
 // `prepared`: prepareActor's result for `actor` under `parameters` (basis, displacements,
 // the complete set's weights). `faceMarkers`: ascending indices into its face markers.
 // Throws InputError for an actor without scans (a plain capture has no weights to compare).
