@@ -21,6 +21,7 @@
 #include "core/util/parallel.h"
 #include "core/util/simd.h"
 #include "io/c3d_reader.h"
+#include "core/study/consensus.h"
 #include "core/study/layout_score.h"
 #include "io/evaluation_io.h"
 #include "io/file_error.h"
@@ -147,11 +148,15 @@ AnalysisParameters parseParameters(std::vector<std::string>& args) {
         p.greedy = true;
       else if (name == "random")
         random = true;
+      else if (name == "consensus")
+        p.consensus = true;
       else
-        usageError("--selectors: unknown selector '" + name + "' (expected pfa, greedy, random)");
+        usageError("--selectors: unknown selector '" + name +
+                   "' (expected pfa, greedy, random, consensus)");
     }
     if (!random) p.randomDraws = 0;
   }
+  if (takeFlag(args, "--consensus")) p.consensus = true;
   if (auto v = takeOption(args, "--random-draws"))
     p.randomDraws = static_cast<int>(parseInteger("--random-draws", *v, 0, 100000));
   if (auto v = takeOption(args, "--folds"))
@@ -259,6 +264,45 @@ LayoutToCompare layoutToCompare(const std::string& file) {
   return layout;
 }
 
+// One layout for every actor: per count every actor's error with the common set beside the
+// actor's own greedy set of that count, and the count the rule picks for the whole study.
+void printConsensus(const StudyAnalysis& analysis) {
+  if (analysis.actors.empty() || !analysis.actors.front().selection("consensus")) return;
+  const std::vector<SelectedSet>& sets = *analysis.actors.front().selection("consensus");
+  bool met = true;
+  const std::optional<int> best = consensusBest(analysis, analysis.parameters, &met);
+  std::cout << "one layout for every actor (consensus; weight MSE, in brackets the actor's own "
+               "greedy set):\n  markers";
+  for (const ActorAnalysis& a : analysis.actors) std::cout << std::setw(24) << a.name;
+  std::cout << "\n";
+  for (std::size_t c = sets.size(); c-- > 0;) {
+    const std::size_t count = sets[c].faceMarkers.size();
+    // The table reads from the complete set down; every fifth count and the chosen one.
+    if (count % 5 != 0 && !(best && static_cast<std::size_t>(*best) == c)) continue;
+    std::cout << "  " << std::setw(7) << count;
+    for (const ActorAnalysis& a : analysis.actors) {
+      const SelectedSet& mine = (*a.selection("consensus"))[c];
+      std::ostringstream cell;
+      cell << std::setprecision(3) << mine.error;
+      if (const std::vector<SelectedSet>* own = a.selection("greedy")) {
+        // The actor's own path may step over this count (pairs go two at a time).
+        std::string mineText = "-";
+        for (const SelectedSet& g : *own)
+          if (g.faceMarkers.size() == count) {
+            std::ostringstream e;
+            e << std::setprecision(3) << g.error;
+            mineText = e.str();
+          }
+        cell << " (" << mineText << ")";
+      }
+      std::cout << std::setw(24) << cell.str();
+    }
+    if (best && static_cast<std::size_t>(*best) == c) std::cout << "   <- best for every actor";
+    std::cout << "\n";
+  }
+  if (best && !met) std::cout << "  no count meets the rule for every actor: the lowest error\n";
+}
+
 void printSummary(const StudyAnalysis& analysis) {
   for (const ActorAnalysis& a : analysis.actors) {
     std::cout << "actor " << a.name << ": " << a.faceMarkerNames.size() << " face + "
@@ -327,6 +371,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   printer.finish();
   writeResults(out, analysis, kTool, force, studyPath.string());
   printSummary(analysis);
+  printConsensus(analysis);
   std::cout << "wrote " << (out / "results.json").string() << " and "
             << (out / "curve.csv").string() << "\n";
 #ifdef MARKERLAB_HAVE_FIGURES

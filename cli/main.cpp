@@ -64,10 +64,22 @@ Options of analyze and demo:
   --basis-window W    hold (default: the run of frames the actor holds the expression) or a
                       number N for a fixed window of +-N frames
   --hold-tolerance MM how far a face marker may move and still be in the hold (default 1.0)
-  --best-rule R       knee (default) or threshold
+  --selectors LIST    comma list of pfa, greedy, random, consensus (default
+                      pfa,greedy,random); PFA always runs: it is the poster's reproduction
+  --consensus         also one greedy sequence for every actor on the mean of their errors
+                      (actors that share their face markers; the summary prints it per count)
+  --random-draws N    random paired layouts per marker count for the chance band (100)
+  --folds N           blocked folds over time for the held-out error (default 2; 1: none)
+  --screen-frames N   frames the greedy search screens candidates on (default 300)
+  --random-frames N   frames the chance band is judged on (default 60)
+  --compare L.json    score a layout on every actor beside the selectors (repeatable)
+  --best-rule R       rmse (default: the fewest markers with held-out weight RMSE at most
+                      --best-rmse, over every selector), knee or threshold
+  --best-rmse X       with rmse: the largest weight RMSE (default 0.05)
   --best-threshold X  with --best-rule threshold: the largest acceptable error
   --knee-weight X     with knee: weight of the error against the marker count (default 1)
   --absolute-rows     cluster |eigenvector rows| (the sign-invariant PFA variant)
+  --sweep-to-k-max    sweep every k, not only up to the first complete set
   --figures           also write, per actor, the error chart (DIR/ACTOR.curve.svg, .pdf,
                       .png: 85 x 65 mm, 300 dpi) and the head with the best set
                       (DIR/ACTOR.head.png), and DIR/curves.svg/.pdf/.png with every actor.

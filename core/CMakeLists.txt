@@ -12,7 +12,8 @@ add_library(markerlab_core
   selection/random_layouts.cpp
   selection/detail/kmeans_kernels.cpp selection/detail/kmeans_float_bound.cpp
   evaluation/evaluation.cpp evaluation/set_error.cpp
-  study/study.cpp study/analysis.cpp study/selector_runs.cpp study/layout_score.cpp)
+  study/study.cpp study/analysis.cpp study/selector_runs.cpp study/layout_score.cpp
+  study/consensus.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(markerlab_core PRIVATE ${MARKERLAB_WARNINGS})

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
+#include "core/study/consensus.h"
+#include "csv_writer.h"
 #include "core/util/error.h"
 #include "file_error.h"
 #include "file_kind.h"
@@ -123,6 +125,42 @@ Json recommendationJson(const ActorAnalysis& a, const Recommendation& r) {
   return j;
 }
 
+// The study-level view of the consensus selector: per count the one set, and every actor's
+// error with it (each actor's own sets carry the same numbers under "consensus").
+Json consensusJson(const StudyAnalysis& analysis) {
+  if (analysis.actors.empty()) return nullptr;
+  const std::vector<SelectedSet>* first = analysis.actors.front().selection("consensus");
+  if (!first) return nullptr;
+  Json byCount = Json::array();
+  for (std::size_t c = 0; c < first->size(); ++c) {
+    Json e;
+    e["count"] = (*first)[c].faceMarkers.size();
+    Json names = Json::array();
+    for (int m : (*first)[c].faceMarkers)
+      names.push_back(analysis.actors.front().faceMarkerNames[m]);
+    e["markers"] = std::move(names);
+    Json mse = Json::object(), heldOut = Json::object();
+    for (const ActorAnalysis& a : analysis.actors) {
+      const std::vector<SelectedSet>* sets = a.selection("consensus");
+      if (!sets || c >= sets->size()) continue;
+      mse[a.name] = number((*sets)[c].error);
+      if ((*sets)[c].errorHeldout) heldOut[a.name] = number(*(*sets)[c].errorHeldout);
+    }
+    e["mse"] = std::move(mse);
+    if (!heldOut.empty()) e["mse_heldout"] = std::move(heldOut);
+    byCount.push_back(std::move(e));
+  }
+  Json j;
+  j["markers_by_count"] = std::move(byCount);
+  bool met = true;
+  if (const std::optional<int> best = consensusBest(analysis, analysis.parameters, &met)) {
+    j["best"] = {{"count", (*first)[*best].faceMarkers.size()},
+                 {"rule", toString(analysis.parameters.bestRule.kind)}};
+    if (!met) j["best"]["threshold_met"] = false;
+  }
+  return j;
+}
+
 }  // namespace
 
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
@@ -155,6 +193,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
   Json selectors = Json::array({"pfa"});
   if (p.greedy) selectors.push_back("greedy");
   if (p.randomDraws > 0) selectors.push_back("random");
+  if (p.consensus) selectors.push_back("consensus");
   par["selectors"] = std::move(selectors);
   par["random_draws"] = p.randomDraws;
   par["screen_frames"] = p.screenFrames;
@@ -218,7 +257,10 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
         e["layout"] = c.source;
         const Json set = selectedJson(a, c.set);
         for (auto it = set.begin(); it != set.end(); ++it) e[it.key()] = it.value();
-        if (c.randomDraws > 0) e["random_percentile"] = number(c.randomPercentile);
+        if (c.randomDraws > 0) {
+          e["random_percentile"] = number(c.randomPercentile);
+          e["random_draws"] = c.randomDraws;
+        }
         compared.push_back(std::move(e));
       }
       o["compared"] = std::move(compared);
@@ -233,6 +275,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
     }
     j["actors"].push_back(std::move(o));
   }
+  if (const Json c = consensusJson(analysis); !c.is_null()) j["consensus"] = c;
   return j.dump(2) + "\n";
 }
 
@@ -245,7 +288,7 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
     auto row = [&](const std::string& k, std::size_t markers, double error,
                    const std::string& selector, std::optional<double> heldOut) {
       const std::string e = shortest(error);
-      out += a.name + "," + k + "," + std::to_string(markers) + "," + (weights ? e : "") + "," +
+      out += csvField(a.name) + "," + k + "," + std::to_string(markers) + "," + (weights ? e : "") + "," +
              (weights ? "" : e) + "," + selector + "," + (heldOut ? shortest(*heldOut) : "") +
              "\n";
     };
@@ -267,6 +310,10 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
       row("", n, p.p10, "random_p10", std::nullopt);
       row("", n, p.p90, "random_p90", std::nullopt);
     }
+    // A compared layout's row names its file after the colon (quoted where it needs it).
+    for (const ComparedLayout& c : a.compared)
+      row("", c.set.faceMarkers.size(), c.set.error, csvField("compared:" + c.source),
+          c.set.errorHeldout);
   }
   return out;
 }
@@ -378,6 +425,7 @@ AnalysisParameters readParameters(const Json& j, const fs::path& path) {
     p.greedy = std::find(selectors.begin(), selectors.end(), "greedy") != selectors.end();
     if (std::find(selectors.begin(), selectors.end(), "random") == selectors.end())
       p.randomDraws = 0;
+    p.consensus = std::find(selectors.begin(), selectors.end(), "consensus") != selectors.end();
   } else {
     // Written before the other selectors: PFA alone, in-sample.
     p.greedy = false;
@@ -577,6 +625,24 @@ ActorAnalysis readActorResults(const Json& o, const fs::path& path, const std::s
       a.bestThresholdMet = b["threshold_met"].is_boolean() && b["threshold_met"].get<bool>();
   }
   if (o.contains("selections")) readSelections(o, a, faceIndex, path, place);
+  if (o.contains("compared")) {
+    const Json& compared = o["compared"];
+    if (!compared.is_array()) throw FileError(path, place + ".compared", "expected an array");
+    for (std::size_t i = 0; i < compared.size(); ++i) {
+      const std::string cp = place + ".compared[" + std::to_string(i) + "]";
+      const Json& e = compared[i];
+      ComparedLayout c;
+      c.source = json_util::stringField(e, "layout", path, cp);
+      c.set = readSelectedSet(e, a, faceIndex, a.savedShapeNames, path, cp);
+      if (e.contains("random_percentile")) {
+        c.randomPercentile = numberOrNull(e, "random_percentile", path, cp);
+        c.randomDraws = e.contains("random_draws")
+                            ? static_cast<int>(json_util::integerField(e, "random_draws", path, cp))
+                            : 1;
+      }
+      a.compared.push_back(std::move(c));
+    }
+  }
   if (o.contains("best") && o["best"].contains("selector"))
     a.recommended =
         readRecommendation(o["best"], a, faceIndex, a.savedShapeNames, path, place + ".best");
@@ -660,10 +726,13 @@ StudyAnalysis resultsForStudy(const ResultsFile& results, const fs::path& result
     a.screenFrameStride = saved.screenFrameStride;
     a.folds = saved.folds;
     a.recommended = saved.recommended;
+    a.compared = saved.compared;
     if (a.basis && !saved.savedShapeNames.empty()) {
       for (auto& [selector, sets] : a.selections)
         for (SelectedSet& s : sets)
           reorderShapes(s, saved.savedShapeNames, a.basis->shapeNames, resultsPath, place);
+      for (ComparedLayout& c : a.compared)
+        reorderShapes(c.set, saved.savedShapeNames, a.basis->shapeNames, resultsPath, place);
       if (a.recommended)
         reorderShapes(a.recommended->set, saved.savedShapeNames, a.basis->shapeNames, resultsPath,
                       place);

@@ -9,6 +9,7 @@
 
 #include "core/util/error.h"
 #include "core/evaluation/set_error.h"
+#include "core/study/consensus.h"
 #include "core/study/detail/selector_runs.h"
 #include "core/study/layout_score.h"
 #include "core/util/parallel.h"
@@ -381,6 +382,7 @@ void heldOutErrors(ActorAnalysis& out, const PcaInput& input, const FeatureGroup
           detail::runGreedy(judge, units, &training, &screen, parameters, progress);
       std::vector<std::vector<int>> sets;
       for (const SelectedSet& s : foldSets) sets.push_back(s.faceMarkers);
+      out.greedyFoldSets.push_back(foldSets);
       const std::vector<SetError> e =
           detail::judgeSets(judge, sets, &heldOut, parameters.pfa.threads, progress);
       for (std::size_t i = 0; i < e.size() && i < greedySum.size(); ++i)
@@ -522,8 +524,13 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     const auto greedyStarted = Clock::now();
     out.screenFrameStride = weights ? strideForFrames(out.frameUsed, parameters.screenFrames) : 1;
     const FrameSelection screen = everyNthFrame(out.frameUsed, out.screenFrameStride);
+    std::optional<Progress> part;  // the search's steps within this actor's share of the bar
+    if (progress)
+      part.emplace(progress, progressStart + progressSpan * 0.5, progressSpan * 0.15,
+                   "actor " + actor.name + ": ");
     out.selections.emplace_back(
-        "greedy", detail::runGreedy(judge, units, nullptr, &screen, parameters, progress));
+        "greedy", detail::runGreedy(judge, units, nullptr, &screen, parameters,
+                                    part ? &*part : nullptr));
     out.timings.greedy = seconds(greedyStarted);
   }
   if (parameters.randomDraws > 0) {
@@ -576,8 +583,16 @@ StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& paramet
   StudyAnalysis out;
   out.parameters = parameters;
   const double span = study.actors.empty() ? 1.0 : 1.0 / study.actors.size();
+  // With --consensus the actors take the first 70 % of the bar, the common search the rest.
+  const double actorsShare = parameters.consensus ? 0.7 : 1.0;
   for (std::size_t a = 0; a < study.actors.size(); ++a)
-    out.actors.push_back(analyzeActor(study.actors[a], parameters, progress, a * span, span));
+    out.actors.push_back(analyzeActor(study.actors[a], parameters, progress,
+                                      actorsShare * a * span, actorsShare * span));
+  if (parameters.consensus) {
+    std::optional<Progress> part;
+    if (progress) part.emplace(progress, actorsShare, 1.0 - actorsShare, "every actor: ");
+    addConsensus(study, out, parameters, part ? &*part : nullptr);
+  }
   return out;
 }
 

@@ -43,6 +43,8 @@ struct AnalysisParameters {
   int randomFrames = 60;  // the chance band's errors: every n-th frame, about this many
   // Blocked folds over time within every take for the held-out error (1: in-sample only).
   int folds = 1;
+  // One greedy sequence for all actors on the mean of their errors (core/study/consensus.h).
+  bool consensus = false;
 
   std::vector<LayoutToCompare> compare;  // scored on every actor like the selectors' sets
 
@@ -135,6 +137,9 @@ struct ActorAnalysis {
   int folds = 1;
   std::optional<Recommendation> recommended;  // the best set over all selectors
   std::vector<ComparedLayout> compared;       // the parameters' layouts, scored
+  // Per fold, greedy's sets chosen on that fold's training frames, with their errors there, for
+  // the consensus's held-out error; not written to results.json.
+  std::vector<std::vector<SelectedSet>> greedyFoldSets;
   // Read back from results.json: the shape order of its shape_rmse entries.
   std::vector<std::string> savedShapeNames;
   const std::vector<SelectedSet>* selection(const std::string& selector) const;

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "core/study/analysis.h"
+#include "core/study/consensus.h"
 #include "io/study_io.h"
 #include "test_data.h"
 
@@ -44,6 +45,7 @@ const SelectedSet* withCount(const ActorAnalysis& a, const std::string& selector
 void greedyAt35MeetsTheTarget(const StudyAnalysis& analysis);
 void squaredShapeErrorsAverageToTheMse(const StudyAnalysis& analysis);
 void bestSetIsTheFewestMarkersUnderTheLimit(const StudyAnalysis& analysis);
+void consensusAt35IsNearEachActorsOwnGreedy(const StudyAnalysis& analysis);
 
 }  // namespace
 
@@ -79,6 +81,15 @@ TEST(Selectors, OnTheVirtualActorsWithTheToolsDefaults) {
   greedyAt35MeetsTheTarget(selectorAnalysis(data));
   squaredShapeErrorsAverageToTheMse(selectorAnalysis(data));
   bestSetIsTheFewestMarkersUnderTheLimit(selectorAnalysis(data));
+  {
+    // The consensus in sample only: its folds re-run the common search, which is what the
+    // core test of two copies of one actor checks at a fraction of the cost.
+    StudyAnalysis withConsensus = selectorAnalysis(data);
+    AnalysisParameters p = selectorAnalysis(data).parameters;
+    p.folds = 1;
+    addConsensus(virtualStudy(data), withConsensus, p);
+    consensusAt35IsNearEachActorsOwnGreedy(withConsensus);
+  }
 }
 
 namespace {
@@ -124,6 +135,42 @@ void bestSetIsTheFewestMarkersUnderTheLimit(const StudyAnalysis& analysis) {
         if (s.errorHeldout && std::sqrt(*s.errorHeldout) <= 0.05) {
           EXPECT_GE(s.faceMarkers.size(), r.set.faceMarkers.size()) << a.name << " " << selector;
         }
+  }
+}
+
+// The actor's own greedy error at `count` markers; where its path steps over the count (pairs
+// go two at a time), the geometric mean of its neighbours' (the curve is near exponential).
+double ownGreedyAt(const ActorAnalysis& a, int count) {
+  if (const SelectedSet* s = withCount(a, "greedy", count)) return s->error;
+  const SelectedSet* below = withCount(a, "greedy", count - 1);
+  const SelectedSet* above = withCount(a, "greedy", count + 1);
+  if (!below || !above) return std::nan("");
+  return std::sqrt(below->error * above->error);
+}
+
+void consensusAt35IsNearEachActorsOwnGreedy(const StudyAnalysis& analysis) {
+  SCOPED_TRACE("one layout for every actor: the same markers, within 1.5x each actor's own");
+  const ActorAnalysis& first = analysis.actors.front();
+  const std::vector<SelectedSet>* common = first.selection("consensus");
+  ASSERT_NE(common, nullptr);
+  for (const ActorAnalysis& a : analysis.actors) {
+    const std::vector<SelectedSet>* mine = a.selection("consensus");
+    ASSERT_NE(mine, nullptr) << a.name;
+    ASSERT_EQ(mine->size(), common->size()) << a.name;
+    for (std::size_t c = 0; c < mine->size(); ++c) {
+      std::vector<std::string> names, firstNames;
+      for (int m : (*mine)[c].faceMarkers) names.push_back(a.faceMarkerNames[m]);
+      for (int m : (*common)[c].faceMarkers) firstNames.push_back(first.faceMarkerNames[m]);
+      std::sort(names.begin(), names.end());
+      std::sort(firstNames.begin(), firstNames.end());
+      EXPECT_EQ(names, firstNames) << a.name << " set " << c;
+    }
+    const SelectedSet* at35 = withCount(a, "consensus", 35);
+    if (!at35) at35 = withCount(a, "consensus", 36);
+    ASSERT_NE(at35, nullptr) << a.name;
+    const double own = ownGreedyAt(a, static_cast<int>(at35->faceMarkers.size()));
+    ASSERT_TRUE(std::isfinite(own)) << a.name;
+    EXPECT_LE(at35->error, 1.5 * own) << a.name;
   }
 }
 

@@ -115,6 +115,70 @@ TEST_F(ResultsIo, JoinedToItsStudyGivesTheSameFileAgain) {
   }
 }
 
+// The demo's analysis with what analyze --compare and --consensus add, made by hand (the
+// selectors themselves are tested in core): the files must carry it, not recompute it.
+StudyAnalysis withComparedAndConsensus() {
+  StudyAnalysis a = demoAnalysis();
+  a.parameters.consensus = true;
+  for (ActorAnalysis& actor : a.actors) {
+    std::vector<SelectedSet> common;
+    for (const SweepPoint& p : actor.sweep) {
+      SelectedSet s;
+      s.faceMarkers = p.faceMarkers;
+      s.error = p.error * 1.25;
+      s.errorHeldout = p.error * 1.5;
+      s.shapeRmse.assign(actor.basis->shapeNames.size(), 0.125);
+      common.push_back(std::move(s));
+    }
+    actor.selections.emplace_back("consensus", std::move(common));
+    ComparedLayout lab;
+    lab.source = "lab, 2025.layout.json";
+    lab.set.faceMarkers = {0, 1, 2, 5};
+    lab.set.error = 0.03125;
+    lab.set.errorHeldout = 0.0625;
+    lab.set.shapeRmse.assign(actor.basis->shapeNames.size(), 0.25);
+    lab.randomPercentile = 12.5;
+    lab.randomDraws = 40;
+    actor.compared.push_back(lab);
+  }
+  return a;
+}
+
+TEST_F(ResultsIo, ComparedLayoutsAndTheConsensusComeBackAndGiveTheSameFile) {
+  const StudyAnalysis analysis = withComparedAndConsensus();
+  const std::string original = resultsToJson(analysis, "t", kBuiltinDemoStudy);
+  const fs::path p = write("results.json", original);
+  const ResultsFile r = readResults(p);
+  EXPECT_TRUE(r.analysis.parameters.consensus);
+  for (std::size_t i = 0; i < analysis.actors.size(); ++i) {
+    const ActorAnalysis& got = r.analysis.actors[i];
+    ASSERT_EQ(got.compared.size(), 1u);
+    EXPECT_EQ(got.compared[0].source, "lab, 2025.layout.json");
+    EXPECT_EQ(got.compared[0].set.faceMarkers, (std::vector<int>{0, 1, 2, 5}));
+    EXPECT_EQ(got.compared[0].set.error, 0.03125);
+    EXPECT_EQ(got.compared[0].set.errorHeldout, 0.0625);
+    EXPECT_EQ(got.compared[0].randomPercentile, 12.5);
+    EXPECT_EQ(got.compared[0].randomDraws, 40);
+    ASSERT_NE(got.selection("consensus"), nullptr);
+    EXPECT_EQ(got.selection("consensus")->size(), analysis.actors[i].sweep.size());
+  }
+  // The study-level view: per count the markers and every actor's error.
+  const auto j = nlohmann::json::parse(original);
+  ASSERT_TRUE(j.contains("consensus"));
+  const auto& first = j["consensus"]["markers_by_count"][0];
+  EXPECT_EQ(first["count"], analysis.actors[0].sweep[0].faceMarkers.size());
+  for (const ActorAnalysis& actor : analysis.actors) {
+    EXPECT_EQ(first["mse"][actor.name].get<double>(), actor.sweep[0].error * 1.25);
+    EXPECT_EQ(first["mse_heldout"][actor.name].get<double>(), actor.sweep[0].error * 1.5);
+  }
+  const StudyAnalysis joined = resultsForStudy(r, p, makeDemoStudy());
+  EXPECT_EQ(resultsToJson(joined, "t", kBuiltinDemoStudy), original);
+  // curve.csv: a row per compared layout, its file named in a quoted field (it has a comma).
+  const std::string csv = curveToCsv(analysis);
+  const std::string row = analysis.actors[0].name + ",,4,0.03125,,\"compared:lab, 2025.layout.json\",0.0625\n";
+  EXPECT_NE(csv.find(row), std::string::npos) << csv.substr(0, 400);
+}
+
 TEST_F(ResultsIo, NamesTheStudyRelativeToTheResultsFolder) {
   const fs::path study = writeStudyFiles(makeDemoStudy(), dir_ / "study", "demo");
   writeResults(dir_ / "out", demoAnalysis(), "t", false, study.string());
