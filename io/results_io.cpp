@@ -126,13 +126,14 @@ Json recommendationJson(const ActorAnalysis& a, const Recommendation& r) {
 }  // namespace
 
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
-                          const std::string& study) {
+                          const std::string& study, const std::string& studySha256) {
   const AnalysisParameters& p = analysis.parameters;
   Json j;
   j["format"] = "markerlab-results";
   j["version"] = 1;
   j["tool"] = tool;
   if (!study.empty()) j["study"] = study;
+  if (!studySha256.empty()) j["study_sha256"] = studySha256;
   Json& par = j["parameters"];
   par["restarts"] = p.pfa.restarts;
   par["variance"] = p.variance;
@@ -271,24 +272,26 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
   return out;
 }
 
-void writeResults(const fs::path& folder, const StudyAnalysis& analysis, const std::string& tool,
-                  bool overwrite, const std::string& study) {
-  const fs::path results = outputFileIn(folder, "results.json", overwrite);
+std::string studyNameIn(const fs::path& folder, const std::string& study) {
+  if (study.empty() || study == kBuiltinDemoStudy) return study;
   std::error_code ec;
+  const fs::path absolute = fs::absolute(study, ec).lexically_normal();
+  const fs::path relative = absolute.lexically_relative(fs::absolute(folder, ec).lexically_normal());
+  return relative.empty() ? absolute.string() : relative.generic_string();
+}
+
+void writeResultsFiles(const fs::path& folder, const std::string& resultsJson,
+                       const std::string& curveCsv, bool overwrite) {
+  const fs::path results = outputFileIn(folder, "results.json", overwrite);
+  writeFileAtomically(folder / "curve.csv", curveCsv);
+  writeFileAtomically(results, resultsJson);
+}
+
+void writeResults(const fs::path& folder, const StudyAnalysis& analysis, const std::string& tool,
+                  bool overwrite, const std::string& study, const std::string& studySha256) {
   // Everything is serialised before anything is written, so a fault leaves no partial pair.
-  // The study is named relative to the results folder where it can be, so that a folder
-  // holding both can be moved or shared as a whole.
-  std::string studyName = study;
-  if (!study.empty() && study != kBuiltinDemoStudy) {
-    const fs::path absolute = fs::absolute(study, ec).lexically_normal();
-    const fs::path relative =
-        absolute.lexically_relative(fs::absolute(folder, ec).lexically_normal());
-    studyName = relative.empty() ? absolute.string() : relative.generic_string();
-  }
-  const std::string json = resultsToJson(analysis, tool, studyName);
-  const std::string csv = curveToCsv(analysis);
-  writeFileAtomically(folder / "curve.csv", csv);
-  writeFileAtomically(results, json);
+  const std::string json = resultsToJson(analysis, tool, studyNameIn(folder, study), studySha256);
+  writeResultsFiles(folder, json, curveToCsv(analysis), overwrite);
 }
 
 namespace {
@@ -613,6 +616,8 @@ ResultsFile readResults(const fs::path& path) {
     else
       out.study = (path.parent_path() / study).lexically_normal().string();
   }
+  if (j.contains("study_sha256"))
+    out.studySha256 = json_util::stringField(j, "study_sha256", path, "");
   out.analysis.parameters = readParameters(j, path);
   const Json& actors = json_util::field(j, "actors", path, "");
   if (!actors.is_array()) throw FileError(path, "actors", "expected an array");

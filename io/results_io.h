@@ -10,16 +10,29 @@ namespace markerlab {
 // What results.json names as its study when it was the built-in demo study.
 inline const std::string kBuiltinDemoStudy = "builtin:demo";
 
-// `study`: the study file the results were computed from, as it is to be written (empty: none).
+// `study`: the study file the results were computed from, as it is to be written (empty: none);
+// `studySha256`: the hash of its bytes as they were read (io/sha256; empty: none), written as
+// `study_sha256` so that `merge` can tell parts of the same study from parts of an edited one.
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
-                          const std::string& study = "");
+                          const std::string& study = "", const std::string& studySha256 = "");
 std::string curveToCsv(const StudyAnalysis& analysis);
 
 // Writes folder/results.json and folder/curve.csv, each to a temporary file renamed into
 // place. An existing results.json is an error unless `overwrite`. `study` (a path, or
 // kBuiltinDemoStudy) is recorded relative to the folder, so the results can be opened again.
 void writeResults(const std::filesystem::path& folder, const StudyAnalysis& analysis,
-                  const std::string& tool, bool overwrite, const std::string& study = "");
+                  const std::string& tool, bool overwrite, const std::string& study = "",
+                  const std::string& studySha256 = "");
+
+// `study` (a path, or kBuiltinDemoStudy) as results.json in `folder` names it: relative to the
+// folder where it can be, so that a folder holding both can be moved or shared as a whole.
+std::string studyNameIn(const std::filesystem::path& folder, const std::string& study);
+
+// Writes folder/curve.csv, then folder/results.json, each to a temporary file renamed into
+// place (results.json last: where it is, its curve is whole). An existing results.json is an
+// error unless `overwrite`.
+void writeResultsFiles(const std::filesystem::path& folder, const std::string& resultsJson,
+                       const std::string& curveCsv, bool overwrite);
 
 // results.json read back: the parameters and, per actor, the sweep, the frequencies and the
 // best set (not the basis and weights, which are recomputed from the study). Errors name the
@@ -27,6 +40,7 @@ void writeResults(const std::filesystem::path& folder, const StudyAnalysis& anal
 struct ResultsFile {
   std::string tool;
   std::string study;  // resolved against the file's folder; kBuiltinDemoStudy; empty if none
+  std::string studySha256;  // of the study file's bytes when analysed; empty if not recorded
   StudyAnalysis analysis;
 };
 ResultsFile readResults(const std::filesystem::path& path);

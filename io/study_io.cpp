@@ -18,6 +18,7 @@
 #include "layout_io.h"
 #include "scan_io.h"
 #include "take_io.h"
+#include "text_util.h"
 #include "weights_csv.h"
 
 namespace markerlab {
@@ -286,19 +287,64 @@ Actor readActor(const Json& a, const fs::path& path, const std::string& place, F
 
 }  // namespace
 
-Study readStudy(const fs::path& path, const Progress* progress, int threads) {
+namespace {
+
+// The study file parsed and checked to be a study with a non-empty array of actors.
+Json readStudyJson(const fs::path& path) {
   // A layout or a results file opened as a study: say what it is rather than what is missing.
   refuseOtherKind(path, FileKind::Study);
-  const Json j = json_util::readJsonFile(path);
+  Json j = json_util::readJsonFile(path);
   json_util::requireFormat(j, path, "markerlab-study");
-  FileCache files(j, path, threads, progress);
   const Json& actors = json_util::field(j, "actors", path, "");
   if (!actors.is_array() || actors.empty())
     throw FileError(path, "actors", "expected a non-empty array of actors");
+  return j;
+}
+
+std::string actorName(const Json& actors, std::size_t i, const fs::path& path) {
+  const std::string place = "actors[" + std::to_string(i) + "]";
+  if (!actors[i].is_object()) throw FileError(path, place, "expected an object");
+  return json_util::stringField(actors[i], "name", path, place);
+}
+
+}  // namespace
+
+std::vector<std::string> readStudyActorNames(const fs::path& path) {
+  const Json j = readStudyJson(path);
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < j["actors"].size(); ++i)
+    names.push_back(actorName(j["actors"], i, path));
+  return names;
+}
+
+Study readStudy(const fs::path& path, const Progress* progress, int threads,
+                const std::vector<std::string>& only) {
+  const Json j = readStudyJson(path);
+  const Json& actors = j["actors"];
+  // Which entries of the study are read, by their index in it (so that faults keep naming
+  // the study's own "actors[i]").
+  std::vector<std::size_t> wanted;
+  if (only.empty()) {
+    for (std::size_t i = 0; i < actors.size(); ++i) wanted.push_back(i);
+  } else {
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < actors.size(); ++i) names.push_back(actorName(actors, i, path));
+    for (const std::string& name : only)
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        throw FileError(path, "actors",
+                        "has no actor '" + name + "' (its actors: " + text_util::joinNames(names) + ")");
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (std::find(only.begin(), only.end(), names[i]) != only.end()) wanted.push_back(i);
+  }
+  // The file cache reads what the wanted actors name, and nothing of the others.
+  Json subset = j;
+  subset["actors"] = Json::array();
+  for (std::size_t i : wanted) subset["actors"].push_back(actors[i]);
+  FileCache files(subset, path, threads, progress);
   Study study;
   study.source = path.string();
   std::set<std::string> names;
-  for (std::size_t i = 0; i < actors.size(); ++i) {
+  for (std::size_t i : wanted) {
     const std::string place = "actors[" + std::to_string(i) + "]";
     if (!actors[i].is_object()) throw FileError(path, place, "expected an object");
     study.actors.push_back(readActor(actors[i], path, place, files, progress));

@@ -2,6 +2,8 @@
 // Study files (*.study.json, formats.md): an actor's layout, scans, basis and takes, with every
 // path relative to the study file.
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/util/progress.h"
 #include "core/study/study.h"
@@ -14,8 +16,17 @@ namespace markerlab {
 // culprit. The takes, scans and truth tables are read on up to `threads` threads (<= 0: all
 // hardware threads), each distinct file once however many actors name it; the study, and the
 // fault reported (the first in study order), are the same whatever the thread count.
+//
+// `actors` (names; empty: all) restricts the study to those actors, in the study's order, and
+// reads only their files: one task of a cluster job analyses one actor of a large study
+// without loading the others. A name the study does not have is a FileError naming the
+// actor, the study file and the actors it has.
 Study readStudy(const std::filesystem::path& path, const Progress* progress = nullptr,
-                int threads = 0);
+                int threads = 0, const std::vector<std::string>& actors = {});
+
+// The names of the study's actors in its order, from the study file alone (no layout, take
+// or scan is read): what `merge` orders its parts by.
+std::vector<std::string> readStudyActorNames(const std::filesystem::path& path);
 
 // Writes a study that lives in memory (the built-in demo) as files under `folder`:
 // folder/<study name>.study.json, and per actor <actor>/layout.json, <actor>/scans/*.obj,

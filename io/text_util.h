@@ -23,6 +23,9 @@ std::string_view trim(std::string_view s);  // spaces and tabs at both ends
 
 std::string upper(std::string s);
 
+// Names for a message: "A, B, C".
+std::string joinNames(const std::vector<std::string>& names);
+
 // The path's extension in lower case (".c3d"), for choosing a format by it.
 std::string lowerExtension(
     const std::filesystem::path& path);  // ASCII letters only: names in files are ASCII

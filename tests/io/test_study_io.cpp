@@ -292,6 +292,30 @@ TEST_F(SharedStudyFiles, TheFirstFaultInStudyOrderIsReportedOnAnyThreadCount) {
         << errorOf(missing, threads);
 }
 
+// `analyze --actor`: the study restricted to some actors reads only their files (a cluster task
+// of one actor loads one actor), gives each the data the whole study gives it, and refuses a
+// name it does not have, naming the study file and the actors it has.
+TEST_F(SharedStudyFiles, SomeActorsReadOnlyTheirFilesInTheStudyOrder) {
+  const Study whole = readStudy(sharedStudy(), nullptr, 2);
+  // C's neutral scan does not exist: the whole study cannot be read, A and B can.
+  const fs::path path = sharedStudy(kScans, scans("gone.obj"));
+  EXPECT_NE(errorOf(path, 1).find("actors[2] ('C').scans.neutral: names"), std::string::npos);
+  const Study some = readStudy(path, nullptr, 2, {"B", "A"});
+  ASSERT_EQ(some.actors.size(), 2u);
+  EXPECT_EQ(some.actors[0].name, "A");  // the study's order, not the order asked
+  EXPECT_EQ(some.actors[1].name, "B");
+  expectSameActor(some.actors[0], whole.actors[0]);
+  expectSameActor(some.actors[1], whole.actors[1]);
+  try {
+    readStudy(path, nullptr, 1, {"A", "Zoe"});
+    FAIL() << "no error for an actor the study does not have";
+  } catch (const FileError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path.string() + ": actors: has no actor 'Zoe' (its actors: A, B, C)");
+  }
+  EXPECT_EQ(readStudyActorNames(path), (std::vector<std::string>{"A", "B", "C"}));
+}
+
 class StudyRoundTrip : public test::TempFolderTest {};
 
 TEST_F(StudyRoundTrip, TheDemoStudyWrittenAndReadBackIsTheSameStudy) {
