@@ -18,6 +18,7 @@
 #include "core/util/simd.h"
 #include "core/animation/weight_solver.h"
 #include "io/c3d_reader.h"
+#include "io/machine_info.h"
 #include "tests/reference/box_qp_reference.h"
 #include "tests/reference/kmeans_reference.h"
 #if __has_include("core/animation/head_model.h")
@@ -330,4 +331,13 @@ BENCHMARK(morphDeltaMatrix)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Google Benchmark's own context names the cores and caches, not the CPU or the SIMD path the
+// kernels took: both go with every table.
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("machine", markerlab::describeMachine(0));
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
