@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <optional>
 #include <sstream>
 
+#include "arguments.h"
+#include "figures_process.h"
 #include "core/study/analysis.h"
 #include "demo/demo_study.h"
 #include "core/util/error.h"
@@ -27,13 +30,12 @@
 #include "io/file_kind.h"
 #include "io/json_util.h"
 #include "io/layout_io.h"
+#include "io/machine_info.h"
 #include "io/results_io.h"
 #include "io/scan_io.h"
+#include "io/sha256.h"
 #include "io/study_io.h"
 #include "io/take_io.h"
-#ifdef MARKERLAB_HAVE_FIGURES
-#include "gui/figures.h"
-#endif
 
 namespace markerlab::cli {
 
@@ -42,29 +44,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kTool = std::string("markerlab ") + MARKERLAB_VERSION;
-
-[[noreturn]] void usageError(const std::string& what) {
-  throw InputError(what + " (see markerlab-cli --help)");
-}
-
-// Removes "--name value" from args and returns the value.
-std::optional<std::string> takeOption(std::vector<std::string>& args, const std::string& name) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] != name) continue;
-    if (i + 1 >= args.size()) usageError(name + " needs a value");
-    std::string value = args[i + 1];
-    args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
-    return value;
-  }
-  return std::nullopt;
-}
-
-bool takeFlag(std::vector<std::string>& args, const std::string& name) {
-  auto it = std::find(args.begin(), args.end(), name);
-  if (it == args.end()) return false;
-  args.erase(it);
-  return true;
-}
 
 long long parseInteger(const std::string& name, const std::string& text, long long min,
                        long long max) {
@@ -280,19 +259,13 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
   const bool figures = takeFlag(args, "--figures");
-  std::vector<std::string> compare;
-  while (auto v = takeOption(args, "--compare")) compare.push_back(*v);
+  const std::vector<std::string> compare = takeRepeatedOption(args, "--compare");
+  // Only these actors, in the study's order: one task of a cluster job each (docs/cluster.md).
+  const std::vector<std::string> actors = takeRepeatedOption(args, "--actor");
   AnalysisParameters parameters = parseParameters(args);
   for (const std::string& file : compare) parameters.compare.push_back(layoutToCompare(file));
   if (!outOption) usageError("--out DIR is required");
-  if (figures) {
-#ifdef MARKERLAB_HAVE_FIGURES
-    if (const std::string why = gui::figuresUnavailableReason(); !why.empty())
-      throw InputError("--figures: " + why);
-#else
-    usageError("--figures needs markerlab-cli built with the GUI (MARKERLAB_BUILD_GUI=ON)");
-#endif
-  }
+  if (figures) requireFigures();
   const fs::path out = *outOption;
   fs::path studyPath;
   if (demo) {
@@ -316,34 +289,23 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
   if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
-  const Study study = readStudy(studyPath, &progress, parameters.pfa.threads);
-#ifdef MARKERLAB_HAVE_FIGURES
-  if (figures && !force)
-    for (const fs::path& p : gui::figurePaths(study, out))
-      if (fs::exists(p))
-        throw FileError(p, "", "exists already; choose another folder or pass --force");
-#endif
+  const Study study = readStudy(studyPath, &progress, parameters.pfa.threads, actors);
+  // The bytes just read, so that merge can tell parts of this study from parts of an edited one.
+  const std::string studySha256 = fileSha256(studyPath);
+  if (figures && !force) {
+    std::vector<std::string> names;
+    for (const Actor& a : study.actors) names.push_back(a.name);
+    refuseExistingFigures(names, out);
+  }
   const StudyAnalysis analysis = analyzeStudy(study, parameters, &progress);
   printer.finish();
-  writeResults(out, analysis, kTool, force, studyPath.string());
+  writeResults(out, analysis, kTool, force, studyPath.string(), studySha256);
   printSummary(analysis);
   std::cout << "wrote " << (out / "results.json").string() << " and "
             << (out / "curve.csv").string() << "\n";
-#ifdef MARKERLAB_HAVE_FIGURES
-  if (figures) {
-    if (!quiet) std::cerr << "rendering the figures\n";
-    std::vector<fs::path> written;
-    try {
-      written = gui::writeFigures(study, analysis, out);
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      throw InputError(std::string("--figures: ") + e.what());
-    }
-    std::cout << "wrote " << written.size() << " figures in " << out.string() << "\n";
-  }
-#endif
-  return 0;
+  if (!figures) return 0;
+  if (!quiet) std::cerr << "rendering the figures\n";
+  return drawFigures(out / "results.json", quiet);
 }
 
 namespace {
@@ -526,11 +488,17 @@ void extendTake(Take& take, int frames) {
   take.positionsMm = std::move(extended);
 }
 
+// The most memory the process has held so far (Linux reports ru_maxrss in KiB).
+double peakResidentMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
 }  // namespace
 
 int evaluateCommand(std::vector<std::string> args) {
-  std::vector<std::string> layouts;
-  while (auto v = takeOption(args, "--layout")) layouts.push_back(*v);
+  const std::vector<std::string> layouts = takeRepeatedOption(args, "--layout");
   const auto outOption = takeOption(args, "--out");
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
@@ -604,6 +572,9 @@ int benchCommand(std::vector<std::string> args) {
   }
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
+  const double loadedMiB = peakResidentMiB();
+  // The machine with the table: figures from two machines or SIMD paths are not comparable.
+  std::cout << "machine: " << describeMachine(parameters.pfa.threads) << "\n";
   std::cout << "bench: " << (args.empty() ? std::string("built-in demo study") : args[0]) << ", "
             << parameters.pfa.restarts << " restarts, threads "
             << resolveThreadCount(parameters.pfa.threads) << ", simd " << toString(simdPath())
@@ -634,6 +605,10 @@ int benchCommand(std::vector<std::string> args) {
   std::cout << std::left << std::setw(12) << "total" << std::right << std::setw(8) << total
             << std::setw(70) << "" << std::setw(17) << std::setprecision(0)
             << (pfaTotal > 0 ? runs / pfaTotal : 0.0) << "\n";
+  // markerlab-cli maps no Qt or VTK, so the process's peak is the study's and the analysis's.
+  std::cout << "peak memory: " << std::setprecision(1) << loadedMiB
+            << " MiB resident after loading the study, " << peakResidentMiB()
+            << " MiB after the analysis (getrusage ru_maxrss)\n";
   return 0;
 }
 

@@ -25,6 +25,7 @@ const char* kUsage =
 Usage:
   markerlab-cli analyze STUDY.json --out DIR [options]
   markerlab-cli demo --out DIR [options]
+  markerlab-cli merge OUT_DIR PART_DIR... [--figures] [--force] [--allow-missing]
   markerlab-cli evaluate STUDY.json --layout L.layout.json [--layout ...] [--out DIR] [options]
   markerlab-cli info FILE
   markerlab-cli export-take TAKE [--layout LAYOUT.json] -o OUT.c3d|.trc|.csv [--force]
@@ -34,6 +35,11 @@ Usage:
 
 analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sweep and the
          evaluation. Writes DIR/results.json and DIR/curve.csv (and figures with --figures).
+merge    Joins the results.json of parts of one study (analyze --actor, one actor per task of
+         a cluster job) into OUT_DIR/results.json and curve.csv, the actors in the study's
+         order: what one analyze of the whole study writes. Refuses parts whose study,
+         parameters or tool version differ, or that hold the same actor, and a merge that
+         misses actors of the study unless --allow-missing.
 demo     Writes the built-in demo study (three synthetic actors) under DIR/study and analyses
          it into DIR. Needs no files.
 evaluate Scores layouts as analyze scores its sets: per actor the weight MSE against the
@@ -53,6 +59,7 @@ bench    Times the full default analysis (of STUDY.json, else the demo study): s
          forward and back until it has N frames (how cost grows with frames).
 
 Options of analyze and demo:
+  --actor NAME        analyse only this actor of the study (repeatable; in the study's order)
   --restarts N        k-means restarts per k (default 1000)
   --seed S            random seed (default 1); the same seed gives the same output
   --threads T         worker threads (default: all cores); never changes the output
@@ -71,7 +78,8 @@ Options of analyze and demo:
   --figures           also write, per actor, the error chart (DIR/ACTOR.curve.svg, .pdf,
                       .png: 85 x 65 mm, 300 dpi) and the head with the best set
                       (DIR/ACTOR.head.png), and DIR/curves.svg/.pdf/.png with every actor.
-                      Needs an X display for the head (xvfb-run -a on a server)
+                      Needs an X display for the head (xvfb-run -a on a server); drawn by
+                      markerlab-figures (beside markerlab-cli), which alone loads Qt and VTK
   --force             overwrite an existing DIR/results.json (and figures)
   --quiet             no progress output
 
@@ -100,6 +108,7 @@ int main(int argc, char** argv) {
     if (command == "layout-from") return markerlab::cli::layoutFromCommand(args);
     if (command == "bench") return markerlab::cli::benchCommand(args);
     if (command == "evaluate") return markerlab::cli::evaluateCommand(args);
+    if (command == "merge") return markerlab::cli::mergeCommand(args);
     std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";
     return 1;
   } catch (const markerlab::Cancelled&) {

@@ -1,12 +1,17 @@
 # markerlab_gui: the Qt 6 widgets and the VTK scene. The science comes from core only.
 set(CMAKE_AUTOMOC ON)
+# The figures' file names and what they need, without Qt: markerlab-cli links this alone.
+add_library(markerlab_figure_files STATIC figure_files.cpp)
+target_include_directories(markerlab_figure_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_options(markerlab_figure_files PRIVATE ${MARKERLAB_WARNINGS})
+
 add_library(markerlab_gui STATIC
   vtk_view.cpp head_scene.cpp analysis_job.cpp main_window.cpp main_menus.cpp job_wiring.cpp
   actor_display.cpp export_actions.cpp drop_handling.cpp recent_files.cpp head_png_dialog.cpp
   run_dialog.cpp
   animation_view.cpp curve_chart.cpp curve_model.cpp chart_export.cpp figures.cpp)
 target_include_directories(markerlab_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(markerlab_gui PUBLIC markerlab_io markerlab_demo Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
+target_link_libraries(markerlab_gui PUBLIC markerlab_io markerlab_demo markerlab_figure_files Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   Qt6::Svg ${VTK_LIBRARIES})
 target_compile_options(markerlab_gui PRIVATE ${MARKERLAB_WARNINGS})
 target_compile_definitions(markerlab_gui PRIVATE MARKERLAB_GUI_VERSION="${PROJECT_VERSION}")

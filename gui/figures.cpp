@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "chart_export.h"
+#include "figure_files.h"
 #include "curve_chart.h"
 #include "curve_model.h"
 #include "head_scene.h"
@@ -21,13 +22,6 @@ namespace markerlab::gui {
 namespace fs = std::filesystem;
 
 namespace {
-
-// A file name from an actor's name: letters, digits, '-' and '_' kept, the rest '_'.
-std::string fileStem(const std::string& actor) {
-  std::string out;
-  for (unsigned char c : actor) out += std::isalnum(c) || c == '-' || c == '_' ? char(c) : '_';
-  return out.empty() ? "actor" : out;
-}
 
 void writeChart(CurveChart& chart, const fs::path& stem, const QString& title,
                 std::vector<fs::path>& written) {
@@ -81,24 +75,6 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
   }
 }
 
-std::vector<fs::path> figurePaths(const Study& study, const fs::path& folder) {
-  std::vector<fs::path> out;
-  for (const Actor& a : study.actors) {
-    for (const char* suffix : {".curve.svg", ".curve.pdf", ".curve.png", ".head.png"})
-      out.push_back(folder / (fileStem(a.name) + suffix));
-  }
-  for (const char* name : {"curves.svg", "curves.pdf", "curves.png"}) out.push_back(folder / name);
-  return out;
-}
-
-std::string figuresUnavailableReason() {
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display)
-    return "the head figure is rendered with OpenGL and needs an X display, but $DISPLAY is not "
-           "set (run under xvfb-run -a)";
-  return "";
-}
-
 std::vector<fs::path> writeFigures(const Study& study, const StudyAnalysis& analysis,
                                    const fs::path& folder) {
   if (const std::string why = figuresUnavailableReason(); !why.empty())
@@ -106,7 +82,7 @@ std::vector<fs::path> writeFigures(const Study& study, const StudyAnalysis& anal
   // The charts need a QApplication; a command-line run has none and shows no window.
   std::unique_ptr<QApplication> app;
   static int argc = 1;
-  static char name[] = "markerlab-cli";
+  static char name[] = "markerlab-figures";
   static char* argv[] = {name, nullptr};
   if (!QCoreApplication::instance()) {
     if (!std::getenv("QT_QPA_PLATFORM")) setenv("QT_QPA_PLATFORM", "offscreen", 1);
@@ -123,11 +99,11 @@ std::vector<fs::path> writeFigures(const Study& study, const StudyAnalysis& anal
     CurveChart one;
     one.setCurve(curve);
     all.setCurve(curve);
-    writeChart(one, folder / (fileStem(a.name) + ".curve"), QString::fromStdString(a.name),
+    writeChart(one, folder / (figureStem(a.name) + ".curve"), QString::fromStdString(a.name),
                written);
     const HeadModel head = makeHeadModel(*actor);
     const SweepPoint* best = a.best >= 0 ? &a.sweep[a.best] : nullptr;
-    const fs::path headPath = folder / (fileStem(a.name) + ".head.png");
+    const fs::path headPath = folder / (figureStem(a.name) + ".head.png");
     renderHeadPng(head, actor->layout, &a, best, headPath, 1600, 1200, true);
     written.push_back(headPath);
   }

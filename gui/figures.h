@@ -1,7 +1,8 @@
 #pragma once
 // The figures of an analysis without a window: the error chart and the head with the
-// selection glyphs, as `markerlab-cli analyze --figures` writes them and as the GUI exports
-// the head. Needs a QApplication (the chart) and an X display (VTK's OpenGL, offscreen).
+// selection glyphs, as markerlab-figures writes them (for `markerlab-cli --figures`) and as
+// the GUI exports the head. Needs a QApplication (the chart) and an X display (VTK's OpenGL, offscreen).
+// What the files are called, and the check for a display, are in figure_files.h (no Qt).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,18 +23,9 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
                    const SweepPoint* point, const std::filesystem::path& path, int width,
                    int height, bool scalarBar, vtkCamera* camera = nullptr);
 
-// What writeFigures writes into `folder`: per actor <actor>.curve.svg, .pdf, .png and
-// <actor>.head.png (the best set), and curves.svg, .pdf, .png with every actor. For the check
-// before a run that nothing would be overwritten.
-std::vector<std::filesystem::path> figurePaths(const Study& study,
-                                               const std::filesystem::path& folder);
-
-// Writes the figures (creating a QApplication on the offscreen platform if there is none).
-// Returns the files written.
+// Writes the figures (creating a QApplication on the offscreen platform if there is none):
+// the files figure_files.h names for the analysis's actors. Returns the files written.
 std::vector<std::filesystem::path> writeFigures(const Study& study, const StudyAnalysis& analysis,
                                                 const std::filesystem::path& folder);
-
-// Why figures cannot be rendered here ("" if they can): VTK needs an X display.
-std::string figuresUnavailableReason();
 
 }  // namespace markerlab::gui

@@ -27,8 +27,14 @@ markerlab_test(markerlab_analysis_tests LIBS markerlab_io markerlab_test_referen
   analysis/test_facial_sing.cpp analysis/test_virtual_actors.cpp analysis/test_selectors.cpp)
 
 # The command line: exit status and messages.
-markerlab_test(markerlab_cli_tests LIBS markerlab_io nlohmann_json::nlohmann_json LABELS cli SOURCES cli/test_cli.cpp
-  cli/test_take_commands.cpp)
+markerlab_test(markerlab_cli_tests LIBS markerlab_io markerlab_demo nlohmann_json::nlohmann_json LABELS cli
+  SOURCES cli/test_cli.cpp cli/test_take_commands.cpp cli/test_cluster.cpp)
 add_dependencies(markerlab_cli_tests markerlab-cli)
 target_compile_definitions(markerlab_cli_tests PRIVATE MARKERLAB_CLI="$<TARGET_FILE:markerlab-cli>"
                            MARKERLAB_CLI_HAS_GUI=$<BOOL:${MARKERLAB_BUILD_GUI}>)
+if(MARKERLAB_BUILD_GUI)
+  # --figures runs markerlab-figures beside markerlab-cli.
+  add_dependencies(markerlab_cli_tests markerlab-figures)
+  target_compile_definitions(markerlab_cli_tests PRIVATE
+                             MARKERLAB_FIGURES="$<TARGET_FILE:markerlab-figures>")
+endif()
