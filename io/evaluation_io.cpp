@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/selection_json.h"
 
 namespace markerlab {
 
@@ -12,25 +13,13 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
 Json comparedJson(const ActorAnalysis& a, const ScoredLayout& s) {
   Json j;
   j["layout"] = s.layout;
-  j["count"] = s.score.set.faceMarkers.size();
-  Json names = Json::array();
-  for (int m : s.score.set.faceMarkers) names.push_back(a.faceMarkerNames[m]);
-  j["markers"] = std::move(names);
-  j["mse"] = number(s.score.set.error);
-  if (s.score.set.errorHeldout) j["mse_heldout"] = number(*s.score.set.errorHeldout);
-  if (a.basis && s.score.set.shapeRmse.size() == a.basis->shapeNames.size()) {
-    Json shapes = Json::object();
-    for (std::size_t i = 0; i < s.score.set.shapeRmse.size(); ++i)
-      shapes[a.basis->shapeNames[i]] = number(s.score.set.shapeRmse[i]);
-    j["shape_rmse"] = std::move(shapes);
-  }
+  const Json set = detail::selectedSetJson(a, s.score.set);
+  for (auto it = set.begin(); it != set.end(); ++it) j[it.key()] = it.value();
   if (s.score.randomDraws > 0) {
-    j["random_percentile"] = number(s.score.randomPercentile);
+    j["random_percentile"] = detail::jsonNumber(s.score.randomPercentile);
     j["random_draws"] = s.score.randomDraws;
     j["random_frame_stride"] = s.score.randomFrameStride;
   }

@@ -14,6 +14,7 @@
 #include "file_error.h"
 #include "file_kind.h"
 #include "json_util.h"
+#include "selection_json.h"
 
 namespace markerlab {
 
@@ -22,10 +23,7 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-// JSON has no NaN: a value that does not exist is null.
-Json number(double v) {
-  return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
+Json number(double v) { return detail::jsonNumber(v); }
 
 std::string shortest(double v) {
   if (!std::isfinite(v)) return "";
@@ -66,24 +64,8 @@ Json setJson(const ActorAnalysis& a, const SweepPoint& s) {
   return j;
 }
 
-// One set of a selector: its count, PFA's k, the markers, its errors and per-shape RMSE.
 Json selectedJson(const ActorAnalysis& a, const SelectedSet& s) {
-  const bool weights = a.metric == ErrorMetric::WeightMse;
-  Json j;
-  j["count"] = s.faceMarkers.size();
-  if (s.k > 0) j["k"] = s.k;
-  Json names = Json::array();
-  for (int m : s.faceMarkers) names.push_back(a.faceMarkerNames[m]);
-  j["markers"] = std::move(names);
-  j[weights ? "mse" : "error"] = number(s.error);
-  if (s.errorHeldout) j[weights ? "mse_heldout" : "error_heldout"] = number(*s.errorHeldout);
-  if (weights && a.basis && s.shapeRmse.size() == a.basis->shapeNames.size()) {
-    Json shapes = Json::object();
-    for (std::size_t i = 0; i < s.shapeRmse.size(); ++i)
-      shapes[a.basis->shapeNames[i]] = number(s.shapeRmse[i]);
-    j["shape_rmse"] = std::move(shapes);
-  }
-  return j;
+  return detail::selectedSetJson(a, s);
 }
 
 Json selectionsJson(const ActorAnalysis& a) {
