@@ -10,9 +10,12 @@ namespace markerlab {
 
 // The solver's weights for every frame of a stabilised face block (frames x 3 * face markers,
 // displacements from the neutral, NaN gaps) with the given face markers; rows of frames not
-// valid are NaN. Frames are solved in order, each warm-started from the one before.
+// valid are NaN. Frames are solved in order, each warm-started from the one before, or from its
+// row of `startFrom` (SetWeightSolver::solveFrames); `endedOn` receives their active sets.
 Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
                                  const std::vector<char>& frameValid,
-                                 const std::vector<int>& faceMarkers, int* notConverged = nullptr);
+                                 const std::vector<int>& faceMarkers, int* notConverged = nullptr,
+                                 const FrameActiveSets* startFrom = nullptr,
+                                 FrameActiveSets* endedOn = nullptr);
 
 }  // namespace markerlab

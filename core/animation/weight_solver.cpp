@@ -79,6 +79,10 @@ struct SetWeightSolver::State {
   void solve(const double* displacementMm, double* weights);
   void solveFrames(const RowMajorMatrix& displacementsMm, const std::vector<char>& frameValid,
                    RowMajorMatrix& weights);
+  // Before frame f's bounded solve: its start from startFrom_ (when set); after it: its
+  // final active set into endedOn_ (when set).
+  void startFrame(int f);
+  void endFrame(int f);
   // The system of c_ and gaps_: the Gram, its factor cache and, for mode none, its factor.
   void selectSystem();
   // Weights from c_ and gaps_ (the warm start carried).
@@ -122,6 +126,8 @@ struct SetWeightSolver::State {
   Eigen::VectorXd c_, w_;
   std::vector<signed char> state_;
   BoxQpSolver qp_;
+  const FrameActiveSets* startFrom_ = nullptr;
+  FrameActiveSets* endedOn_ = nullptr;
   int nonConverged_ = 0;
   long long iterations_ = 0;
 };
@@ -153,6 +159,22 @@ void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
   s_->solveFrames(displacementsMm, frameValid, weights);
 }
 
+void SetWeightSolver::solveFrames(const RowMajorMatrix& displacementsMm,
+                                  const std::vector<char>& frameValid, RowMajorMatrix& weights,
+                                  const FrameActiveSets* startFrom, FrameActiveSets* endedOn) {
+  const int n = s_->solver_.shapeCount();
+  const Eigen::Index frames = displacementsMm.rows();
+  if (startFrom && (startFrom->rows() != frames || startFrom->cols() != n))
+    throw Error("weight solver: the active sets to start from are not frames x shapes");
+  if (endedOn) endedOn->setZero(frames, n);
+  const bool bounded = s_->solver_.mode() != SolverMode::Unconstrained;
+  s_->startFrom_ = bounded ? startFrom : nullptr;
+  s_->endedOn_ = bounded ? endedOn : nullptr;
+  s_->solveFrames(displacementsMm, frameValid, weights);
+  s_->startFrom_ = nullptr;
+  s_->endedOn_ = nullptr;
+}
+
 void SetWeightSolver::resetWarmStart() {
   s_->resetWarmStart();
 }
@@ -178,6 +200,24 @@ void SetWeightSolver::State::resetWarmStart() {
   // Start with every weight at its lower bound: the answer of a face at rest.
   w_ = Eigen::VectorXd::Zero(n);
   state_.assign(n, solver_.mode() == SolverMode::Unconstrained ? 0 : -1);
+}
+
+void SetWeightSolver::State::startFrame(int f) {
+  if (!startFrom_) return;
+  const int n = solver_.shapeCount();
+  const double lower = solver_.lowerBound(), upper = solver_.upperBound();
+  for (int j = 0; j < n; ++j) {
+    const signed char s = (*startFrom_)(f, j);
+    // A free weight starts at 0, which is inside the box of both bounded modes: the pivoting
+    // reads only the bound ones, the active-set fallback starts from its own last pivot.
+    state_[j] = s < 0 ? -1 : s > 0 && std::isfinite(upper) ? 1 : 0;
+    w_[j] = state_[j] < 0 ? lower : state_[j] > 0 ? upper : 0.0;
+  }
+}
+
+void SetWeightSolver::State::endFrame(int f) {
+  if (!endedOn_) return;
+  for (int j = 0; j < solver_.shapeCount(); ++j) (*endedOn_)(f, j) = state_[j];
 }
 
 namespace {
@@ -251,10 +291,13 @@ void SetWeightSolver::State::solveFrames(const RowMajorMatrix& displacementsMm,
   if (!solver_.basisFinite()) {
     // The blocks stand a gap's rows in as zeros, which adds nothing only to a finite basis.
     for (int f = 0; f < frames; ++f) {
-      if (frameValid[f])
+      if (frameValid[f]) {
+        startFrame(f);
         solve(displacementsMm.row(f).data(), weights.row(f).data());
-      else
+        endFrame(f);
+      } else {
         weights.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
+      }
     }
     return;
   }
@@ -341,7 +384,9 @@ void SetWeightSolver::State::solveBlockInOrder(int lanes, RowMajorMatrix& weight
     for (int j = 0; j < n; ++j)
       c_[j] = blockSystems_[static_cast<std::size_t>(j) * kFrameBlock + l];
     takeLaneGaps(l);
+    startFrame(frameOfLane_[l]);
     solveSystem(weights.row(frameOfLane_[l]).data());
+    endFrame(frameOfLane_[l]);
   }
 }
 

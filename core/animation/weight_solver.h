@@ -25,6 +25,14 @@ inline constexpr double kDefaultRelativeRidge = 1e-10;
 // Frames as rows: a frame's displacements or weights are contiguous.
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// Per frame of a take, the active set a bounded solve ended on (frames x shapes: -1 at the
+// lower bound, +1 at the upper, 0 free). Another marker set's solve of the same frames can
+// start from it: sets one unit apart mostly share their active sets, where the previous
+// frame's (the default warm start) is far off when the frames solved are far apart. The
+// answer is the same minimiser either way (the problem is strictly convex); only the path to
+// it, and so the last bits, differ.
+using FrameActiveSets = Eigen::Matrix<signed char, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 class FreeSetFactorCache;  // core/animation/detail/factor_cache.h
 class WeightSolver;
 
@@ -44,6 +52,13 @@ class SetWeightSolver {
   // mode none, whose frames do not depend on each other, the triangular solves as well.
   void solveFrames(const RowMajorMatrix& displacementsMm, const std::vector<char>& frameValid,
                    RowMajorMatrix& weights);
+  // The same frames, each bounded frame started from its row of `startFrom` instead of the
+  // previous frame's active set (when given: frames x shapes), and each frame's final active
+  // set written to `endedOn` (when given; the rows of frames not solved are left 0). Mode none
+  // has no active sets: it ignores `startFrom` and leaves `endedOn` 0.
+  void solveFrames(const RowMajorMatrix& displacementsMm, const std::vector<char>& frameValid,
+                   RowMajorMatrix& weights, const FrameActiveSets* startFrom,
+                   FrameActiveSets* endedOn);
   void resetWarmStart();
   int nonConverged() const;
   long long iterations() const;  // active-set iterations so far

@@ -36,11 +36,20 @@ int SetErrorEvaluator::shapeCount() const {
 
 SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
                                      const FrameSelection* frames) const {
+  return evaluate(faceMarkers, frames, nullptr, nullptr);
+}
+
+SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
+                                     const FrameSelection* frames,
+                                     const TakeActiveSets* startFrom,
+                                     TakeActiveSets* endedOn) const {
   SetError e;
   const int shapes = shapeCount();
   e.shapeSquaredSum = Eigen::VectorXd::Zero(shapes);
   e.shapeCount = Eigen::VectorXi::Zero(shapes);
   const bool complete = static_cast<int>(faceMarkers.size()) == faceMarkers_;
+  if (startFrom && startFrom->size() != displacementsMm_.size()) startFrom = nullptr;
+  if (endedOn) endedOn->assign(complete ? 0 : displacementsMm_.size(), FrameActiveSets());
   for (std::size_t t = 0; t < displacementsMm_.size(); ++t) {
     const Eigen::MatrixXd& reference = completeWeights_[t];
     const Eigen::Index rows = reference.rows();
@@ -57,7 +66,8 @@ SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
     if (frames)
       for (std::size_t f = 0; f < used.size(); ++f) used[f] = used[f] && (*frames)[t][f];
     const Eigen::MatrixXd w =
-        solveTakeWeights(solver_, displacementsMm_[t], used, faceMarkers, &e.notConverged);
+        solveTakeWeights(solver_, displacementsMm_[t], used, faceMarkers, &e.notConverged,
+                         startFrom ? &(*startFrom)[t] : nullptr, endedOn ? &(*endedOn)[t] : nullptr);
     const Eigen::MatrixXd diff = w - reference;
     // Summed in storage order, as the sweep's evaluation always was, so that its MSE keeps
     // every bit.

@@ -13,6 +13,9 @@ namespace markerlab {
 // Which frames of every take count: per take, one flag per frame.
 using FrameSelection = std::vector<std::vector<char>>;
 
+// Per take, the active sets its frames' bounded solves ended on (FrameActiveSets).
+using TakeActiveSets = std::vector<FrameActiveSets>;
+
 struct SetError {
   double squaredSum = 0.0;         // over frames and shapes of (w_set - w_complete)^2
   long count = 0;                  // finite entries summed
@@ -41,6 +44,11 @@ class SetErrorEvaluator {
   // reference's own solve, the same arithmetic bit for bit.
   SetError evaluate(const std::vector<int>& faceMarkers,
                     const FrameSelection* frames = nullptr) const;
+  // The same error, every frame's bounded solve started from its active set in `startFrom`
+  // (when given and not empty: those of a set close to this one) and its own recorded into
+  // `endedOn` (when given; left empty for the complete set, whose error needs no solve).
+  SetError evaluate(const std::vector<int>& faceMarkers, const FrameSelection* frames,
+                    const TakeActiveSets* startFrom, TakeActiveSets* endedOn) const;
 
  private:
   const WeightSolver& solver_;

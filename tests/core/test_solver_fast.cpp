@@ -15,6 +15,7 @@
 #include "core/util/random.h"
 #include "core/util/simd.h"
 #include "core/animation/weight_solver.h"
+#include "plain_weight_solve.h"
 #include "same_bits.h"
 #include "tests/reference/box_qp_reference.h"
 
@@ -321,6 +322,64 @@ TEST(SolverFast, SetSolverMatchesFreshSolvesOnNearlyFlatSmallSets) {
       // Many steps per frame (pivoting alone ends most frames of a take in one or two).
       if (mode != SolverMode::Unconstrained) {
         EXPECT_GT(iterations, 3 * frames) << toString(mode);  // 9.8 bounded, 3.7 nonneg
+      }
+    }
+  }
+}
+
+// Frames started from another set's active sets (what the greedy search does with a set one
+// unit away) end on the same minimiser as a plain solve: checked against the textbook
+// active-set method started cold every frame (tests/plain_weight_solve.h), in both bounded
+// modes, with gap runs, and with the start from a set that differs by two markers and from
+// one that shares nothing. The recorded active sets are those of the weights.
+TEST(SolverFast, FramesStartedFromAnotherSetsActiveSetsEndOnThePlainMinimiser) {
+  Random random(31);
+  const int markers = 24, shapes = 30, frames = 90;
+  const Eigen::MatrixXd basis = randomBasis(markers, shapes, random);
+  RowMajorMatrix take(frames, 3 * markers);
+  for (int f = 0; f < frames; ++f) {
+    Eigen::VectorXd truth(shapes);
+    for (int s = 0; s < shapes; ++s) truth[s] = 0.5 + 0.7 * std::sin(0.05 * f + 1.3 * s);
+    Eigen::VectorXd d = basis * truth;
+    for (int i = 0; i < d.size(); ++i) d[i] += 0.3 * random.normal();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (f >= 10 && f < 30) d.segment<3>(3 * 4).setConstant(nan);
+    if (f % 7 == 3) d.segment<3>(3 * (f % markers)).setConstant(nan);
+    take.row(f) = d.transpose();
+  }
+  std::vector<char> valid(frames, 1);
+  valid[17] = 0;
+  const std::vector<int> set = {0, 2, 4, 5, 8, 11, 13, 16, 20, 22};
+  const std::vector<int> near = {0, 2, 3, 4, 5, 8, 11, 13, 16, 19, 20, 22};
+  const std::vector<int> apart = {1, 6, 7, 9, 10, 12, 14, 15, 17, 18, 21, 23};
+  for (SolverMode mode : {SolverMode::Bounded, SolverMode::NonNegative}) {
+    const WeightSolver solver(basis, mode);
+    const double ridge = test::documentedRidge(basis);
+    for (const std::vector<int>* start : {&near, &apart}) {
+      FrameActiveSets startSets, ended;
+      RowMajorMatrix startWeights, w;
+      SetWeightSolver(solver, *start).solveFrames(take, valid, startWeights, nullptr, &startSets);
+      SetWeightSolver fromStart(solver, set);
+      fromStart.solveFrames(take, valid, w, &startSets, &ended);
+      EXPECT_EQ(fromStart.nonConverged(), 0);
+      for (int f = 0; f < frames; ++f) {
+        if (!valid[f]) {
+          EXPECT_TRUE(std::isnan(w(f, 0)));
+          EXPECT_EQ(ended.row(f).cwiseAbs().sum(), 0) << "a frame not solved has no active set";
+          continue;
+        }
+        const Eigen::VectorXd plain = test::plainWeights(
+            test::normalEquations(basis, take.row(f).data(), set, ridge), solver.lowerBound(),
+            solver.upperBound());
+        for (int s = 0; s < shapes; ++s) {
+          EXPECT_NEAR(w(f, s), plain[s], 1e-10 * std::max(1.0, std::abs(plain[s])))
+              << toString(mode) << ", frame " << f << " shape " << s;
+          if (ended(f, s) < 0) {
+            EXPECT_EQ(w(f, s), solver.lowerBound());
+          } else if (ended(f, s) > 0) {
+            EXPECT_EQ(w(f, s), solver.upperBound());
+          }
+        }
       }
     }
   }
