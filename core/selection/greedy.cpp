@@ -42,13 +42,14 @@ class Search {
       : sizes_(sizes), error_(error), screen_(screen), options_(options), progress_(progress) {}
 
   // The errors of many candidate sets, evaluated in parallel and returned by index.
-  std::vector<double> errors(const std::vector<Units>& candidates, bool screening = false) {
+  std::vector<double> errors(const std::vector<Units>& candidates, const Units& near,
+                             bool screening = false) {
     if (progress_) progress_->throwIfCancelled();
     const UnitSetError& f = screening && screen_ ? *screen_ : error_;
     std::vector<double> out(candidates.size());
     parallelFor(0, static_cast<int>(candidates.size()), options_.threads, [&](int i) {
       if (progress_) progress_->throwIfCancelled();
-      out[i] = f(candidates[i]);
+      out[i] = f(candidates[i], near);
     });
     (screening && screen_ ? screenEvaluations_ : evaluations_) +=
         static_cast<long>(candidates.size());
@@ -57,14 +58,13 @@ class Search {
 
   // The best candidate and its error: ranked by the screening error where there is one, the
   // best few of them judged by the error. Ties go to the first candidate.
-  std::pair<std::size_t, double> best(const std::vector<Units>& candidates) {
-    if (!screen_ || static_cast<int>(candidates.size()) <= options_.verifyTop ||
-        markersOf(candidates.front(), sizes_) < options_.screenFromMarkers) {
-      const std::vector<double> e = errors(candidates);
+  std::pair<std::size_t, double> best(const std::vector<Units>& candidates, const Units& near) {
+    if (!screen_ || static_cast<int>(candidates.size()) <= options_.verifyTop) {
+      const std::vector<double> e = errors(candidates, near);
       const std::size_t b = lowest(e);
       return {b, e[b]};
     }
-    const std::vector<double> s = errors(candidates, true);
+    const std::vector<double> s = errors(candidates, near, true);
     std::vector<std::size_t> order(candidates.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -74,7 +74,7 @@ class Search {
     std::sort(order.begin(), order.end());  // ties by candidate order, as without screening
     std::vector<Units> top;
     for (std::size_t i : order) top.push_back(candidates[i]);
-    const std::vector<double> e = errors(top);
+    const std::vector<double> e = errors(top, near);
     const std::size_t b = lowest(e);
     return {order[b], e[b]};
   }
@@ -107,9 +107,8 @@ class Search {
         if (set.size() > 1)
           for (int u : set) removed.push_back(without(set, u));
         for (int v : outside) added.push_back(with(set, v));
-        const bool screening = markersOf(set, sizes_) >= options_.screenFromMarkers;
-        const std::vector<double> removedError = errors(removed, screening);
-        const std::vector<double> addedError = errors(added, screening);
+        const std::vector<double> removedError = errors(removed, set, true);
+        const std::vector<double> addedError = errors(added, set, true);
         std::vector<int> byRemoval(removed.size()), byAddition(added.size());
         std::iota(byRemoval.begin(), byRemoval.end(), 0);
         std::iota(byAddition.begin(), byAddition.end(), 0);
@@ -126,7 +125,7 @@ class Search {
       if (swaps.empty()) return;
       std::vector<Units> candidates;
       for (auto [u, v] : swaps) candidates.push_back(with(without(set, u), v));
-      const auto [b, e] = best(candidates);
+      const auto [b, e] = best(candidates, set);
       if (!(e < error)) return;
       set = candidates[b];
       error = e;
@@ -166,12 +165,12 @@ GreedyPath greedySelection(const std::vector<int>& unitSizes, const UnitSetError
   Units current(units);
   std::iota(current.begin(), current.end(), 0);
   path.eliminated[units] = current;
-  path.eliminatedError[units] = search.errors({current})[0];
+  path.eliminatedError[units] = search.errors({current}, {})[0];
   for (int c = units - 1; c >= 1; --c) {
     report("greedy: elimination to " + std::to_string(c) + " units", 0.5 * (units - c) / units);
     std::vector<Units> candidates;
     for (int u : current) candidates.push_back(without(current, u));
-    const auto [best, e] = search.best(candidates);
+    const auto [best, e] = search.best(candidates, current);
     current = candidates[best];
     path.eliminated[c] = current;
     path.eliminatedError[c] = e;
@@ -186,7 +185,7 @@ GreedyPath greedySelection(const std::vector<int>& unitSizes, const UnitSetError
     std::vector<Units> candidates;
     for (int v = 0; v < units; ++v)
       if (!std::binary_search(forward.begin(), forward.end(), v)) candidates.push_back(with(forward, v));
-    const auto [best, e] = search.best(candidates);
+    const auto [best, e] = search.best(candidates, forward);
     forward = candidates[best];
     const int m = markersOf(forward, unitSizes);
     if (e < forwardError[m]) forwardByMarkers[m] = forward, forwardError[m] = e;

@@ -19,14 +19,14 @@ struct GreedyOptions {
   // With a cheaper screening error: at each step the candidates are ranked by it and only the
   // best `verifyTop` are judged by the error itself, which alone decides.
   int verifyTop = 4;
-  // The screen ranks only sets of at least this many markers: a smaller set's unconstrained
-  // solve is underdetermined and ranks badly, so those candidates are all judged exactly.
-  int screenFromMarkers = 0;
 };
 
-// The error of a set of units (ascending unit indices, never empty). Called from several
+// The error of a set of units (ascending unit indices, never empty). `near` is the set whose
+// neighbours are being judged (a unit or a swap away; empty for none), which the error may
+// start its work from; the value must not depend on it beyond rounding. Called from several
 // threads at once.
-using UnitSetError = std::function<double(const std::vector<int>& units)>;
+using UnitSetError =
+    std::function<double(const std::vector<int>& units, const std::vector<int>& near)>;
 
 struct GreedyPath {
   // Index c (1 .. units): the set of c units. `eliminated`: the plain backward elimination;

@@ -486,6 +486,11 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
       return screenEvaluator->evaluate(markers, frames);
     };
   judge.weights = weights;
+  if (weights)
+    judge.judgeFrom = [&](const std::vector<int>& markers, const FrameSelection* frames,
+                          const TakeActiveSets* startFrom, TakeActiveSets* endedOn) {
+      return evaluator->evaluate(markers, frames, startFrom, endedOn);
+    };
   judge.judge = [&](const std::vector<int>& markers, const FrameSelection* frames) {
     if (weights) return evaluator->evaluate(markers, frames);
     // The complete set predicts itself: 0 by definition, even where too few frames would

@@ -40,6 +40,9 @@ struct AnalysisParameters {
   // Frames the greedy search and the random band see per actor (every n-th frame); the errors
   // reported for the selected sets are always over every frame.
   int screenFrames = 300;
+  // Sets too small for the unconstrained screen are screened by the bounded solve on every
+  // n-th of the screen's frames.
+  int smallSetScreenStride = 4;
   int randomFrames = 60;  // the chance band's errors: every n-th frame, about this many
   // Blocked folds over time within every take for the held-out error (1: in-sample only).
   int folds = 1;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include "core/selection/greedy.h"
 #include "core/selection/random_layouts.h"
@@ -55,33 +58,82 @@ SelectedSet selectedSet(const SetJudge& judge, std::vector<int> faceMarkers, con
 
 }  // namespace
 
+namespace {
+
+// The active sets, on the screen's frames, of the sets whose neighbours the greedy search
+// judges: each set is solved once, and its neighbours' bounded solves start from it frame by
+// frame (one unit apart, most weights stay on the same bound). Shared by the search's threads.
+class NeighbourhoodStarts {
+ public:
+  NeighbourhoodStarts(const SetJudge& judge, const SelectionUnits& units,
+                      const FrameSelection* frames)
+      : judge_(judge), units_(units), frames_(frames) {}
+
+  const TakeActiveSets* of(const std::vector<int>& near) {
+    if (near.empty() || !judge_.judgeFrom) return nullptr;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_ptr<TakeActiveSets>& states = solved_[near];
+    if (!states) {
+      states = std::make_unique<TakeActiveSets>();
+      judge_.judgeFrom(units_.faceMarkersOf(near), frames_, nullptr, states.get());
+    }
+    return states.get();
+  }
+
+ private:
+  const SetJudge& judge_;
+  const SelectionUnits& units_;
+  const FrameSelection* frames_;
+  std::mutex mutex_;
+  std::map<std::vector<int>, std::unique_ptr<TakeActiveSets>> solved_;
+};
+
+}  // namespace
+
 std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& units,
                                    const FrameSelection* training, const FrameSelection* screen,
                                    const AnalysisParameters& parameters, const Progress* progress) {
   GreedyOptions options = parameters.greedyOptions;
   options.threads = parameters.pfa.threads;
-  options.screenFromMarkers = (judge.shapes + 2) / 3;
-  const UnitSetError error = [&](const std::vector<int>& set) {
-    return judge.judge(units.faceMarkersOf(set), screen).mse();
+  NeighbourhoodStarts starts(judge, units, screen);
+  auto judgeNear = [&](const std::vector<int>& faceMarkers, const FrameSelection* frames,
+                       const std::vector<int>& near) {
+    if (!judge.judgeFrom) return judge.judge(faceMarkers, frames);
+    return judge.judgeFrom(faceMarkers, frames, starts.of(near), nullptr);
   };
-  const UnitSetError screening = [&](const std::vector<int>& set) {
-    return judge.screen(units.faceMarkersOf(set), screen).mse();
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>& near) {
+    return judgeNear(units.faceMarkersOf(set), screen, near).mse();
+  };
+  // Below a third as many markers as shapes the unconstrained solve is underdetermined and
+  // ranks badly: those sets are screened by the bounded solve itself on every
+  // `smallSetScreenStride`-th frame of the screen.
+  const int boundedScreenBelow = (judge.shapes + 2) / 3;
+  const FrameSelection smallSetFrames =
+      screen ? everyNthFrame(*screen, parameters.smallSetScreenStride) : FrameSelection();
+  const UnitSetError screening = [&](const std::vector<int>& set, const std::vector<int>& near) {
+    const std::vector<int> faceMarkers = units.faceMarkersOf(set);
+    if (static_cast<int>(faceMarkers.size()) < boundedScreenBelow)
+      return judgeNear(faceMarkers, screen ? &smallSetFrames : nullptr, near).mse();
+    return judge.screen(faceMarkers, screen).mse();
   };
   const GreedyPath path = greedySelection(units.sizes, error, options, progress, 0.0, 1.0,
                                           judge.screen ? &screening : nullptr);
   // The search saw a subsample: both its elimination and its exchanged set are judged on every
   // training frame, and the better is kept, so no count is worse than the plain elimination.
+  // (Where the exchanges left the elimination's set as it was, it is judged once.)
   const int count = static_cast<int>(units.sizes.size());
   std::vector<std::vector<int>> sets;
+  std::vector<std::pair<std::size_t, std::size_t>> candidates;  // per count: the two in `sets`
   for (int c = 1; c < count; ++c) {
+    const std::size_t eliminated = sets.size();
     sets.push_back(units.faceMarkersOf(path.eliminated[c]));
-    sets.push_back(units.faceMarkersOf(path.chosen[c]));
+    if (path.chosen[c] != path.eliminated[c]) sets.push_back(units.faceMarkersOf(path.chosen[c]));
+    candidates.emplace_back(eliminated, sets.size() - 1);
   }
   const std::vector<SetError> e = judgeSets(judge, sets, training, parameters.pfa.threads, progress);
   std::vector<SelectedSet> out;
-  for (std::size_t i = 0; i + 1 < sets.size(); i += 2) {
-    const bool exchanged = sets[i + 1] != sets[i] && e[i + 1].mse() < e[i].mse();
-    const std::size_t keep = exchanged ? i + 1 : i;
+  for (const auto& [eliminated, chosen] : candidates) {
+    const std::size_t keep = e[chosen].mse() < e[eliminated].mse() ? chosen : eliminated;
     out.push_back(selectedSet(judge, sets[keep], e[keep]));
   }
   return out;

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <atomic>
+#include <iterator>
 #include <limits>
 #include <numeric>
 
@@ -83,7 +84,7 @@ TEST(Greedy, MatchesExhaustiveSearchMostlyAndNeverLosesToPlainElimination) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const int units = 6 + static_cast<int>(seed % 5);  // 7 .. 10 units
     const Problem p = makeProblem(units, seed);
-    const UnitSetError error = [&](const std::vector<int>& set) { return p.error(set); };
+    const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) { return p.error(set); };
     GreedyOptions options;
     options.threads = 2;
     const GreedyPath path = greedySelection(p.sizes, error, options);
@@ -116,8 +117,8 @@ TEST(Greedy, AMisleadingScreenNeverMakesACountWorseThanPlainElimination) {
   // The screen ranks candidates by the error times up to +-50 % noise (a hash of the set): the
   // error alone must decide, and the reported errors must be the error's own.
   const Problem p = makeProblem(10, 5);
-  const UnitSetError error = [&](const std::vector<int>& set) { return p.error(set); };
-  const UnitSetError screen = [&](const std::vector<int>& set) {
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) { return p.error(set); };
+  const UnitSetError screen = [&](const std::vector<int>& set, const std::vector<int>&) {
     std::uint64_t h = 1469598103934665603ULL;
     for (int u : set) h = (h ^ static_cast<std::uint64_t>(u)) * 1099511628211ULL;
     return p.error(set) * (0.5 + static_cast<double>(h % 1000) / 1000.0);
@@ -133,9 +134,34 @@ TEST(Greedy, AMisleadingScreenNeverMakesACountWorseThanPlainElimination) {
   }
 }
 
+TEST(Greedy, TheSetAJudgedSetIsNearIsAtMostOneSwapAway) {
+  // The error may start its work from `near` (the analysis starts the bounded solves from its
+  // active sets): that only pays when near is a unit or a swap away, and the reported errors
+  // stay the error's own.
+  const Problem p = makeProblem(10, 3);
+  std::atomic<int> judged{0}, withNear{0}, far{0};
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>& near) {
+    ++judged;
+    if (!near.empty()) {
+      ++withNear;
+      std::vector<int> only;
+      std::set_symmetric_difference(set.begin(), set.end(), near.begin(), near.end(),
+                                    std::back_inserter(only));
+      if (only.empty() || only.size() > 2) ++far;
+    }
+    return p.error(set);
+  };
+  GreedyOptions options;
+  options.threads = 2;
+  const GreedyPath path = greedySelection(p.sizes, error, options);
+  EXPECT_EQ(far.load(), 0);
+  EXPECT_GT(withNear.load(), judged.load() * 9 / 10) << withNear << " of " << judged;
+  for (int c = 1; c < 10; ++c) EXPECT_DOUBLE_EQ(path.chosenError[c], p.error(path.chosen[c]));
+}
+
 TEST(Greedy, OutputDoesNotDependOnTheThreadCount) {
   const Problem p = makeProblem(10, 99);
-  const UnitSetError error = [&](const std::vector<int>& set) { return p.error(set); };
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) { return p.error(set); };
   GreedyOptions one, three;
   one.threads = 1;
   three.threads = 3;
@@ -150,7 +176,7 @@ TEST(Greedy, PlainEliminationDropsTheLeastUsefulUnitFirst) {
   // the units in increasing value.
   const std::vector<int> sizes = {1, 1, 1, 1};
   const std::vector<double> value = {4.0, 1.0, 3.0, 2.0};
-  const UnitSetError error = [&](const std::vector<int>& set) {
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) {
     double e = 0.0;
     for (int u = 0; u < 4; ++u)
       if (!std::binary_search(set.begin(), set.end(), u)) e += value[u];

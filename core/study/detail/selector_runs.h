@@ -14,6 +14,11 @@ struct SetJudge {
   std::function<SetError(const std::vector<int>& faceMarkers, const FrameSelection* frames)> judge;
   bool weights = true;  // weight MSE with per-shape RMSE, else reconstruction mm
   int shapes = 0;       // weights per frame (0 for reconstruction)
+  // `judge` with every frame's bounded solve started from the active sets of a nearby set and
+  // its own recorded (SetErrorEvaluator::evaluate); empty where there are no active sets.
+  std::function<SetError(const std::vector<int>& faceMarkers, const FrameSelection* frames,
+                         const TakeActiveSets* startFrom, TakeActiveSets* endedOn)>
+      judgeFrom;
   // A cheaper error that ranks the greedy search's candidates (empty: `judge` ranks them):
   // the unconstrained solve against the complete set's unconstrained weights.
   std::function<SetError(const std::vector<int>& faceMarkers, const FrameSelection* frames)> screen;
