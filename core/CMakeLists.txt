@@ -11,7 +11,7 @@ add_library(markerlab_core
   selection/pca.cpp selection/kmeans.cpp selection/pfa.cpp selection/greedy.cpp
   selection/random_layouts.cpp
   selection/detail/kmeans_kernels.cpp selection/detail/kmeans_float_bound.cpp
-  evaluation/evaluation.cpp evaluation/set_error.cpp
+  evaluation/evaluation.cpp evaluation/set_error.cpp evaluation/unconstrained_screen.cpp
   study/study.cpp study/analysis.cpp study/selector_runs.cpp study/layout_score.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_core PUBLIC Eigen3::Eigen Threads::Threads)

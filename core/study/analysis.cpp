@@ -5,10 +5,12 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 
 #include "core/util/error.h"
 #include "core/evaluation/set_error.h"
+#include "core/evaluation/unconstrained_screen.h"
 #include "core/study/detail/selector_runs.h"
 #include "core/study/layout_score.h"
 #include "core/util/parallel.h"
@@ -466,10 +468,10 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   if (weights)
     evaluator.emplace(*solver, out.displacementsMm, out.frameUsed, out.referenceWeights);
   // The greedy search's screen: unconstrained solves, an order of magnitude cheaper than the
-  // bounded ones, measured against the complete set's unconstrained weights.
+  // bounded ones, measured against the complete set's unconstrained weights
+  // (core/evaluation/unconstrained_screen).
   std::optional<WeightSolver> screenSolver;
   std::vector<Eigen::MatrixXd> screenReference;
-  std::optional<SetErrorEvaluator> screenEvaluator;
   if (weights && parameters.greedy && parameters.solver != SolverMode::Unconstrained) {
     screenSolver.emplace(out.basis->shapesMm, SolverMode::Unconstrained);
     std::vector<int> all(faceCount);
@@ -477,13 +479,14 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     for (std::size_t t = 0; t < out.displacementsMm.size(); ++t)
       screenReference.push_back(
           solveTakeWeights(*screenSolver, out.displacementsMm[t], out.frameUsed[t], all));
-    screenEvaluator.emplace(*screenSolver, out.displacementsMm, out.frameUsed, screenReference);
   }
   detail::SetJudge judge;
   if (weights) judge.shapes = evaluator->shapeCount();
-  if (screenEvaluator)
-    judge.screen = [&](const std::vector<int>& markers, const FrameSelection* frames) {
-      return screenEvaluator->evaluate(markers, frames);
+  if (screenSolver)
+    judge.screenOn = [&](const FrameSelection& frames,
+                         const std::vector<std::vector<int>>& unitMarkers) {
+      return std::make_unique<UnconstrainedScreen>(*screenSolver, out.displacementsMm, frames,
+                                                   screenReference, unitMarkers);
     };
   judge.weights = weights;
   if (weights)

@@ -108,16 +108,18 @@ std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& 
   // ranks badly: those sets are screened by the bounded solve itself on every
   // `smallSetScreenStride`-th frame of the screen.
   const int boundedScreenBelow = (judge.shapes + 2) / 3;
+  const std::unique_ptr<UnconstrainedScreen> unconstrained =
+      judge.screenOn && screen ? judge.screenOn(*screen, units.markers) : nullptr;
   const FrameSelection smallSetFrames =
       screen ? everyNthFrame(*screen, parameters.smallSetScreenStride) : FrameSelection();
   const UnitSetError screening = [&](const std::vector<int>& set, const std::vector<int>& near) {
     const std::vector<int> faceMarkers = units.faceMarkersOf(set);
     if (static_cast<int>(faceMarkers.size()) < boundedScreenBelow)
       return judgeNear(faceMarkers, screen ? &smallSetFrames : nullptr, near).mse();
-    return judge.screen(faceMarkers, screen).mse();
+    return unconstrained->error(set).mse();
   };
   const GreedyPath path = greedySelection(units.sizes, error, options, progress, 0.0, 1.0,
-                                          judge.screen ? &screening : nullptr);
+                                          unconstrained ? &screening : nullptr);
   // The search saw a subsample: both its elimination and its exchanged set are judged on every
   // training frame, and the better is kept, so no count is worse than the plain elimination.
   // (Where the exchanges left the elimination's set as it was, it is judged once.)

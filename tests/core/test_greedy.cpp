@@ -84,7 +84,9 @@ TEST(Greedy, MatchesExhaustiveSearchMostlyAndNeverLosesToPlainElimination) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const int units = 6 + static_cast<int>(seed % 5);  // 7 .. 10 units
     const Problem p = makeProblem(units, seed);
-    const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) { return p.error(set); };
+    const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) {
+      return p.error(set);
+    };
     GreedyOptions options;
     options.threads = 2;
     const GreedyPath path = greedySelection(p.sizes, error, options);
@@ -117,7 +119,9 @@ TEST(Greedy, AMisleadingScreenNeverMakesACountWorseThanPlainElimination) {
   // The screen ranks candidates by the error times up to +-50 % noise (a hash of the set): the
   // error alone must decide, and the reported errors must be the error's own.
   const Problem p = makeProblem(10, 5);
-  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) { return p.error(set); };
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) {
+    return p.error(set);
+  };
   const UnitSetError screen = [&](const std::vector<int>& set, const std::vector<int>&) {
     std::uint64_t h = 1469598103934665603ULL;
     for (int u : set) h = (h ^ static_cast<std::uint64_t>(u)) * 1099511628211ULL;
@@ -161,7 +165,9 @@ TEST(Greedy, TheSetAJudgedSetIsNearIsAtMostOneSwapAway) {
 
 TEST(Greedy, OutputDoesNotDependOnTheThreadCount) {
   const Problem p = makeProblem(10, 99);
-  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) { return p.error(set); };
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) {
+    return p.error(set);
+  };
   GreedyOptions one, three;
   one.threads = 1;
   three.threads = 3;

@@ -2,9 +2,11 @@
 // The selectors of one actor's analysis beside PFA: greedy, the random band, the folds for the
 // held-out error, and the recommendation over all of them. Internal to core/study/analysis.
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/evaluation/set_error.h"
+#include "core/evaluation/unconstrained_screen.h"
 #include "core/study/analysis.h"
 
 namespace markerlab::detail {
@@ -19,9 +21,12 @@ struct SetJudge {
   std::function<SetError(const std::vector<int>& faceMarkers, const FrameSelection* frames,
                          const TakeActiveSets* startFrom, TakeActiveSets* endedOn)>
       judgeFrom;
-  // A cheaper error that ranks the greedy search's candidates (empty: `judge` ranks them):
-  // the unconstrained solve against the complete set's unconstrained weights.
-  std::function<SetError(const std::vector<int>& faceMarkers, const FrameSelection* frames)> screen;
+  // The cheaper error that ranks the greedy search's candidates on given frames, made for its
+  // units (empty: `judge` ranks them): the unconstrained solve against the complete set's
+  // unconstrained weights.
+  std::function<std::unique_ptr<UnconstrainedScreen>(
+      const FrameSelection& frames, const std::vector<std::vector<int>>& unitMarkers)>
+      screenOn;
 };
 
 // The selection units (pairs and midline markers) as face-marker indices.
