@@ -61,8 +61,12 @@ SelectedSet selectedSet(const SetJudge& judge, std::vector<int> faceMarkers, con
 namespace {
 
 // The active sets, on the screen's frames, of the sets whose neighbours the greedy search
-// judges: each set is solved once, and its neighbours' bounded solves start from it frame by
-// frame (one unit apart, most weights stay on the same bound). Shared by the search's threads.
+// judges: their neighbours' bounded solves start from them frame by frame (one unit apart,
+// most weights stay on the same bound). Those of every set judged on the screen's frames are
+// kept, so the next centre (the step's winner) is usually there already; a centre that is
+// not is solved when first asked for. Shared by the search's threads: a batch of candidates
+// reads only its centre and writes only its candidates, and a set's entry, once made, stays,
+// so what a solve starts from does not depend on the threads.
 class NeighbourhoodStarts {
  public:
   NeighbourhoodStarts(const SetJudge& judge, const SelectionUnits& units,
@@ -78,6 +82,12 @@ class NeighbourhoodStarts {
       judge_.judgeFrom(units_.faceMarkersOf(near), frames_, nullptr, states.get());
     }
     return states.get();
+  }
+
+  void record(const std::vector<int>& set, TakeActiveSets states) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_ptr<TakeActiveSets>& entry = solved_[set];
+    if (!entry) entry = std::make_unique<TakeActiveSets>(std::move(states));
   }
 
  private:
@@ -102,7 +112,11 @@ std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& 
     return judge.judgeFrom(faceMarkers, frames, starts.of(near), nullptr);
   };
   const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>& near) {
-    return judgeNear(units.faceMarkersOf(set), screen, near).mse();
+    if (!judge.judgeFrom) return judge.judge(units.faceMarkersOf(set), screen).mse();
+    TakeActiveSets ended;
+    const SetError e = judge.judgeFrom(units.faceMarkersOf(set), screen, starts.of(near), &ended);
+    starts.record(set, std::move(ended));
+    return e.mse();
   };
   // Below a third as many markers as shapes the unconstrained solve is underdetermined and
   // ranks badly: those sets are screened by the bounded solve itself on every
