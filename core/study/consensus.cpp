@@ -142,8 +142,12 @@ double relativeError(const Judges& judges, const std::vector<OwnCurve>& own,
   double sum = 0.0;
   for (std::size_t a = 0; a < judges.size(); ++a) {
     const ActorJudge& j = *judges[a];
-    const SetErrorEvaluator& e = screening && j.screenEvaluator ? *j.screenEvaluator : *j.evaluator;
     const std::vector<int> markers = j.units.faceMarkersOf(unitSet);
+    // Below a third as many markers as shapes the unconstrained solve is underdetermined and
+    // ranks badly: such sets are screened by the bounded solve itself.
+    const bool unconstrained = screening && j.screenEvaluator &&
+                               3 * static_cast<int>(markers.size()) >= j.evaluator->shapeCount();
+    const SetErrorEvaluator& e = unconstrained ? *j.screenEvaluator : *j.evaluator;
     const double r = e.evaluate(markers, &frames[a]).mse() / own[a].at(static_cast<int>(markers.size()));
     sum += r * r;
   }
@@ -188,11 +192,8 @@ std::vector<std::vector<SetError>> consensusSets(const Judges& judges,
                                                  const Progress* progress,
                                                  std::vector<std::vector<int>>& unitSets) {
   const std::vector<int>& sizes = judges.front()->units.sizes;
-  int shapes = 0;
-  for (const auto& j : judges) shapes = std::max(shapes, j->evaluator->shapeCount());
   GreedyOptions options = parameters.greedyOptions;
   options.threads = parameters.pfa.threads;
-  options.screenFromMarkers = (shapes + 2) / 3;
   std::vector<OwnCurve> curves;
   bool everyActorHasOne = true;
   for (const auto& sets : own) {
@@ -200,10 +201,12 @@ std::vector<std::vector<SetError>> consensusSets(const Judges& judges,
     everyActorHasOne = everyActorHasOne && !curves.back().empty();
   }
   if (!everyActorHasOne) curves.assign(judges.size(), OwnCurve({}));  // the plain errors
-  const UnitSetError error = [&](const std::vector<int>& set) {
+  // The common search starts every solve afresh: the actors' own searches keep the warm
+  // starts from a neighbouring set (core/study/selector_runs), which would need one per actor.
+  const UnitSetError error = [&](const std::vector<int>& set, const std::vector<int>&) {
     return relativeError(judges, curves, set, screen, false);
   };
-  const UnitSetError screening = [&](const std::vector<int>& set) {
+  const UnitSetError screening = [&](const std::vector<int>& set, const std::vector<int>&) {
     return relativeError(judges, curves, set, screen, true);
   };
   const bool screened = judges.front()->screenEvaluator.has_value();
