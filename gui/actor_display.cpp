@@ -1,12 +1,18 @@
-// What the window shows of the current actor and k: the study tree, the head with the
-// selection, the k slider, the picked marker.
+// What the window shows of the current selection (study, actor, k): the title, the study
+// tree's row, the head with the selection, the k slider, the chart's ring, the animation and
+// the picked marker. showSelection() is the one place that draws them, on every change of
+// the CurrentSelection, so they cannot disagree.
 #include <QFileInfo>
 #include <QLabel>
 #include <QSlider>
 #include <QTreeWidget>
+#include <QXYSeries>
 
 #include "gui/animation_view.h"
+#include "gui/current_selection.h"
 #include "gui/curve_chart.h"
+#include "gui/curve_model.h"
+#include "gui/glyph_legend.h"
 #include "gui/head_scene.h"
 #include "gui/main_window.h"
 #include "gui/vtk_view.h"
@@ -16,6 +22,18 @@ namespace markerlab::gui {
 std::shared_ptr<const ActorAnalysis> MainWindow::result(const QString& actor) const {
   auto it = results_.find(actor);
   return it == results_.end() ? nullptr : it->second;
+}
+
+QString MainWindow::currentActor() const {
+  return selection_->actor();
+}
+
+int MainWindow::currentK() const {
+  return selection_->k();
+}
+
+QString MainWindow::studyName() const {
+  return loaded_ ? CurrentSelection::studyName(loaded_->source) : QString();
 }
 
 const Actor* MainWindow::actorNamed(const QString& name) const {
@@ -31,106 +49,175 @@ int MainWindow::actorIndex(const QString& name) const {
 }
 
 const SweepPoint* MainWindow::currentPoint() const {
-  auto r = result(currentActor_);
+  auto r = result(currentActor());
   if (!r) return nullptr;
   for (const auto& p : r->sweep)
-    if (p.k == currentK_) return &p;
+    if (p.k == currentK()) return &p;
   return nullptr;
+}
+
+int MainWindow::bestK(const QString& actor) const {
+  auto r = result(actor);
+  if (!r || r->sweep.empty()) return -1;
+  return r->best >= 0 ? r->sweep[r->best].k : r->sweep.front().k;
+}
+
+SolverMode MainWindow::solverOf(const QString& actor) const {
+  return pending_.count(actor) ? runParameters_.solver : parameters_.solver;
 }
 
 void MainWindow::refreshTree() {
   tree_->clear();
   if (!loaded_) return;
+  auto row = [](QTreeWidgetItem* parent, const QString& what, const QString& details) {
+    auto* item = new QTreeWidgetItem(parent, {what, details});
+    // The dock is narrow: what it cuts is in the tooltip.
+    item->setToolTip(0, what);
+    item->setToolTip(1, details);
+    return item;
+  };
   for (const Actor& a : loaded_->study.actors) {
     const QString name = QString::fromStdString(a.name);
-    auto* item =
-        new QTreeWidgetItem(tree_, {name, a.isPlainCapture() ? "plain capture" : "scans + basis"});
+    auto* item = new QTreeWidgetItem(tree_, {name, a.isPlainCapture() ? "plain capture" : "scans + basis"});
+    item->setToolTip(0, name);
+    item->setToolTip(1, item->text(1));
     item->setData(0, Qt::UserRole, name);
-    new QTreeWidgetItem(item, {"layout", QString("%1 face + %2 head markers")
-                                             .arg(a.layout.faceMarkers().size())
-                                             .arg(a.layout.headMarkers().size())});
+    row(item, "layout", QString("%1 face + %2 head markers")
+                            .arg(a.layout.faceMarkers().size())
+                            .arg(a.layout.headMarkers().size()));
     if (a.scans)
-      new QTreeWidgetItem(item, {"scans", QString("%1 vertices, %2 shapes")
-                                              .arg(a.scans->vertexCount())
-                                              .arg(a.scans->shapes.size())});
+      row(item, "scans",
+          QString("%1 vertices, %2 shapes").arg(a.scans->vertexCount()).arg(a.scans->shapes.size()));
     if (a.basisTake)
-      new QTreeWidgetItem(
-          item,
-          {"basis take", QString("%1 (%2 frames)")
-                             .arg(QFileInfo(QString::fromStdString(a.basisTake->source)).fileName())
-                             .arg(a.basisTake->frameCount())});
+      row(item, "basis take",
+          QString("%1 (%2 frames)")
+              .arg(QFileInfo(QString::fromStdString(a.basisTake->source)).fileName())
+              .arg(a.basisTake->frameCount()));
     for (const Take& t : a.takes)
-      new QTreeWidgetItem(item,
-                          {"take", QString("%1 (%2 frames, %3 Hz)")
-                                       .arg(QFileInfo(QString::fromStdString(t.source)).fileName())
-                                       .arg(t.frameCount())
-                                       .arg(t.rateHz)});
+      row(item, "take",
+          QString("%1 (%2 frames, %3 Hz)")
+              .arg(QFileInfo(QString::fromStdString(t.source)).fileName())
+              .arg(t.frameCount())
+              .arg(t.rateHz));
     if (auto r = result(name); r && r->best >= 0)
-      new QTreeWidgetItem(
-          item, {"best set", QString("k = %1, %2 markers, %3 %4")
-                                 .arg(r->sweep[r->best].k)
-                                 .arg(r->sweep[r->best].faceMarkers.size())
-                                 .arg(r->sweep[r->best].error, 0, 'g', 4)
-                                 .arg(r->metric == ErrorMetric::WeightMse ? "MSE" : "mm")});
+      row(item, "best set",
+          QString("k = %1, %2 markers, %3 %4")
+              .arg(r->sweep[r->best].k)
+              .arg(r->sweep[r->best].faceMarkers.size())
+              .arg(r->sweep[r->best].error, 0, 'g', 4)
+              .arg(r->metric == ErrorMetric::WeightMse ? "MSE" : "mm"));
     item->setExpanded(true);
   }
+  markTreeRow();
+}
+
+void MainWindow::markTreeRow() {
+  for (int i = 0; i < tree_->topLevelItemCount(); ++i) {
+    QTreeWidgetItem* item = tree_->topLevelItem(i);
+    if (item->data(0, Qt::UserRole).toString() != currentActor()) continue;
+    tree_->setCurrentItem(item);
+    tree_->scrollToItem(item);
+    return;
+  }
+  tree_->setCurrentItem(nullptr);
+}
+
+QString MainWindow::selectedTreeActor() const {
+  QTreeWidgetItem* item = tree_->currentItem();
+  while (item && item->parent()) item = item->parent();
+  return item ? item->data(0, Qt::UserRole).toString() : QString();
+}
+
+void MainWindow::rebuildChart() {
+  chart_->clear();
+  if (!loaded_) return;
+  for (const Actor& a : loaded_->study.actors)
+    if (auto r = result(QString::fromStdString(a.name))) chart_->setCurve(curveFromAnalysis(*r));
 }
 
 void MainWindow::selectActor(const QString& actor) {
-  const int index = actorIndex(actor);
-  if (index < 0) return;
-  const bool changed = actor != currentActor_ || !headScene_->hasModel();
-  currentActor_ = actor;
-  if (changed) {
-    headScene_->setModel(loaded_->heads[index], loaded_->study.actors[index].layout);
-    headScene_->setScalarBarVisible(true);
-  }
-  auto r = result(actor);
-  kSlider_->blockSignals(true);
-  if (r && !r->sweep.empty()) {
-    kSlider_->setEnabled(true);
-    kSlider_->setRange(0, static_cast<int>(r->sweep.size()) - 1);
-    kSlider_->blockSignals(false);
-    animation_->setActor(&loaded_->study.actors[index], &loaded_->heads[index], r);
-    selectK(r->best >= 0 ? r->sweep[r->best].k : r->sweep.front().k);
-  } else {
-    kSlider_->setEnabled(false);
-    kSlider_->blockSignals(false);
-    currentK_ = -1;
-    kLabel_->setText("k: -");
-    headScene_->clearSelection();
-    animation_->setActor(&loaded_->study.actors[index], &loaded_->heads[index], nullptr);
-  }
-  headView_->requestRender();
+  select(actor, bestK(actor));
 }
 
 void MainWindow::selectK(int k) {
-  auto r = result(currentActor_);
-  if (!r) return;
-  int index = -1;
-  for (std::size_t i = 0; i < r->sweep.size(); ++i)
-    if (r->sweep[i].k == k) index = static_cast<int>(i);
-  if (index < 0) return;
-  currentK_ = k;
-  kSlider_->blockSignals(true);
-  kSlider_->setValue(index);
-  kSlider_->blockSignals(false);
-  const SweepPoint& p = r->sweep[index];
-  kLabel_->setText(QString("k = %1: %2 markers%3")
-                       .arg(k)
-                       .arg(p.faceMarkers.size())
-                       .arg(index == r->best ? " (best)" : ""));
-  refreshHead();
-  chart_->setSelected(currentActor_, k);
-  animation_->setComparedSet(p.faceMarkers, k);
+  select(currentActor(), k);
 }
 
-void MainWindow::refreshHead() {
-  auto r = result(currentActor_);
+void MainWindow::select(const QString& actor, int k) {
+  if (actorIndex(actor) < 0) return;
+  auto r = result(actor);
+  bool known = false;
+  for (std::size_t i = 0; r && i < r->sweep.size(); ++i) known = known || r->sweep[i].k == k;
+  if (!known) k = bestK(actor);
+  // Unchanged ids, but the result behind them may be new (a run, an opened file): redraw.
+  if (!selection_->set(studyName(), actor, k)) showSelection(false);
+}
+
+namespace {
+
+// The colour the chart gives the actor's curve, so that the animation's line matches it.
+QColor curveColour(const CurveChart& chart, const QString& actor) {
+  for (QAbstractSeries* s : chart.chart()->series())
+    if (auto* xy = qobject_cast<QXYSeries*>(s);
+        xy && (s->name() == actor || s->name().startsWith(actor + " (")))
+      return xy->color();
+  return Qt::black;
+}
+
+}  // namespace
+
+void MainWindow::showSelection(bool actorChanged) {
+  const QString actor = currentActor();
+  const int k = currentK();
+  setWindowTitle(selection_->windowTitle());
+  markTreeRow();
+  // The hover line spoke of the old actor or k.
+  picked_.clear();
+  markerInfo_->setText(kMarkerInfoHint);
+  const int index = actorIndex(actor);
+  if (index < 0) {
+    headScene_->clearModel();
+    animation_->clear();
+    kSlider_->setEnabled(false);
+    kLabel_->setText("k: -");
+    chart_->setSelected({}, -1);
+    legend_->setText(glyphLegendHtml(GlyphLegend::BeforeAnalysis));
+    headView_->requestRender();
+    applyState();
+    return;
+  }
+  const Actor& a = loaded_->study.actors[index];
+  const HeadModel& head = loaded_->heads[index];
+  if (actorChanged || !headScene_->hasModel()) headScene_->setModel(head, a.layout);
+  auto r = result(actor);
   const SweepPoint* p = currentPoint();
-  if (!r || !p || !actorNamed(currentActor_)) return;
-  headScene_->setSelection(*r, *p);
+  kSlider_->blockSignals(true);
+  if (r && p) {
+    int sweepIndex = 0;
+    while (r->sweep[sweepIndex].k != k) ++sweepIndex;
+    kSlider_->setEnabled(true);
+    kSlider_->setRange(0, static_cast<int>(r->sweep.size()) - 1);
+    kSlider_->setValue(sweepIndex);
+    kLabel_->setText(QString("k = %1: %2 markers%3")
+                         .arg(k)
+                         .arg(p->faceMarkers.size())
+                         .arg(sweepIndex == r->best ? " (best)" : ""));
+    headScene_->setSelection(*r, *p);
+    legend_->setText(glyphLegendHtml(GlyphLegend::Frequencies));
+  } else {
+    kSlider_->setEnabled(false);
+    kLabel_->setText("k: -");
+    headScene_->clearSelection();
+    legend_->setText(glyphLegendHtml(GlyphLegend::BeforeAnalysis));
+  }
+  kSlider_->blockSignals(false);
+  chart_->setSelected(actor, k);
+  if (actorChanged || animation_->analysis() != r.get())
+    animation_->setActor(&a, &head, r, solverOf(actor));
+  animation_->setLineColour(curveColour(*chart_, actor));
+  if (p) animation_->setComparedSet(p->faceMarkers, k);
   headView_->requestRender();
+  applyState();  // the selection exports follow what is shown
 }
 
 QString MainWindow::pickAt(QPoint position) {
@@ -148,13 +235,13 @@ QString MainWindow::pickAt(QPoint position) {
   QString text =
       QString("%1 (%2)").arg(picked_, m.role == MarkerRole::Head ? "head marker" : "face marker");
   if (!m.mirror.empty()) text += ", mirror " + QString::fromStdString(m.mirror);
-  auto r = result(currentActor_);
+  auto r = result(currentActor());
   if (const SweepPoint* p = currentPoint(); r && p && m.role == MarkerRole::Face)
     for (std::size_t i = 0; i < r->faceMarkerLayoutIndex.size(); ++i)
       if (r->faceMarkerLayoutIndex[i] == marker)
         text += QString(", selected in %1 % of the restarts at k = %2")
                     .arg(100 * p->frequency[i], 0, 'f', 1)
-                    .arg(currentK_);
+                    .arg(currentK());
   markerInfo_->setText(text);
   return picked_;
 }

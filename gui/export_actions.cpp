@@ -29,8 +29,8 @@ void saveText(const QString& path, const QByteArray& text) {
 }  // namespace
 
 void MainWindow::exportSelectionLayout(const QString& path) const {
-  const Actor* actor = actorNamed(currentActor_);
-  auto r = result(currentActor_);
+  const Actor* actor = actorNamed(currentActor());
+  auto r = result(currentActor());
   const SweepPoint* p = currentPoint();
   if (!actor || !r || !p)
     throw std::runtime_error("no selection to export: run the analysis first");
@@ -47,14 +47,14 @@ void MainWindow::exportSelectionLayout(const QString& path) const {
 // One row per face marker of the layout, quoted where a name needs it, so that a spreadsheet
 // reads an actor called "Ada, take 2" as one cell.
 void MainWindow::exportSelectionCsv(const QString& path) const {
-  const Actor* actor = actorNamed(currentActor_);
-  auto r = result(currentActor_);
+  const Actor* actor = actorNamed(currentActor());
+  auto r = result(currentActor());
   const SweepPoint* p = currentPoint();
   if (!actor || !r || !p)
     throw std::runtime_error("no selection to export: run the analysis first");
   std::string csv = csvRow({"actor", "k", "marker", "mirror", "frequency", "selected"});
-  const std::string actorName = currentActor_.toStdString();
-  const std::string k = std::to_string(currentK_);
+  const std::string actorName = currentActor().toStdString();
+  const std::string k = std::to_string(currentK());
   for (std::size_t i = 0; i < r->faceMarkerNames.size(); ++i) {
     const bool selected = std::find(p->faceMarkers.begin(), p->faceMarkers.end(),
                                     static_cast<int>(i)) != p->faceMarkers.end();
@@ -75,23 +75,28 @@ void MainWindow::exportCurveCsv(const QString& path) const {
   saveText(path, QByteArray::fromStdString(curveToCsv(analysis)));
 }
 
-void MainWindow::saveResults(const QString& folder) const {
-  if (results_.empty()) throw std::runtime_error("no results to save: run the analysis first");
+void MainWindow::saveResults(const QString& folder) {
+  if (runner_->busy()) throw std::runtime_error("wait for the running job before saving");
+  if (committed_.empty()) throw std::runtime_error("no results to save: run the analysis first");
+  // The results of the last completed run (or opened file) with the parameters they were
+  // computed with: never a half run's, never a cancelled run's parameters.
   StudyAnalysis analysis;
   analysis.parameters = parameters_;
   for (const Actor& a : loaded_->study.actors)
-    if (auto r = result(QString::fromStdString(a.name))) analysis.actors.push_back(*r);
+    if (auto it = committed_.find(QString::fromStdString(a.name)); it != committed_.end())
+      analysis.actors.push_back(*it->second);
   // The study is named in the file, so that File › Open results can show it again.
   const std::string study =
       loaded_->source.startsWith("built-in") ? kBuiltinDemoStudy : loaded_->source.toStdString();
   writeResults(folder.toStdString(), analysis, "markerlab " MARKERLAB_GUI_VERSION, true, study);
+  setUnsaved(false);
 }
 
 void MainWindow::exportHeadPng(const QString& path, int width, int height, bool scalarBar) {
-  const int index = actorIndex(currentActor_);
+  const int index = actorIndex(currentActor());
   if (index < 0) throw std::runtime_error("no head to export: open a study first");
   // Offscreen at the asked size with the view's camera: what the researcher sees, larger.
-  auto r = result(currentActor_);
+  auto r = result(currentActor());
   renderHeadPng(loaded_->heads[index], loaded_->study.actors[index].layout, r.get(), currentPoint(),
                 path.toStdString(), width, height, scalarBar,
                 headView_->renderer()->GetActiveCamera());

@@ -92,12 +92,59 @@ HeadScene::HeadScene(vtkRenderer* renderer) : renderer_(renderer) {
   setScalarBarFontSize(13);
   scalarBar_->SetVisibility(false);
   renderer_->AddActor2D(scalarBar_);
+  // The per-vertex error: white for none to dark red, unlike the markers' viridis.
+  meshColours_ = vtkSmartPointer<vtkLookupTable>::New();
+  meshColours_->SetNumberOfTableValues(256);
+  for (int i = 0; i < 256; ++i) {
+    const double t = i / 255.0;
+    meshColours_->SetTableValue(i, 1.0 - 0.35 * t, 1.0 - 0.95 * t, 1.0 - 0.95 * t, 1.0);
+  }
+  meshColours_->Build();
+  meshBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
+  meshBar_->SetLookupTable(meshColours_);
+  meshBar_->SetNumberOfLabels(3);
+  meshBar_->SetLabelFormat("%.2g");
+  meshBar_->SetOrientationToVertical();
+  meshBar_->SetPosition(0.86, 0.1);
+  meshBar_->SetWidth(0.12);
+  meshBar_->SetHeight(0.8);
+  meshBar_->SetUnconstrainedFontSize(true);
+  for (vtkTextProperty* t : {meshBar_->GetTitleTextProperty(), meshBar_->GetLabelTextProperty()}) {
+    t->SetColor(0.1, 0.1, 0.1);
+    t->ShadowOff();
+    t->BoldOff();
+    t->ItalicOff();
+    t->SetFontSize(11);
+  }
+  meshBar_->SetVisibility(false);
+  renderer_->AddActor2D(meshBar_);
 }
 
 HeadScene::~HeadScene() {
+  removeActors();
+  renderer_->RemoveActor2D(scalarBar_);
+  renderer_->RemoveActor2D(meshBar_);
+}
+
+void HeadScene::removeActors() {
   for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get()})
     if (a) renderer_->RemoveActor(a);
-  renderer_->RemoveActor2D(scalarBar_);
+}
+
+void HeadScene::clearModel() {
+  removeActors();
+  meshActor_ = faceActor_ = headActor_ = ringActor_ = nullptr;
+  mesh_ = nullptr;
+  meshMapper_ = nullptr;
+  hasModel_ = false;
+  hasSelection_ = false;
+  layout_ = Layout{};
+  scalarBar_->SetVisibility(false);
+  meshBar_->SetVisibility(false);
+}
+
+bool HeadScene::scalarBarShown() const {
+  return scalarBar_->GetVisibility() != 0;
 }
 
 Eigen::Vector3d HeadScene::colourOf(double frequency) const {
@@ -107,14 +154,18 @@ Eigen::Vector3d HeadScene::colourOf(double frequency) const {
 }
 
 void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
-  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get()})
-    if (a) renderer_->RemoveActor(a);
+  removeActors();
+  meshActor_ = nullptr;
+  mesh_ = nullptr;
+  meshMapper_ = nullptr;
+  meshBar_->SetVisibility(false);
   model_ = model;
   layout_ = layout;
   hasModel_ = true;
   markerPositions_ = model.markers;
   frequency_.assign(layout.markers.size(), 0.0);
   selected_.assign(layout.markers.size(), 0);
+  hasSelection_ = false;
 
   // Orientation from the data (formats.md: captures come in their own axes). Left-right from
   // the mirror pairs, up from the face's long axis (head markers above the face), front
@@ -198,10 +249,14 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
     normals->SetInputData(mesh_);
     normals->SplittingOff();
     normals->ConsistencyOn();
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    mapper->SetInputConnection(normals->GetOutputPort());
+    meshMapper_ = vtkSmartPointer<vtkPolyDataMapper>::New();
+    meshMapper_->SetInputConnection(normals->GetOutputPort());
+    meshMapper_->SetLookupTable(meshColours_);
+    meshMapper_->SetScalarModeToUsePointFieldData();
+    meshMapper_->SelectColorArray("distance");
+    meshMapper_->ScalarVisibilityOff();
     meshActor_ = vtkSmartPointer<vtkActor>::New();
-    meshActor_->SetMapper(mapper);
+    meshActor_->SetMapper(meshMapper_);
     meshActor_->GetProperty()->SetColor(0.93, 0.86, 0.80);
     meshActor_->GetProperty()->SetSpecular(0.15);
     meshActor_->GetProperty()->SetSpecularPower(20);
@@ -216,7 +271,7 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
   faceMapper->SetScalarModeToUsePointFieldData();
   faceMapper->SelectColorArray("frequency");
   faceMapper->SetScalarRange(0.0, 1.0);
-  faceMapper->ScalarVisibilityOn();
+  faceMapper->ScalarVisibilityOff();  // no selection yet: plain white markers
   headActor_ = glyphActor(headGlyphs_, markerRadius_, false);
   headActor_->GetProperty()->SetColor(0.55, 0.55, 0.55);
   // The most stable set: a dark wire cage around the glyph, readable on any colour.
@@ -228,7 +283,9 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
   renderer_->AddActor(faceActor_);
   renderer_->AddActor(headActor_);
   renderer_->AddActor(ringActor_);
+  faceActor_->GetProperty()->SetColor(1.0, 1.0, 1.0);
   rebuildMarkers();
+  setScalarBarVisible(scalarBarWanted_);
   setCamera(CameraPreset::Front);
 }
 
@@ -264,17 +321,52 @@ void HeadScene::rebuildMarkers() {
 
 void HeadScene::setSelection(const std::vector<double>& frequency,
                              const std::vector<char>& selected) {
+  showSelection(frequency, selected, true);
+}
+
+void HeadScene::clearSelection() {
+  showSelection({}, {}, false);
+}
+
+void HeadScene::showSelection(const std::vector<double>& frequency,
+                              const std::vector<char>& selected, bool analysed) {
   if (!hasModel_) return;
   frequency_ = frequency;
   selected_ = selected;
   frequency_.resize(layout_.markers.size(), 0.0);
   selected_.resize(layout_.markers.size(), 0);
+  hasSelection_ = analysed;
+  faceActor_->GetMapper()->SetScalarVisibility(analysed);  // else plain white glyphs
   rebuildMarkers();
+  setScalarBarVisible(scalarBarWanted_);
 }
 
-void HeadScene::clearSelection() {
-  setSelection(std::vector<double>(layout_.markers.size(), 0.0),
-               std::vector<char>(layout_.markers.size(), 0));
+void HeadScene::setMeshScalars(const std::vector<double>& values, const std::string& title) {
+  if (!mesh_ || static_cast<vtkIdType>(values.size()) != mesh_->GetNumberOfPoints()) return;
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName("distance");
+  array->SetNumberOfValues(static_cast<vtkIdType>(values.size()));
+  double largest = 0.0;
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    array->SetValue(static_cast<vtkIdType>(v), values[v]);
+    if (std::isfinite(values[v])) largest = std::max(largest, values[v]);
+  }
+  mesh_->GetPointData()->AddArray(array);
+  mesh_->Modified();
+  // At least 0.5 mm, so that a set that is nearly perfect reads as nearly white.
+  const double top = std::max(0.5, largest);
+  meshColours_->SetRange(0.0, top);
+  meshMapper_->SetScalarRange(0.0, top);
+  meshMapper_->ScalarVisibilityOn();
+  meshActor_->GetProperty()->SetColor(1.0, 1.0, 1.0);
+  meshBar_->SetTitle(title.c_str());
+  meshBar_->SetVisibility(true);
+}
+
+void HeadScene::clearMeshScalars() {
+  if (meshMapper_) meshMapper_->ScalarVisibilityOff();
+  if (meshActor_) meshActor_->GetProperty()->SetColor(0.93, 0.86, 0.80);
+  meshBar_->SetVisibility(false);
 }
 
 void HeadScene::setMeshPoints(const VertexMatrix& vertices) {
@@ -307,7 +399,8 @@ void HeadScene::setScalarBarFontSize(int pixels) {
 }
 
 void HeadScene::setScalarBarVisible(bool visible) {
-  scalarBar_->SetVisibility(visible);
+  scalarBarWanted_ = visible;
+  scalarBar_->SetVisibility(visible && hasModel_ && hasSelection_);
 }
 
 void HeadScene::setCamera(CameraPreset preset) {

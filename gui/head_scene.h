@@ -17,6 +17,7 @@ class vtkGlyph3DMapper;
 class vtkLookupTable;
 class vtkPoints;
 class vtkPolyData;
+class vtkPolyDataMapper;
 class vtkRenderer;
 class vtkScalarBarActor;
 
@@ -30,16 +31,27 @@ class HeadScene {
   ~HeadScene();
 
   void setModel(const HeadModel& model, const Layout& layout);
+  // Nothing shown: no head, no markers, no bar (a view of a study that has gone).
+  void clearModel();
   // Per layout marker: frequency in [0, 1] for face markers (ignored for head markers);
   // `selected`: the most stable set at the chosen k.
   void setSelection(const std::vector<double>& frequency, const std::vector<char>& selected);
   // The same from an analysis: the frequencies and the stable set of one sweep point, its
   // face-marker indices mapped to the layout's.
   void setSelection(const ActorAnalysis& analysis, const SweepPoint& point);
+  // No analysis to show: face markers in a plain white, not the colour of frequency 0, and no
+  // frequency bar, so that a head before the analysis cannot be read as a result.
   void clearSelection();
+  bool hasSelection() const { return hasSelection_; }
   // Morphed vertex positions (same count as the neutral); marker glyphs on vertices follow.
   void setMeshPoints(const VertexMatrix& vertices);
+  // The user's wish; the bar shows only while there are frequencies to explain.
   void setScalarBarVisible(bool visible);
+  bool scalarBarShown() const;
+  // Colours the mesh by one value per vertex (its own colour map and a titled bar from 0 to
+  // the largest value), or back to plain skin.
+  void setMeshScalars(const std::vector<double>& values, const std::string& title);
+  void clearMeshScalars();
   // Text height of the scalar bar in pixels: figures rendered large scale it with the image.
   void setScalarBarFontSize(int pixels);
   void setCamera(CameraPreset preset);  // oriented from the data: symmetry, head markers
@@ -55,11 +67,16 @@ class HeadScene {
   Eigen::Vector3d colourOf(double frequency) const;
 
  private:
+  void showSelection(const std::vector<double>& frequency, const std::vector<char>& selected,
+                     bool analysed);
   void rebuildMarkers();
+  void removeActors();
   vtkRenderer* renderer_;
   Layout layout_;
   HeadModel model_;
   bool hasModel_ = false;
+  bool hasSelection_ = false;
+  bool scalarBarWanted_ = true;
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> markerPositions_;
   std::vector<double> frequency_;
   std::vector<char> selected_;
@@ -69,6 +86,9 @@ class HeadScene {
 
   vtkSmartPointer<vtkPolyData> mesh_;
   vtkSmartPointer<vtkActor> meshActor_;
+  vtkSmartPointer<vtkPolyDataMapper> meshMapper_;
+  vtkSmartPointer<vtkLookupTable> meshColours_;
+  vtkSmartPointer<vtkScalarBarActor> meshBar_;
   vtkSmartPointer<vtkPolyData> faceGlyphs_, headGlyphs_, ringGlyphs_;
   vtkSmartPointer<vtkActor> faceActor_, headActor_, ringActor_;
   vtkSmartPointer<vtkLookupTable> colours_;

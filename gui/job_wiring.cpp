@@ -1,5 +1,7 @@
 // The window's side of the job runner: what it asks the worker to do, and what it shows when
-// the worker reports progress, a loaded study, an analysed actor, an error or the end.
+// the worker reports progress, a loaded study, an analysed actor, an error or the end. The
+// results change only with a completed run or an opened file; the runner's state drives the
+// controls (applyState).
 #include <QFile>
 #include <QFileInfo>
 #include <QLabel>
@@ -8,8 +10,10 @@
 #include <cmath>
 
 #include "gui/animation_view.h"
+#include "gui/current_selection.h"
 #include "gui/curve_chart.h"
 #include "gui/curve_model.h"
+#include "gui/head_scene.h"
 #include "gui/main_window.h"
 #include "gui/recent_files.h"
 #include "io/file_kind.h"
@@ -21,53 +25,80 @@ void MainWindow::connectWorker() {
   connect(worker, &AnalysisWorker::progress, this, [this](const QString& stage, double fraction) {
     lastProgress_ = fraction;
     progress_->setValue(static_cast<int>(std::lround(fraction * 1000)));
-    statusText_->setText(stage);
+    if (runner_->state() != JobState::Cancelling) statusText_->setText(stage);
     emit progressChanged(fraction);
   });
   connect(worker, &AnalysisWorker::studyLoaded, this, &MainWindow::onStudyLoaded);
-  connect(worker, &AnalysisWorker::failed, this, &MainWindow::onJobFailed);
+  connect(worker, &AnalysisWorker::loadFailed, this, &MainWindow::onLoadFailed);
+  connect(worker, &AnalysisWorker::analysisFailed, this, &MainWindow::onAnalysisFailed);
   connect(worker, &AnalysisWorker::actorAnalysed, this, &MainWindow::onActorAnalysed);
   connect(worker, &AnalysisWorker::resultsOpened, this, &MainWindow::onResultsOpened);
   connect(worker, &AnalysisWorker::analysisFinished, this, &MainWindow::onAnalysisFinished);
+  connect(runner_, &JobRunner::stateChanged, this, &MainWindow::onJobStateChanged);
 }
 
-void MainWindow::endJob() {
-  runner_->setBusy(false);
-  progress_->setVisible(false);
-  cancel_->setVisible(false);
+void MainWindow::onJobStateChanged(JobState state) {
+  const bool working = state != JobState::Idle;
+  progress_->setVisible(working);
+  if (state == JobState::Cancelling) statusText_->setText("cancelling…");
+  applyState();
+  if (state != JobState::Idle) return;
+  // What the job ended with, told once the window can start the next job.
+  auto told = std::move(announcements_);
+  announcements_.clear();
+  for (auto& tell : told) tell();
+  if (afterIdle_) {
+    // A load asked for while the run was stopping: the run is over now.
+    auto start = std::move(afterIdle_);
+    afterIdle_ = nullptr;
+    start();
+  }
 }
 
+void MainWindow::setUnsaved(bool unsaved) {
+  unsaved_ = unsaved;
+  setWindowModified(unsaved);
+  applyState();
+}
+
+// Every view of the old study goes, before the new one is shown.
 void MainWindow::onStudyLoaded(std::shared_ptr<const LoadedStudy> study) {
-  endJob();
   loaded_ = std::move(study);
   results_.clear();
+  committed_.clear();
+  pending_.clear();
+  parameters_ = AnalysisParameters{};
+  setUnsaved(false);
   chart_->clear();
+  selection_->clear();
   log(QString("loaded %1: %2 actors").arg(loaded_->source).arg(loaded_->study.actors.size()));
   statusText_->setText(QString("%1 — Analysis › Run to select markers").arg(loaded_->source));
   if (!loaded_->source.startsWith("built-in")) recent_->add(loaded_->source);
   refreshTree();
   if (!loaded_->study.actors.empty())
     selectActor(QString::fromStdString(loaded_->study.actors.front().name));
-  emit studyLoaded();
+  applyState();
+  announce([this] { emit studyLoaded(); });
 }
 
-void MainWindow::onJobFailed(const QString& message) {
-  const bool wasLoading = job_ == Job::Loading;
-  job_ = Job::None;
-  endJob();
-  pending_.clear();
-  log("error: " + message);
+void MainWindow::onLoadFailed(const QString& message) {
   // The window stays usable with what was loaded before.
   showError("MarkerLab", message);
   statusText_->setText("Error: " + message.left(160));
-  if (wasLoading) emit loadFailed(message);
-  emit analysisFinished(true);
+  announce([this, message] { emit loadFailed(message); });
+}
+
+void MainWindow::onAnalysisFailed(const QString& message) {
+  restoreCommittedResults();
+  showError("Run analysis", message + "\nThe earlier results are kept.");
+  statusText_->setText("Error: " + message.left(160));
+  announce([this] { emit analysisFinished(true); });
 }
 
 void MainWindow::onActorAnalysed(std::shared_ptr<const ActorAnalysis> analysis) {
-  // Each actor's results show as soon as it is done.
+  // Each actor's results show as soon as it is done; a run's stay pending until it completes.
   const QString name = QString::fromStdString(analysis->name);
-  pending_[name] = analysis;
+  if (runner_->state() != JobState::Loading) pending_[name] = analysis;
   results_[name] = analysis;
   chart_->setCurve(curveFromAnalysis(*analysis));
   log(QString("actor %1: %2 values of k, best k = %3 (%4 markers)")
@@ -75,17 +106,17 @@ void MainWindow::onActorAnalysed(std::shared_ptr<const ActorAnalysis> analysis) 
           .arg(analysis->sweep.size())
           .arg(analysis->best >= 0 ? analysis->sweep[analysis->best].k : -1)
           .arg(analysis->best >= 0 ? analysis->sweep[analysis->best].faceMarkers.size() : 0));
-  if (name == currentActor_ || currentActor_.isEmpty()) selectActor(name);
   refreshTree();
-  emit actorAnalysed(name);
+  if (name == currentActor() || currentActor().isEmpty()) selectActor(name);
+  emit actorAnalysed(name);  // the job goes on: told now
 }
 
 void MainWindow::onResultsOpened(const QString& path, const AnalysisParameters& parameters) {
-  endJob();
   parameters_ = parameters;
-  animation_->setSolverMode(parameters.solver);
+  committed_ = results_;
   pending_.clear();
-  if (!currentActor_.isEmpty()) selectActor(currentActor_);
+  setUnsaved(false);  // they are on disk
+  if (!currentActor().isEmpty()) selectActor(currentActor());
   recent_->add(path);
   log(QString("opened %1: %2 actors, computed with %3 restarts, seed %4")
           .arg(path)
@@ -93,42 +124,84 @@ void MainWindow::onResultsOpened(const QString& path, const AnalysisParameters& 
           .arg(parameters.pfa.restarts)
           .arg(parameters.pfa.seed));
   statusText_->setText("results of " + path);
-  emit resultsOpened(path);
+  announce([this, path] { emit resultsOpened(path); });
 }
 
 void MainWindow::onAnalysisFinished(bool cancelled, double seconds) {
-  endJob();
   if (cancelled) {
-    // Keep the earlier results of the actors this run had not finished.
-    log(QString("analysis cancelled after %1 s; %2 actors finished")
-            .arg(seconds, 0, 'f', 1)
-            .arg(pending_.size()));
-    statusText_->setText("Cancelled");
+    log(QString("analysis cancelled after %1 s; the earlier results are kept")
+            .arg(seconds, 0, 'f', 1));
+    restoreCommittedResults();
+    statusText_->setText("Cancelled: the earlier results are kept");
   } else {
+    committed_ = results_;
+    parameters_ = runParameters_;
+    pending_.clear();
+    setUnsaved(!committed_.empty());
     log(QString("analysis finished in %1 s").arg(seconds, 0, 'f', 1));
     statusText_->setText(QString("Analysis finished in %1 s").arg(seconds, 0, 'f', 1));
+    if (!currentActor().isEmpty()) selectActor(currentActor());
   }
-  pending_.clear();
-  emit analysisFinished(cancelled);
+  announce([this, cancelled] { emit analysisFinished(cancelled); });
 }
 
-bool MainWindow::beginLoading(const QString& title, const QString& path) {
+void MainWindow::announce(std::function<void()> tell) {
+  if (runner_->busy())
+    announcements_.push_back(std::move(tell));
+  else
+    tell();
+}
+
+void MainWindow::restoreCommittedResults() {
+  results_ = committed_;
+  pending_.clear();
+  rebuildChart();
+  refreshTree();
+  // The current actor's earlier result, on the head, the slider and the animation.
+  const QString actor = currentActor();
+  selection_->clear();
+  if (!actor.isEmpty()) selectActor(actor);
+  applyState();
+}
+
+bool MainWindow::mayDiscard(const QString& title) {
+  const bool running = runner_->state() == JobState::Analysing;
+  if (!running && !unsaved_) return true;
+  QString text;
+  if (running && unsaved_)
+    text = "An analysis is running, and the results of the last one are not saved. Stop the "
+           "run and discard both?";
+  else if (running)
+    text = "An analysis is running. Stop it and discard what it has found so far?";
+  else
+    text = "The results of the last analysis are not saved (File › Save results). Discard them?";
+  const bool yes = askDiscard_(title, text);
+  log(QString("%1: %2 %3").arg(title, text, yes ? "Discarded." : "Kept."));
+  return yes;
+}
+
+void MainWindow::startLoading(const QString& title, const QString& path,
+                              std::function<bool()> start) {
+  if (runner_->state() == JobState::Loading)
+    return showError(title, "Wait for the file being opened, or cancel it.");
+  if (!mayDiscard(title)) return;
+  auto begin = [this, path, start = std::move(start)] {
+    lastProgress_ = 0.0;
+    progress_->setValue(0);
+    if (start()) statusText_->setText("loading " + path);
+  };
   if (runner_->busy()) {
-    showError(title, "Wait for the running job, or cancel it.");
-    return false;
+    // Stop the run first; the load follows once the worker reports the run's end.
+    runner_->cancel();
+    afterIdle_ = std::move(begin);
+    return;
   }
-  runner_->setBusy(true);
-  job_ = Job::Loading;
-  progress_->setVisible(true);
-  statusText_->setText("loading " + path);
-  return true;
+  begin();
 }
 
 void MainWindow::openStudy(const QString& path) {
-  if (!beginLoading("Open study", path)) return;
-  AnalysisWorker* worker = runner_->worker();
-  QMetaObject::invokeMethod(
-      worker, [worker, path] { worker->loadStudy(path); }, Qt::QueuedConnection);
+  startLoading("Open study", path.isEmpty() ? "the demo study" : path,
+               [this, path] { return runner_->loadStudy(path); });
 }
 
 void MainWindow::openDemoStudy() {
@@ -136,11 +209,8 @@ void MainWindow::openDemoStudy() {
 }
 
 void MainWindow::openResults(const QString& path) {
-  if (!beginLoading("Open results", path)) return;
-  AnalysisWorker* worker = runner_->worker();
-  QMetaObject::invokeMethod(
-      worker, [worker, path, current = loaded_] { worker->loadResults(path, current); },
-      Qt::QueuedConnection);
+  startLoading("Open results", path,
+               [this, path] { return runner_->loadResults(path, loaded_); });
 }
 
 bool MainWindow::isResultsFile(const QString& path) {
@@ -159,32 +229,22 @@ void MainWindow::openFile(const QString& path) {
 
 void MainWindow::runAnalysis(const AnalysisParameters& parameters) {
   if (!loaded_) return showError("Run analysis", "Open a study first.");
-  if (runner_->busy()) return showError("Run analysis", "An analysis is already running.");
-  parameters_ = parameters;
-  animation_->setSolverMode(parameters.solver);
-  job_ = Job::Analysing;
+  if (runner_->busy()) return showError("Run analysis", "Wait for the running job, or cancel it.");
+  // The window's parameters stay those of the results shown until this run completes.
+  runParameters_ = parameters;
   lastProgress_ = 0.0;
-  runner_->setBusy(true);
   pending_.clear();
   progress_->setValue(0);
-  progress_->setVisible(true);
-  cancel_->setVisible(true);
   log(QString("analysis: %1 restarts, seed %2, variance %3, solver %4")
           .arg(parameters.pfa.restarts)
           .arg(parameters.pfa.seed)
           .arg(parameters.variance)
           .arg(QString::fromStdString(toString(parameters.solver))));
-  // A functor, queued to the worker's thread: type-checked, unlike a slot named by string.
-  AnalysisWorker* worker = runner_->worker();
-  QMetaObject::invokeMethod(
-      worker, [worker, study = loaded_, parameters] { worker->analyze(study, parameters); },
-      Qt::QueuedConnection);
+  runner_->analyze(loaded_, parameters);
 }
 
 void MainWindow::cancel() {
-  if (!runner_->busy()) return;
-  runner_->worker()->cancel();
-  statusText_->setText("cancelling…");
+  runner_->cancel();
 }
 
 }  // namespace markerlab::gui

@@ -21,7 +21,9 @@
 #include <functional>
 
 #include "gui/animation_view.h"
+#include "gui/current_selection.h"
 #include "gui/curve_chart.h"
+#include "gui/glyph_legend.h"
 #include "gui/head_scene.h"
 #include "gui/recent_files.h"
 #include "gui/vtk_view.h"
@@ -42,8 +44,14 @@ class LogOutputWindow : public vtkOutputWindow {
 
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), runner_(new JobRunner(this)) {
-  setWindowTitle("MarkerLab");
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), runner_(new JobRunner(this)), selection_(new CurrentSelection(this)) {
+  setWindowTitle(selection_->windowTitle());
+  askDiscard_ = [this](const QString& title, const QString& text) {
+    if (qEnvironmentVariableIsSet("MARKERLAB_NO_DIALOGS")) return true;  // no modal loop
+    return QMessageBox::question(this, title, text, QMessageBox::Discard | QMessageBox::Cancel,
+                                 QMessageBox::Cancel) == QMessageBox::Discard;
+  };
   setAcceptDrops(true);
   setDockNestingEnabled(true);
   buildHeadPanel();
@@ -52,10 +60,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), runner_(new JobRu
   sendVtkMessagesToLog();
   connectWorker();
   buildMenus();
+  // Every view draws the current study, actor and k from one place.
+  connect(selection_, &CurrentSelection::changed, this, &MainWindow::showSelection);
+  applyState();
   restoreWindowLayout(curves);
 }
 
 MainWindow::~MainWindow() {
+  // The worker stops and its thread is joined while every widget it reports to still exists.
+  delete runner_;
   vtkOutputWindow::SetInstance(nullptr);
 }
 
@@ -83,20 +96,24 @@ void MainWindow::buildHeadPanel() {
     });
     headControls->addWidget(b);
   }
-  auto* scalarBar = new QCheckBox("Scale");
-  scalarBar->setChecked(true);
-  connect(scalarBar, &QCheckBox::toggled, this, [this](bool on) {
+  // The bar explains the marker colours; it shows only once there are frequencies.
+  scalarBarBox_ = new QCheckBox("Colour bar");
+  scalarBarBox_->setToolTip("Show the selection-frequency colour bar under the head");
+  scalarBarBox_->setChecked(true);
+  connect(scalarBarBox_, &QCheckBox::toggled, this, [this](bool on) {
     headScene_->setScalarBarVisible(on);
     headView_->requestRender();
   });
-  headControls->addWidget(scalarBar);
+  headControls->addWidget(scalarBarBox_);
   centreLayout->addLayout(headControls);
-  markerInfo_ =
-      new QLabel("Hover or click a marker to see its name, mirror partner and frequency.");
+  legend_ = new QLabel(glyphLegendHtml(GlyphLegend::BeforeAnalysis));
+  legend_->setWordWrap(true);
+  centreLayout->addWidget(legend_);
+  markerInfo_ = new QLabel(kMarkerInfoHint);
   centreLayout->addWidget(markerInfo_);
   setCentralWidget(centre);
   connect(kSlider_, &QSlider::valueChanged, this, [this](int index) {
-    auto r = result(currentActor_);
+    auto r = result(currentActor());
     if (r && index >= 0 && index < static_cast<int>(r->sweep.size())) selectK(r->sweep[index].k);
   });
   connect(headView_, &VtkView::clicked, this, [this](QPoint p) { pickAt(p); });
@@ -118,21 +135,22 @@ QDockWidget* MainWindow::buildDocks() {
   tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   connect(tree_, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* item) {
     while (item->parent()) item = item->parent();
-    selectActor(item->data(0, Qt::UserRole).toString());
+    const QString actor = item->data(0, Qt::UserRole).toString();
+    if (actor != currentActor()) selectActor(actor);
   });
   dock("Study", tree_, Qt::LeftDockWidgetArea);
   chart_ = new CurveChart;
-  connect(chart_, &CurveChart::pointClicked, this, [this](const QString& actor, int k) {
-    if (actor != currentActor_) selectActor(actor);
-    selectK(k);
-  });
+  connect(chart_, &CurveChart::pointClicked, this, &MainWindow::select);
   QDockWidget* curves = dock("Curves", chart_, Qt::RightDockWidgetArea);
   animation_ = new AnimationView;
-  dock("Animation", animation_, Qt::BottomDockWidgetArea);
+  QDockWidget* animation = dock("Animation", animation_, Qt::BottomDockWidgetArea);
   log_ = new QPlainTextEdit;
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(5000);
-  dock("Log", log_, Qt::BottomDockWidgetArea);
+  // The log behind the animation's tab: the comparison gets the whole width of the window.
+  QDockWidget* logDock = dock("Log", log_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(animation, logDock);
+  animation->raise();
   return curves;
 }
 
@@ -166,16 +184,20 @@ void MainWindow::restoreWindowLayout(QDockWidget* curves) {
   restoreState(settings.value("window/state").toByteArray());
   if (!settings.contains("window/geometry")) {
     resize(1400, 900);
-    // The first time: room for the chart's axes, the head keeps the rest.
+    // The first time: room for the chart's axes, the head keeps the rest; the comparison's
+    // heads at least as tall as the main head.
     resizeDocks({curves}, {460}, Qt::Horizontal);
+    if (auto* animation = findChild<QDockWidget*>("Animation"))
+      resizeDocks({animation}, {height() * 56 / 100}, Qt::Vertical);
   }
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!mayDiscard("Quit")) return event->ignore();
   QSettings settings;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState());
-  runner_->worker()->cancel();
+  runner_->cancel();  // the runner joins its thread when the window goes
   QMainWindow::closeEvent(event);
 }
 

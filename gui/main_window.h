@@ -6,10 +6,13 @@
 #include <QPoint>
 #include <functional>
 #include <map>
+#include <vector>
 #include <memory>
 
 #include "gui/analysis_job.h"
 
+class QAction;
+class QCheckBox;
 class QDockWidget;
 class QLabel;
 class QPlainTextEdit;
@@ -21,7 +24,12 @@ class QMenu;
 
 namespace markerlab::gui {
 
+// What the line under the head says while no marker is hovered.
+inline constexpr const char* kMarkerInfoHint =
+    "Hover or click a marker to see its name, mirror partner and frequency.";
+
 class AnimationView;
+class CurrentSelection;
 class CurveChart;
 class HeadScene;
 class RecentFiles;
@@ -33,7 +41,10 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // Loads on the worker thread; studyLoaded() or loadFailed() follows.
+  // Loads on the worker thread; studyLoaded() or loadFailed() follows, once the window is
+  // ready for the next job. Unsaved results, or a
+  // run in progress, are given up only when the discard question says yes; a run is then
+  // cancelled and the file opens once it has stopped.
   void openStudy(const QString& path);
   void openDemoStudy();
   // A saved results.json, shown without re-running (its study is loaded if need be);
@@ -42,17 +53,31 @@ class MainWindow : public QMainWindow {
   // A study or a results.json, told apart by their content.
   void openFile(const QString& path);
   static bool isResultsFile(const QString& path);
+  // The results and their parameters change only when the run completes: a cancelled or
+  // failed run leaves the earlier ones as they were.
   void runAnalysis(const AnalysisParameters& parameters);
-  void cancel();
-  void selectActor(const QString& actor);
-  void selectK(int k);  // of the current actor
+  void cancel();  // the running or the queued job
+  void selectActor(const QString& actor);  // at its best k
+  void selectK(int k);                     // of the current actor
+  void select(const QString& actor, int k);
+
+  // Asked before unsaved results or a run are given up (open, quit): the question's title
+  // and text; true to go on. The default is a message box; tests set their own.
+  using DiscardQuestion = std::function<bool(const QString& title, const QString& text)>;
+  void setDiscardQuestion(DiscardQuestion question) { askDiscard_ = std::move(question); }
+  bool unsavedResults() const { return unsaved_; }
 
   // State, for tests and exports.
   bool busy() const { return runner_->busy(); }
+  JobState jobState() const { return runner_->state(); }
+  const CurrentSelection& selection() const { return *selection_; }
   const LoadedStudy* study() const { return loaded_.get(); }
   std::shared_ptr<const ActorAnalysis> result(const QString& actor) const;
-  QString currentActor() const { return currentActor_; }
-  int currentK() const { return currentK_; }
+  QString currentActor() const;
+  int currentK() const;
+  QString selectedTreeActor() const;  // the actor of the tree's current row
+  // The menu entries and buttons whose enabled state follows the job and what is loaded.
+  QAction* action(const QString& objectName) const;
   CurveChart* chart() const { return chart_; }
   VtkView* headView() const { return headView_; }
   HeadScene* headScene() const { return headScene_.get(); }
@@ -69,13 +94,15 @@ class MainWindow : public QMainWindow {
   void exportSelectionCsv(const QString& path) const;
   void exportCurveCsv(const QString& path) const;
   // results.json and curve.csv into `folder`, naming the study so they can be opened again.
-  void saveResults(const QString& folder) const;
+  // Marks the results saved.
+  void saveResults(const QString& folder);
   void exportHeadPng(const QString& path, int width, int height, bool scalarBar);
 
  signals:
   void studyLoaded();
   void loadFailed(const QString& message);
   void actorAnalysed(const QString& actor);
+  // The run ended; `cancelled`: without its results (cancelled or failed).
   void analysisFinished(bool cancelled);
   void resultsOpened(const QString& path);
   void progressChanged(double fraction);
@@ -97,19 +124,34 @@ class MainWindow : public QMainWindow {
 
   // What the worker reports (job_wiring.cpp).
   void onStudyLoaded(std::shared_ptr<const LoadedStudy> study);
-  void onJobFailed(const QString& message);
+  void onLoadFailed(const QString& message);
+  void onAnalysisFailed(const QString& message);
   void onActorAnalysed(std::shared_ptr<const ActorAnalysis> analysis);
   void onResultsOpened(const QString& path, const AnalysisParameters& parameters);
   void onAnalysisFinished(bool cancelled, double seconds);
-  void endJob();  // the runner free again, progress and Cancel hidden
-  // Marks the runner busy with a load; false (and an error shown) while another job runs.
-  bool beginLoading(const QString& title, const QString& path);
+  void onJobStateChanged(JobState state);
+  // Emits a signal of the job's end once the runner is idle, so that whoever waits for it
+  // can start the next job straight away.
+  void announce(std::function<void()> tell);
+  // The results as they were before the run (cancelled or failed), on every view.
+  void restoreCommittedResults();
+  // Starts a load now, or once a running analysis has stopped; asks first (mayDiscard).
+  void startLoading(const QString& title, const QString& path, std::function<bool()> start);
+  // Whether unsaved results and a running analysis may be given up for `title`.
+  bool mayDiscard(const QString& title);
+  void setUnsaved(bool unsaved);
+  // Every action and button enabled from the job's state and what is loaded (main_menus.cpp).
+  void applyState();
 
   // The menus and what their entries ask before they act (main_menus.cpp).
   void buildFileMenu();
   void buildExportMenu(QMenu* file);
-  void addExportAction(QMenu* menu, const QString& title, const QString& filter,
+  // `suggested`: the file name the dialog starts with; {study}, {actor} and {set} filled in.
+  void addExportAction(QMenu* menu, const char* name, const QString& title,
+                       const QString& suggested, const QString& filter,
                        std::function<void(const QString&)> write);
+  QString suggestedName(const QString& what) const;
+  QString askSavePath(const QString& title, const QString& name, const QString& filter);
   void buildAnalysisMenu();
   void buildViewMenu();
   void buildHelpMenu();
@@ -120,21 +162,33 @@ class MainWindow : public QMainWindow {
   void log(const QString& line);
   void showError(const QString& title, const QString& message);
 
-  // The current actor on the head, the slider and the tree (actor_display.cpp).
+  // The current selection on every view (actor_display.cpp).
+  void showSelection(bool actorChanged);
   void refreshTree();
-  void refreshHead();
+  void markTreeRow();
+  void rebuildChart();
+  QString studyName() const;
+  int bestK(const QString& actor) const;
+  SolverMode solverOf(const QString& actor) const;  // the mode its result was solved in
   const Actor* actorNamed(const QString& name) const;
   int actorIndex(const QString& name) const;
   const SweepPoint* currentPoint() const;
 
   JobRunner* runner_;
+  CurrentSelection* selection_;
   std::shared_ptr<const LoadedStudy> loaded_;
+  // What the views show: the committed results, and those of the running job as they come.
   std::map<QString, std::shared_ptr<const ActorAnalysis>> results_;
-  std::map<QString, std::shared_ptr<const ActorAnalysis>> pending_;  // of the running job
+  // The results and parameters of the last completed run or opened file: what a cancelled
+  // or failed run goes back to, and what Save writes.
+  std::map<QString, std::shared_ptr<const ActorAnalysis>> committed_;
   AnalysisParameters parameters_;
-  enum class Job { None, Loading, Analysing } job_ = Job::None;  // what a failure interrupted
-  QString currentActor_;
-  int currentK_ = -1;
+  std::map<QString, std::shared_ptr<const ActorAnalysis>> pending_;  // of the running job
+  AnalysisParameters runParameters_;                                 // of the running job
+  bool unsaved_ = false;
+  std::function<void()> afterIdle_;  // a load asked for while a run was stopping
+  std::vector<std::function<void()>> announcements_;
+  DiscardQuestion askDiscard_;
   double lastProgress_ = 0.0;
   QString picked_;
 
@@ -142,7 +196,8 @@ class MainWindow : public QMainWindow {
   VtkView* headView_;
   std::unique_ptr<HeadScene> headScene_;
   QSlider* kSlider_;
-  QLabel *kLabel_, *markerInfo_, *statusText_;
+  QLabel *kLabel_, *markerInfo_, *legend_, *statusText_;
+  QCheckBox* scalarBarBox_;
   CurveChart* chart_;
   AnimationView* animation_;
   QPlainTextEdit* log_;

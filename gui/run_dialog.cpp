@@ -93,6 +93,31 @@ RunDialog::RunDialog(const AnalysisParameters& p, QWidget* parent) : QDialog(par
     threads_->setValue(0);
   });
   form->addRow(buttons);
+  // A field that the chosen basis or rule does not read is greyed out, not silently ignored.
+  auto applicable = [this] {
+    const bool fixed = basis_->currentIndex() == 1;
+    window_->setEnabled(fixed);
+    holdTolerance_->setEnabled(!fixed);
+    threshold_->setEnabled(rule_->currentText() == "threshold");
+    kneeWeight_->setEnabled(rule_->currentText() == "knee");
+  };
+  connect(basis_, &QComboBox::currentIndexChanged, this, applicable);
+  connect(rule_, &QComboBox::currentIndexChanged, this, applicable);
+  applicable();
+}
+
+bool RunDialog::fieldEnabled(const QString& label) const {
+  const QWidget* fields[] = {window_, holdTolerance_, threshold_, kneeWeight_};
+  const char* labels[] = {"Fixed window ±", "Hold tolerance", "Error threshold",
+                          "Knee: error weight"};
+  for (std::size_t i = 0; i < std::size(fields); ++i)
+    if (label == labels[i]) return fields[i]->isEnabled();
+  return true;
+}
+
+void RunDialog::choose(const QString& basis, const QString& rule) {
+  basis_->setCurrentText(basis);
+  rule_->setCurrentText(rule);
 }
 
 AnalysisParameters RunDialog::parameters() const {

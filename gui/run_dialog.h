@@ -16,6 +16,10 @@ class RunDialog : public QDialog {
  public:
   explicit RunDialog(const AnalysisParameters& initial, QWidget* parent = nullptr);
   AnalysisParameters parameters() const;
+  // For tests: whether the field of that form label can be edited, and choosing the basis
+  // ("hold", "fixed window") and the best-set rule ("knee", "threshold", "rmse").
+  bool fieldEnabled(const QString& label) const;
+  void choose(const QString& basis, const QString& rule);
 
  private:
   QSpinBox *restarts_, *seed_, *kMin_, *kMax_, *threads_, *maxGap_, *window_;

@@ -180,6 +180,7 @@ void VtkView::mouseMoveEvent(QMouseEvent* event) {
   }
   renderer_->ResetCameraClippingRange();
   requestRender();
+  emit cameraMoved();
 }
 
 void VtkView::mouseReleaseEvent(QMouseEvent* event) {
@@ -191,6 +192,7 @@ void VtkView::wheelEvent(QWheelEvent* event) {
   renderer_->GetActiveCamera()->Dolly(std::pow(1.1, event->angleDelta().y() / 120.0));
   renderer_->ResetCameraClippingRange();
   requestRender();
+  emit cameraMoved();
 }
 
 }  // namespace markerlab::gui

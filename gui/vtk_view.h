@@ -37,6 +37,8 @@ class VtkView : public QOpenGLWidget {
   // Mouse release without a drag, in widget coordinates (y down), for picking.
   void clicked(QPoint position);
   void hovered(QPoint position);
+  // The user moved the camera (drag or wheel): a view sharing it draws again.
+  void cameraMoved();
 
  protected:
   void initializeGL() override;

@@ -28,6 +28,7 @@
 #include "gui/main_window.h"
 #include "gui/vtk_view.h"
 #include "image_compare.h"
+#include "main_window_fixture.h"
 #include "io/layout_io.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
@@ -41,48 +42,9 @@ using namespace markerlab::gui;
 
 namespace {
 
-// Waits for `spy` to have a signal, up to `ms`, keeping the event loop running.
-bool waitFor(QSignalSpy& spy, int ms) {
-  return spy.count() > 0 || spy.wait(ms);
-}
-
-class MainWindowTest : public markerlab::test::TempFolderTest {
- protected:
-  void SetUp() override {
-    TempFolderTest::SetUp();
-    if (!markerlabHaveDisplay) GTEST_SKIP() << "no X display: run the GUI tests under xvfb-run";
-    window_ = std::make_unique<MainWindow>();
-    window_->resize(1400, 900);
-    window_->show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
-    QSignalSpy loaded(window_.get(), &MainWindow::studyLoaded);
-    window_->openDemoStudy();
-    ASSERT_TRUE(waitFor(loaded, 60000)) << "the demo study did not load";
-  }
-  void analyse(int restarts, int kMax = 0, SolverMode solver = SolverMode::Bounded) {
-    AnalysisParameters p;
-    p.pfa.restarts = restarts;
-    p.pfa.kMax = kMax;
-    p.solver = solver;
-    QSignalSpy done(window_.get(), &MainWindow::analysisFinished);
-    window_->runAnalysis(p);
-    ASSERT_TRUE(waitFor(done, 120000));
-    ASSERT_FALSE(done.takeFirst().at(0).toBool()) << "cancelled";
-  }
-  // Renders the head view now and returns its framebuffer.
-  QImage renderHead() {
-    window_->headView()->update();
-    QTest::qWait(100);
-    return window_->headView()->frame().convertToFormat(QImage::Format_RGB32);
-  }
-  // A fresh folder in the test's own.
-  QString tempDir(const QString& what) {
-    const std::filesystem::path dir = dir_ / what.toStdString();
-    std::filesystem::create_directories(dir);
-    return QString::fromStdString(dir.string());
-  }
-  std::unique_ptr<MainWindow> window_;
-};
+using markerlab::test::MainWindowTest;
+using markerlab::test::waitFor;
+using markerlab::test::waitForSet;
 
 void expectSameSweep(const ActorAnalysis& want, const ActorAnalysis& got) {
   SCOPED_TRACE(want.name);
@@ -256,9 +218,9 @@ TEST_F(MainWindowTest, ExportsReadBack) {
 TEST_F(MainWindowTest, AnimationMorphsBothHeadsAndFindsTheWorstFrame) {
   analyse(5);
   AnimationView* animation = window_->animation();
-  QSignalSpy ready(animation, &AnimationView::setWeightsReady);
-  window_->selectK(window_->result(window_->currentActor())->sweep.front().k);  // a small set
-  ASSERT_TRUE(waitFor(ready, 20000));
+  const int k = window_->result(window_->currentActor())->sweep.front().k;  // a small set
+  window_->selectK(k);
+  ASSERT_TRUE(waitForSet(*animation, k));
   const int worst = animation->worstFrame();
   for (int f = 0; f < 200; f += 7) EXPECT_LE(animation->errorAt(f), animation->errorAt(worst));
   animation->goToWorstFrame();
@@ -301,9 +263,8 @@ TEST_F(MainWindowTest, SavedResultsOpenAgainWithoutRerunning) {
   // The head and the animation work from it as from a run.
   auto r = other.result(other.currentActor());
   EXPECT_EQ(other.currentK(), r->sweep[r->best].k);
-  QSignalSpy ready(other.animation(), &AnimationView::setWeightsReady);
   other.selectK(r->sweep.front().k);
-  ASSERT_TRUE(waitFor(ready, 20000));
+  ASSERT_TRUE(waitForSet(*other.animation(), r->sweep.front().k));
   EXPECT_GT(other.animation()->errorAt(other.animation()->worstFrame()), 0.0);
 }
 
@@ -363,9 +324,8 @@ TEST_F(MainWindowTest, TheAnimationSolvesWithTheRunsSolver) {
   EXPECT_EQ(animation->solverMode(), SolverMode::Unconstrained);
   auto r = window_->result(window_->currentActor());
   const std::vector<int>& set = r->sweep.front().faceMarkers;
-  QSignalSpy ready(animation, &AnimationView::setWeightsReady);
   window_->selectK(r->sweep.front().k);
-  ASSERT_TRUE(waitFor(ready, 20000));
+  ASSERT_TRUE(waitForSet(*animation, r->sweep.front().k));
   // The set's and the complete set's weights solved in the test (plain least squares on the
   // normal equations, plain_weight_solve.h), and the view's per-frame error from them.
   const double unbounded = std::numeric_limits<double>::infinity();

@@ -1,0 +1,31 @@
+#include "gui/current_selection.h"
+
+#include <QFileInfo>
+
+namespace markerlab::gui {
+
+bool CurrentSelection::set(const QString& study, const QString& actor, int k) {
+  if (study == study_ && actor == actor_ && k == k_) return false;
+  const bool actorChanged = study != study_ || actor != actor_;
+  study_ = study;
+  actor_ = actor;
+  k_ = k;
+  emit changed(actorChanged);
+  return true;
+}
+
+QString CurrentSelection::windowTitle() const {
+  if (study_.isEmpty()) return "MarkerLab";
+  QString title = study_;
+  if (!actor_.isEmpty()) title += " — " + actor_;
+  if (k_ >= 0) title += QString(", k = %1").arg(k_);
+  return title + "[*] — MarkerLab";
+}
+
+QString CurrentSelection::studyName(const QString& source) {
+  if (source.isEmpty()) return {};
+  if (source.startsWith("built-in")) return "demo study";
+  return QFileInfo(source).fileName();
+}
+
+}  // namespace markerlab::gui

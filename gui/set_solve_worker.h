@@ -1,0 +1,61 @@
+#pragma once
+// The animation's one solver thread. Solving a take for a set takes a noticeable moment, and
+// the k slider can ask for a new set on every step: the worker keeps only the latest request,
+// so a fast sweep solves the set in work and then the last one asked for, never a queue, and
+// never more than one at a time. The owner joins it on destruction.
+#include <Eigen/Core>
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "core/animation/weight_solver.h"
+#include "core/study/analysis.h"
+
+namespace markerlab::gui {
+
+struct SetSolveRequest {
+  std::shared_ptr<const ActorAnalysis> analysis;
+  std::vector<int> faceMarkers;
+  int k = -1;
+  SolverMode mode = SolverMode::Bounded;
+  int generation = 0;  // the owner's, to drop results of a set replaced meanwhile
+};
+
+struct SetSolveResult {
+  SetSolveRequest request;
+  Eigen::MatrixXd weights;  // frames of take 0 x shapes
+};
+
+class SetSolveWorker {
+ public:
+  // `deliver` runs on the worker thread with each finished solve; it must hand the result to
+  // its owner's thread (a queued call), never touch the owner directly.
+  explicit SetSolveWorker(std::function<void(SetSolveResult)> deliver);
+  ~SetSolveWorker();  // stops and joins; a solve in progress finishes first, undelivered
+  SetSolveWorker(const SetSolveWorker&) = delete;
+  SetSolveWorker& operator=(const SetSolveWorker&) = delete;
+
+  // Replaces any request that has not started.
+  void submit(SetSolveRequest request);
+
+  // For tests: solves begun so far, and the most that ever ran at once.
+  int solvesStarted() const { return started_.load(); }
+  int mostAtOnce() const { return mostAtOnce_.load(); }
+
+ private:
+  void run();
+  std::function<void(SetSolveResult)> deliver_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<SetSolveRequest> pending_;  // guarded by mutex_
+  bool stopping_ = false;                   // guarded by mutex_
+  std::atomic<int> started_{0}, running_{0}, mostAtOnce_{0};
+  std::thread thread_;  // last: starts once everything above exists
+};
+
+}  // namespace markerlab::gui
