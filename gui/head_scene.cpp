@@ -398,6 +398,18 @@ void HeadScene::setScalarBarFontSize(int pixels) {
   scalarBar_->GetLabelTextProperty()->SetFontSize(std::max(6, pixels * 9 / 10));
 }
 
+void HeadScene::fitScalarBar(int pixels, int viewHeight) {
+  const double share = static_cast<double>(pixels) / std::max(1, viewHeight);
+  if (share <= 0.11) {
+    scalarBar_->SetHeight(0.11);
+    scalarBar_->SetBarRatio(0.25);
+    return;
+  }
+  // More room for the text, not a thicker bar over the chin.
+  scalarBar_->SetHeight(share);
+  scalarBar_->SetBarRatio(0.25 * 0.11 / share);
+}
+
 void HeadScene::setScalarBarVisible(bool visible) {
   scalarBarWanted_ = visible;
   scalarBar_->SetVisibility(visible && hasModel_ && hasSelection_);

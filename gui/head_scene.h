@@ -54,6 +54,9 @@ class HeadScene {
   void clearMeshScalars();
   // Text height of the scalar bar in pixels: figures rendered large scale it with the image.
   void setScalarBarFontSize(int pixels);
+  // Keeps the bar with its title and labels at least `pixels` high in a view `viewHeight`
+  // high: its share of a small view grows, or the title is cut.
+  void fitScalarBar(int pixels, int viewHeight);
   void setCamera(CameraPreset preset);  // oriented from the data: symmetry, head markers
   void resetCamera();
 

@@ -117,6 +117,10 @@ void MainWindow::buildHeadPanel() {
     if (r && index >= 0 && index < static_cast<int>(r->sweep.size())) selectK(r->sweep[index].k);
   });
   connect(headView_, &VtkView::clicked, this, [this](QPoint p) { pickAt(p); });
+  // Title, labels and bar of the colour bar need about 3.5 lines of its 13 px text.
+  connect(headView_, &VtkView::resized, this, [this](int, int height) {
+    headScene_->fitScalarBar(4 * 13 + 6, height);
+  });
   // Hovering shows the marker under the mouse as clicking does; the pick is a projection of
   // the markers, cheap enough for every mouse move.
   connect(headView_, &VtkView::hovered, this, [this](QPoint p) { pickAt(p); });

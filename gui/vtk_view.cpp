@@ -103,6 +103,7 @@ void VtkView::resizeGL(int width, int height) {
   const qreal ratio = devicePixelRatioF();
   window_->SetSize(std::max(1, static_cast<int>(width * ratio)),
                    std::max(1, static_cast<int>(height * ratio)));
+  emit resized(width, height);
 }
 
 void VtkView::paintGL() {

@@ -39,6 +39,8 @@ class VtkView : public QOpenGLWidget {
   void hovered(QPoint position);
   // The user moved the camera (drag or wheel): a view sharing it draws again.
   void cameraMoved();
+  // The widget's new size (logical pixels), for overlays that need room in pixels.
+  void resized(int width, int height);
 
  protected:
   void initializeGL() override;

@@ -66,6 +66,15 @@ class WindowStateTest : public markerlab::test::MainWindowTest {
     window_->cancel();
     ASSERT_TRUE(waitFor(done, 10000));
   }
+  // Picks the current actor's first face marker where the head view shows it.
+  void pickFirstFaceMarker() {
+    renderHead();
+    const Eigen::Vector2d d = window_->headScene()->project(
+        window_->result(window_->currentActor())->faceMarkerLayoutIndex.front());
+    const double ratio = window_->headView()->devicePixelRatioF();
+    window_->pickAt(QPoint(static_cast<int>(d.x() / ratio),
+                           static_cast<int>(window_->headView()->height() - d.y() / ratio)));
+  }
   bool answer_ = true;
   std::vector<QString> questions_;
 };
@@ -102,7 +111,11 @@ TEST_F(WindowStateTest, ClickingAnotherActorsPointMovesTitleTreeHeadChartAndAnim
   ASSERT_TRUE(cleo);
   const int k = cleo->sweep.front().k;
   ASSERT_NE(window_->currentActor(), "Cleo");
-  emit window_->chart()->pointClicked("Cleo", k);  // as a click on the chart reports it
+  // Hover a marker of Ada's head, so that the line under the head speaks of Ada's set.
+  pickFirstFaceMarker();
+  ASSERT_TRUE(window_->markerInfo().contains("selected in")) << window_->markerInfo().toStdString();
+  emit window_->chart()->pointClicked("Cleo", k);
+  EXPECT_EQ(window_->markerInfo(), kMarkerInfoHint) << "the hover line speaks of Ada's k";  // as a click on the chart reports it
   EXPECT_EQ(window_->windowTitle(), QString("demo study — Cleo, k = %1[*] — MarkerLab").arg(k));
   EXPECT_TRUE(window_->isWindowModified()) << "a run's results are not saved yet";
   EXPECT_EQ(window_->selectedTreeActor(), "Cleo");
@@ -137,13 +150,7 @@ TEST_F(WindowStateTest, APlainCaptureShowsNothingOfTheStudyBefore) {
   ASSERT_TRUE(waitForSet(*window_->animation(), k));
   ASSERT_TRUE(window_->animation()->showsHeads());
   ASSERT_GT(window_->animation()->plottedFrames(), 0);
-  renderHead();
-  // Hover a marker so that the line under the head names it.
-  const Eigen::Vector2d d = window_->headScene()->project(
-      window_->result("Ada")->faceMarkerLayoutIndex.front());
-  const double ratio = window_->headView()->devicePixelRatioF();
-  window_->pickAt(QPoint(static_cast<int>(d.x() / ratio),
-                         static_cast<int>(window_->headView()->height() - d.y() / ratio)));
+  pickFirstFaceMarker();  // the line under the head names it
   ASSERT_NE(window_->markerInfo(), kMarkerInfoHint);
 
   Study study = makeDemoStudy();
