@@ -269,6 +269,23 @@ TEST_F(WindowStateTest, ACancelledRunLeavesTheResultsAndParametersItFound) {
   EXPECT_EQ(saved.analysis.parameters.solver, SolverMode::Bounded);
 }
 
+TEST_F(WindowStateTest, AFailedRunLeavesTheResultsAndParametersItFound) {
+  analyse(3, 6);
+  auto before = window_->result("Ada");
+  AnalysisParameters broken;
+  broken.pfa.restarts = 4;
+  broken.pfa.kMin = 7;  // above kMax: the selection refuses the range
+  broken.pfa.kMax = 6;
+  QSignalSpy done(window_.get(), &MainWindow::analysisFinished);
+  window_->runAnalysis(broken);
+  ASSERT_TRUE(waitFor(done, 20000));
+  EXPECT_TRUE(done.at(0).at(0).toBool()) << "a failed run reported as complete";
+  EXPECT_EQ(window_->jobState(), JobState::Idle);
+  EXPECT_EQ(window_->result("Ada"), before);
+  EXPECT_EQ(window_->parameters().pfa.restarts, 3);
+  EXPECT_EQ(window_->parameters().pfa.kMin, AnalysisParameters{}.pfa.kMin);
+}
+
 TEST_F(WindowStateTest, ACancelPressedBeforeTheRunBeginsIsKept) {
   analyse(3, 6);
   auto before = window_->result("Ada");
