@@ -103,6 +103,7 @@ void VtkView::resizeGL(int width, int height) {
   const qreal ratio = devicePixelRatioF();
   window_->SetSize(std::max(1, static_cast<int>(width * ratio)),
                    std::max(1, static_cast<int>(height * ratio)));
+  emit resized(width, height);
 }
 
 void VtkView::paintGL() {
@@ -180,6 +181,7 @@ void VtkView::mouseMoveEvent(QMouseEvent* event) {
   }
   renderer_->ResetCameraClippingRange();
   requestRender();
+  emit cameraMoved();
 }
 
 void VtkView::mouseReleaseEvent(QMouseEvent* event) {
@@ -191,6 +193,7 @@ void VtkView::wheelEvent(QWheelEvent* event) {
   renderer_->GetActiveCamera()->Dolly(std::pow(1.1, event->angleDelta().y() / 120.0));
   renderer_->ResetCameraClippingRange();
   requestRender();
+  emit cameraMoved();
 }
 
 }  // namespace markerlab::gui

@@ -37,6 +37,10 @@ class VtkView : public QOpenGLWidget {
   // Mouse release without a drag, in widget coordinates (y down), for picking.
   void clicked(QPoint position);
   void hovered(QPoint position);
+  // The user moved the camera (drag or wheel): a view sharing it draws again.
+  void cameraMoved();
+  // The widget's new size (logical pixels), for overlays that need room in pixels.
+  void resized(int width, int height);
 
  protected:
   void initializeGL() override;
