@@ -1,9 +1,9 @@
 # markerlab_core: the science on plain data. Eigen and the standard library only.
 # One folder per step of docs/algorithm.md (docs/architecture.md).
 add_library(markerlab_core
-  util/random.cpp util/parallel.cpp util/simd.cpp
+  util/random.cpp util/parallel.cpp util/simd.cpp util/point_grid.cpp
   capture/take.cpp capture/layout.cpp capture/marker_data.cpp capture/stabilizer.cpp
-  capture/layout_from_take.cpp
+  capture/layout_from_take.cpp capture/mirror_plane.cpp
   animation/scans.cpp animation/basis.cpp animation/weight_solver.cpp animation/head_model.cpp
   animation/take_weights.cpp
   animation/detail/solver_kernels.cpp animation/detail/cholesky_rows.cpp
@@ -12,7 +12,9 @@ add_library(markerlab_core
   selection/random_layouts.cpp
   selection/detail/kmeans_kernels.cpp selection/detail/kmeans_float_bound.cpp
   evaluation/evaluation.cpp evaluation/set_error.cpp
-  study/study.cpp study/analysis.cpp study/selector_runs.cpp study/layout_score.cpp)
+  study/study.cpp study/analysis.cpp study/selector_runs.cpp study/layout_score.cpp
+  design/surface.cpp design/face_frame.cpp design/candidates.cpp
+  design/simulated_capture.cpp design/simulated_judge.cpp design/layout_choice.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(markerlab_core PRIVATE ${MARKERLAB_WARNINGS})

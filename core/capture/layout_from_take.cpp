@@ -11,7 +11,9 @@
 #include <sstream>
 
 #include "core/util/error.h"
+#include "core/capture/mirror_plane.h"
 #include "core/capture/stabilizer.h"
+#include "core/util/point_grid.h"
 
 namespace markerlab {
 namespace {
@@ -52,102 +54,6 @@ std::string fmt(double v, int precision = 1) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(precision) << v;
   return s.str();
-}
-
-struct Plane {
-  Eigen::Vector3d n = Eigen::Vector3d::UnitX();
-  double d = 0.0;
-  Eigen::Vector3d reflect(const Eigen::Vector3d& p) const { return p - 2.0 * (n.dot(p) - d) * n; }
-};
-
-// Index (into `points` columns) of the point nearest to q, and the distances to the nearest
-// and the next nearest.
-struct Nearest {
-  int index = -1;
-  double distance = std::numeric_limits<double>::infinity();
-  double next = std::numeric_limits<double>::infinity();
-};
-Nearest nearest(const Eigen::Matrix3Xd& points, const Eigen::Vector3d& q) {
-  Nearest best;
-  for (Eigen::Index j = 0; j < points.cols(); ++j) {
-    const double dist = (points.col(j) - q).norm();
-    if (dist < best.distance) {
-      best.next = best.distance;
-      best.distance = dist;
-      best.index = static_cast<int>(j);
-    } else if (dist < best.next) {
-      best.next = dist;
-    }
-  }
-  return best;
-}
-
-// The plane that best maps each pair onto each other: its normal is the dominant direction of
-// the pair differences, its offset puts it through the pair midpoints and midline points.
-std::optional<Plane> planeFromPairs(const Eigen::Matrix3Xd& p,
-                                    const std::vector<std::pair<int, int>>& pairs,
-                                    const std::vector<int>& midline, const Eigen::Vector3d& hint) {
-  if (pairs.empty()) return std::nullopt;
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& [i, j] : pairs) {
-    const Eigen::Vector3d v = p.col(i) - p.col(j);
-    scatter += v * v.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-  Plane plane;
-  plane.n = eig.eigenvectors().col(2).normalized();
-  if (plane.n.dot(hint) < 0) plane.n = -plane.n;
-  double sum = 0;
-  for (const auto& [i, j] : pairs) sum += plane.n.dot(0.5 * (p.col(i) + p.col(j)));
-  for (int m : midline) sum += plane.n.dot(p.col(m));
-  plane.d = sum / static_cast<double>(pairs.size() + midline.size());
-  return plane;
-}
-
-struct GeometricPairing {
-  std::vector<int> partner;  // per point: mutual nearest neighbour of its reflection, else -1
-  std::vector<char> onMidline;
-  double score = 0.0;        // mean distance of a reflection from its nearest point
-};
-
-GeometricPairing pairByGeometry(const Eigen::Matrix3Xd& p, const Plane& plane) {
-  const int n = static_cast<int>(p.cols());
-  GeometricPairing g;
-  g.partner.assign(n, -1);
-  g.onMidline.assign(n, 0);
-  std::vector<int> nn(n);
-  for (int i = 0; i < n; ++i) {
-    const Nearest best = nearest(p, plane.reflect(p.col(i)));
-    nn[i] = best.index;
-    g.score += best.distance / n;
-  }
-  for (int i = 0; i < n; ++i) {
-    if (nn[i] == i)
-      g.onMidline[i] = 1;
-    else if (nn[nn[i]] == i)
-      g.partner[i] = nn[i];
-  }
-  return g;
-}
-
-// Refines a plane by alternating pairing and fitting, until the pairs stop changing.
-Plane refine(const Eigen::Matrix3Xd& p, Plane plane) {
-  std::vector<int> previous;
-  for (int iteration = 0; iteration < 50; ++iteration) {
-    const GeometricPairing g = pairByGeometry(p, plane);
-    if (g.partner == previous) break;
-    previous = g.partner;
-    std::vector<std::pair<int, int>> pairs;
-    std::vector<int> midline;
-    for (int i = 0; i < static_cast<int>(p.cols()); ++i) {
-      if (g.partner[i] > i) pairs.emplace_back(i, g.partner[i]);
-      if (g.onMidline[i]) midline.push_back(i);
-    }
-    const auto next = planeFromPairs(p, pairs, midline, plane.n);
-    if (!next) break;
-    plane = *next;
-  }
-  return plane;
 }
 
 }  // namespace
@@ -267,8 +173,8 @@ LayoutProposal proposeLayout(const Take& take, const LayoutProposalOptions& opti
 
   // The plane: from the name pairs when there are some, else the best of the three principal
   // axes of the mean face, each refined by pairing.
-  const Eigen::Vector3d centroid = p.rowwise().mean();
-  Plane plane;
+  const PointGrid grid(p);
+  MirrorPlane plane;
   if (namePairs.size() >= 2) {
     // A pair the names get wrong (a swapped label, a marker placed off) must not tilt the
     // plane: the worst pair is dropped while it is far worse than the median.
@@ -285,39 +191,20 @@ LayoutProposal proposeLayout(const Take& take, const LayoutProposalOptions& opti
       if (*worst <= 3.0 * median + 1.0) break;
       trusted.erase(trusted.begin() + (worst - errors.begin()));
     }
+    plane = plane.oriented();
   } else {
-    const Eigen::Matrix3Xd centred = p.colwise() - centroid;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(centred * centred.transpose());
-    double bestScore = std::numeric_limits<double>::infinity();
-    for (int axis = 0; axis < 3; ++axis) {
-      Plane start;
-      start.n = eig.eigenvectors().col(axis).normalized();
-      start.d = start.n.dot(centroid);
-      const Plane candidate = refine(p, start);
-      const double score = pairByGeometry(p, candidate).score;
-      if (score < bestScore) {
-        bestScore = score;
-        plane = candidate;
-      }
-    }
-  }
-  // Report the normal pointing along the largest component, positive: stable output.
-  Eigen::Index major = 0;
-  plane.n.cwiseAbs().maxCoeff(&major);
-  if (plane.n(major) < 0) {
-    plane.n = -plane.n;
-    plane.d = -plane.d;
+    plane = fitMirrorPlane(p, grid);
   }
   out.planeNormal = plane.n;
   out.planeOffset = plane.d;
 
   // Confirm the name pairs by geometry; pair the rest by geometry alone.
-  const GeometricPairing g = pairByGeometry(p, plane);
+  const MirrorPairing g = pairByMirror(p, grid, plane);
   std::vector<int> partner(n, -1);
   std::vector<std::string> why(n);
   for (const auto& [i, j] : namePairs) {
-    const Nearest ni = nearest(p, plane.reflect(p.col(i)));
-    const Nearest nj = nearest(p, plane.reflect(p.col(j)));
+    const NearestPoint ni = grid.nearest(plane.reflect(p.col(i)));
+    const NearestPoint nj = grid.nearest(plane.reflect(p.col(j)));
     const double error = (plane.reflect(p.col(i)) - p.col(j)).norm();
     if (roleOf(i) != roleOf(j)) {
       why[i] = "pairs by name with '" + nameOf(j) + "', but one is a head marker and the other is not";
@@ -328,7 +215,7 @@ LayoutProposal proposeLayout(const Take& take, const LayoutProposalOptions& opti
       ++out.pairsFromNames;
     } else {
       for (const auto& [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
-        const Nearest na = a == i ? ni : nj;
+        const NearestPoint na = a == i ? ni : nj;
         why[a] = "pairs by name with '" + nameOf(b) + "', but the geometry disagrees: its mirror "
                  "image is " + fmt(error) + " mm from '" + nameOf(b) + "' and " +
                  fmt(na.distance) + " mm from '" + nameOf(na.index) + "'";
@@ -350,7 +237,7 @@ LayoutProposal proposeLayout(const Take& take, const LayoutProposalOptions& opti
       ++out.pairsFromGeometry;
       continue;
     }
-    const Nearest best = nearest(p, plane.reflect(p.col(i)));
+    const NearestPoint best = grid.nearest(plane.reflect(p.col(i)));
     why[i] = "no mirror partner: " + fmt(std::abs(plane.n.dot(p.col(i)) - plane.d)) +
              " mm from the plane, its mirror image is " + fmt(best.distance) + " mm from '" +
              nameOf(best.index) + "', whose own mirror image is nearer to another marker";

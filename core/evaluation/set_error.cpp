@@ -22,11 +22,13 @@ std::vector<double> SetError::shapeRmse() const {
 SetErrorEvaluator::SetErrorEvaluator(const WeightSolver& solver,
                                      const std::vector<FrameMatrix>& displacementsMm,
                                      const std::vector<std::vector<char>>& frameUsed,
-                                     const std::vector<Eigen::MatrixXd>& completeWeights)
+                                     const std::vector<Eigen::MatrixXd>& completeWeights,
+                                     bool referenceIsCompleteSet)
     : solver_(solver),
       displacementsMm_(displacementsMm),
       frameUsed_(frameUsed),
-      completeWeights_(completeWeights) {
+      completeWeights_(completeWeights),
+      referenceIsCompleteSet_(referenceIsCompleteSet) {
   if (!displacementsMm.empty()) faceMarkers_ = static_cast<int>(displacementsMm.front().cols() / 3);
 }
 
@@ -40,7 +42,8 @@ SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
   const int shapes = shapeCount();
   e.shapeSquaredSum = Eigen::VectorXd::Zero(shapes);
   e.shapeCount = Eigen::VectorXi::Zero(shapes);
-  const bool complete = static_cast<int>(faceMarkers.size()) == faceMarkers_;
+  const bool complete =
+      referenceIsCompleteSet_ && static_cast<int>(faceMarkers.size()) == faceMarkers_;
   for (std::size_t t = 0; t < displacementsMm_.size(); ++t) {
     const Eigen::MatrixXd& reference = completeWeights_[t];
     const Eigen::Index rows = reference.rows();

@@ -29,9 +29,12 @@ class SetErrorEvaluator {
   // Borrows everything: the solver of the actor's basis, per take the stabilised face-marker
   // displacements from the neutral (frames x 3 * face markers, NaN gaps), the frames that were
   // used, and the complete set's weights (frames x shapes, NaN where not solved).
+  // `referenceIsCompleteSet` false: the reference is something else (the weights a simulated
+  // capture was made from), and the complete set is solved and judged like any other.
   SetErrorEvaluator(const WeightSolver& solver, const std::vector<FrameMatrix>& displacementsMm,
                     const std::vector<std::vector<char>>& frameUsed,
-                    const std::vector<Eigen::MatrixXd>& completeWeights);
+                    const std::vector<Eigen::MatrixXd>& completeWeights,
+                    bool referenceIsCompleteSet = true);
 
   int faceMarkerCount() const { return faceMarkers_; }
   int shapeCount() const;
@@ -48,6 +51,7 @@ class SetErrorEvaluator {
   const std::vector<std::vector<char>>& frameUsed_;
   const std::vector<Eigen::MatrixXd>& completeWeights_;
   int faceMarkers_ = 0;
+  bool referenceIsCompleteSet_ = true;
 };
 
 // Every `stride`-th used frame of every take (stride 1: all of them), counted per take from its

@@ -201,7 +201,9 @@ GreedyPath greedySelection(const std::vector<int>& unitSizes, const UnitSetError
     const int m = markersOf(set, unitSizes);
     if (forwardError[m] < e && static_cast<int>(forwardByMarkers[m].size()) == c)
       set = forwardByMarkers[m], e = forwardError[m];
-    if (options.exchange) search.exchange(set, e);
+    const bool inRange = m >= options.exchangeMinMarkers &&
+                         (options.exchangeMaxMarkers <= 0 || m <= options.exchangeMaxMarkers);
+    if (options.exchange && inRange) search.exchange(set, e);
   }
   path.evaluations = search.evaluations();
   path.screenEvaluations = search.screenEvaluations();

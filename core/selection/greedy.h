@@ -15,6 +15,9 @@ struct GreedyOptions {
   bool exchange = true;       // swap one unit in for one out while the error drops
   int exchangeCandidates = 4;  // the K least useful units in the set x the K most useful out
   int exchangeRounds = 4;      // at most this many accepted swaps per count
+  // Exchanges only at the counts whose sets have this many markers (0: no limit), for a
+  // caller that wants a few counts out of hundreds of units (a layout designed on a scan).
+  int exchangeMinMarkers = 0, exchangeMaxMarkers = 0;
   int forwardUnits = 6;        // forward selection up to this many units (0: none)
   // With a cheaper screening error: at each step the candidates are ranked by it and only the
   // best `verifyTop` are judged by the error itself, which alone decides.
