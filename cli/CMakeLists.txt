@@ -1,4 +1,4 @@
-add_executable(markerlab-cli main.cpp commands.cpp take_commands.cpp)
+add_executable(markerlab-cli main.cpp arguments.cpp commands.cpp take_commands.cpp design_command.cpp)
 target_link_libraries(markerlab-cli PRIVATE markerlab_io markerlab_demo)
 target_compile_options(markerlab-cli PRIVATE ${MARKERLAB_WARNINGS})
 target_compile_definitions(markerlab-cli PRIVATE MARKERLAB_VERSION="${PROJECT_VERSION}")

@@ -1,5 +1,7 @@
 #include "commands.h"
 
+#include "arguments.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,64 +44,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kTool = std::string("markerlab ") + MARKERLAB_VERSION;
-
-[[noreturn]] void usageError(const std::string& what) {
-  throw InputError(what + " (see markerlab-cli --help)");
-}
-
-// Removes "--name value" from args and returns the value.
-std::optional<std::string> takeOption(std::vector<std::string>& args, const std::string& name) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] != name) continue;
-    if (i + 1 >= args.size()) usageError(name + " needs a value");
-    std::string value = args[i + 1];
-    args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
-    return value;
-  }
-  return std::nullopt;
-}
-
-bool takeFlag(std::vector<std::string>& args, const std::string& name) {
-  auto it = std::find(args.begin(), args.end(), name);
-  if (it == args.end()) return false;
-  args.erase(it);
-  return true;
-}
-
-long long parseInteger(const std::string& name, const std::string& text, long long min,
-                       long long max) {
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty())
-    usageError(name + " expects a whole number, got '" + text + "'");
-  if (v < min || v > max)
-    usageError(name + " must be in " + std::to_string(min) + ".." + std::to_string(max) + ", got " +
-               text);
-  return v;
-}
-
-double parseNumber(const std::string& name, const std::string& text, double min, double max) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v))
-    usageError(name + " expects a number, got '" + text + "'");
-  if (v < min || v > max) {
-    std::ostringstream s;
-    s << name << " must be in " << min << ".." << max << ", got " << text;
-    usageError(s.str());
-  }
-  return v;
-}
 
 AnalysisParameters parseParameters(std::vector<std::string>& args) {
   AnalysisParameters p = AnalysisParameters::toolDefaults();
@@ -281,7 +225,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   const bool quiet = takeFlag(args, "--quiet");
   const bool figures = takeFlag(args, "--figures");
   std::vector<std::string> compare;
-  while (auto v = takeOption(args, "--compare")) compare.push_back(*v);
+  for (std::string& v : takeOptions(args, "--compare")) compare.push_back(std::move(v));
   AnalysisParameters parameters = parseParameters(args);
   for (const std::string& file : compare) parameters.compare.push_back(layoutToCompare(file));
   if (!outOption) usageError("--out DIR is required");
@@ -530,7 +474,7 @@ void extendTake(Take& take, int frames) {
 
 int evaluateCommand(std::vector<std::string> args) {
   std::vector<std::string> layouts;
-  while (auto v = takeOption(args, "--layout")) layouts.push_back(*v);
+  for (std::string& v : takeOptions(args, "--layout")) layouts.push_back(std::move(v));
   const auto outOption = takeOption(args, "--out");
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");

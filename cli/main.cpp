@@ -15,6 +15,7 @@
 
 #include "commands.h"
 #include "core/util/error.h"
+#include "design_command.h"
 #include "take_commands.h"
 
 namespace {
@@ -29,6 +30,7 @@ Usage:
   markerlab-cli info FILE
   markerlab-cli export-take TAKE [--layout LAYOUT.json] -o OUT.c3d|.trc|.csv [--force]
   markerlab-cli layout-from TAKE [--head NAME]... [-o LAYOUT.json] [--force]
+  markerlab-cli design STUDY.json --actor NAME --markers N -o OUT.layout.json [options]
   markerlab-cli bench [STUDY.json] [--frames N] [options]
   markerlab-cli --help | --version
 
@@ -48,6 +50,17 @@ layout-from  Proposes a layout for a take: the --head markers (at least 3) remov
          motion; left/right pairs come from the names and are confirmed by mirror symmetry
          (or from symmetry alone when the names carry no side). The layout goes to stdout
          (or -o); unpaired and left-out markers, with the reason, to stderr.
+design   Designs a layout before the capture: marker sites on the actor's neutral scan
+         (moving, visible skin, in mirror pairs, --min-spacing apart), chosen by the greedy
+         search on a simulated capture (--weights FILE.weights.csv, else a built-in mix of
+         every shape alone and random sparse mixes, plus --noise). Writes OUT.layout.json
+         (vertex and position per marker), OUT.table.md/.csv (name, side, position, nearest
+         landmark) and OUT.report.json (the expected weight error, in sample and on weights
+         the choice did not see). Options: --min-spacing MM (8), --min-motion MM (0.3),
+         --noise MM (0.2), --held-out-weights FILE, --keep L.layout.json (extend a layout),
+         --candidates-from L.layout.json (choose among a layout's markers), --head-markers N
+         (4), --seed S, --threads T, --solver MODE, --screen-frames N, --force, --quiet.
+         See docs/layout-design.md.
 bench    Times the full default analysis (of STUDY.json, else the demo study): seconds per
          actor and stage, k-means runs per second. --frames N plays every performance take
          forward and back until it has N frames (how cost grows with frames).
@@ -100,6 +113,7 @@ int main(int argc, char** argv) {
     if (command == "layout-from") return markerlab::cli::layoutFromCommand(args);
     if (command == "bench") return markerlab::cli::benchCommand(args);
     if (command == "evaluate") return markerlab::cli::evaluateCommand(args);
+    if (command == "design") return markerlab::cli::designCommand(args);
     std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";
     return 1;
   } catch (const markerlab::Cancelled&) {

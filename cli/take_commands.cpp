@@ -1,5 +1,7 @@
 #include "take_commands.h"
 
+#include "arguments.h"
+
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -16,65 +18,6 @@
 namespace markerlab::cli {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-[[noreturn]] void usageError(const std::string& what) {
-  throw InputError(what + " (see markerlab-cli --help)");
-}
-
-// Removes every "--name value" from args and returns the values in order.
-std::vector<std::string> takeOptions(std::vector<std::string>& args, const std::string& name) {
-  std::vector<std::string> values;
-  for (std::size_t i = 0; i < args.size();) {
-    if (args[i] != name) {
-      ++i;
-      continue;
-    }
-    if (i + 1 >= args.size() || args[i + 1].starts_with("--")) usageError(name + " needs a value");
-    values.push_back(args[i + 1]);
-    args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
-  }
-  return values;
-}
-
-std::optional<std::string> takeOption(std::vector<std::string>& args, const std::string& name,
-                                      const std::string& alias = "") {
-  std::vector<std::string> values = takeOptions(args, name);
-  if (!alias.empty())
-    for (std::string& v : takeOptions(args, alias)) values.push_back(std::move(v));
-  if (values.size() > 1) usageError(name + " is given more than once");
-  if (values.empty()) return std::nullopt;
-  return values.front();
-}
-
-bool takeFlag(std::vector<std::string>& args, const std::string& name) {
-  bool found = false;
-  for (auto it = args.begin(); it != args.end();)
-    if (*it == name) {
-      found = true;
-      it = args.erase(it);
-    } else {
-      ++it;
-    }
-  return found;
-}
-
-// The one positional argument left, after the options.
-std::string onlyArgument(const std::vector<std::string>& args, const std::string& command) {
-  for (const std::string& a : args)
-    if (a.starts_with("--")) usageError("unknown option '" + a + "' for " + command);
-  if (args.empty()) usageError(command + " needs a TAKE");
-  if (args.size() > 1) usageError("unexpected argument '" + args[1] + "'");
-  return args.front();
-}
-
-void refuseToOverwrite(const fs::path& out, bool force) {
-  if (!force && fs::exists(out))
-    throw FileError(out, "", "exists already; choose another name or pass --force");
-}
-
-}  // namespace
 
 int exportTakeCommand(std::vector<std::string> args) {
   const auto out = takeOption(args, "-o", "--out");

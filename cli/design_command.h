@@ -1,0 +1,11 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace markerlab::cli {
+
+// markerlab-cli design STUDY.json --actor NAME --markers N -o OUT.layout.json [options]:
+// a layout chosen on the actor's scans before the capture (docs/layout-design.md).
+int designCommand(std::vector<std::string> args);
+
+}  // namespace markerlab::cli
