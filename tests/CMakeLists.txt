@@ -24,7 +24,8 @@ markerlab_test(markerlab_io_tests LIBS markerlab_io markerlab_demo LABELS io SOU
 
 # The pipeline on the shared real and virtual data (skips without it).
 markerlab_test(markerlab_analysis_tests LIBS markerlab_io markerlab_test_reference LABELS analysis SOURCES
-  analysis/test_facial_sing.cpp analysis/test_virtual_actors.cpp analysis/test_selectors.cpp)
+  analysis/test_facial_sing.cpp analysis/test_virtual_actors.cpp analysis/test_selectors.cpp
+  analysis/test_design_ict.cpp)
 
 # The command line: exit status and messages.
 markerlab_test(markerlab_cli_tests LIBS markerlab_io nlohmann_json::nlohmann_json LABELS cli SOURCES cli/test_cli.cpp

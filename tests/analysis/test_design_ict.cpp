@@ -1,0 +1,171 @@
+// Issue 13's targets on the ICT scans of the shared data, with one shared design: 36 markers
+// chosen on actor A's performance truth, judged on A's calibration truth (which the choice
+// never saw) against the best 36-marker subset of A's hand-placed 66-marker layout chosen by
+// the same search under the same simulation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "core/design/layout_design.h"
+#include "io/design_io.h"
+#include "io/study_io.h"
+#include "test_data.h"
+
+using namespace markerlab;
+
+namespace {
+
+struct IctDesign {
+  Study study;
+  Eigen::MatrixXd performance, calibration;
+  LayoutDesign designed;  // on the scan's candidates
+  LayoutDesign hand;      // the best subset of A's hand-placed layout
+  DesignOptions options;
+};
+
+const IctDesign& ictDesign(const std::filesystem::path& data) {
+  static const IctDesign design = [&] {
+    IctDesign d;
+    const std::filesystem::path actors = data / "virtual-actors";
+    d.study = readStudy(actors / "virtual.study.json");
+    const Actor& a = d.study.actors.front();
+    d.performance = readWeightsForShapes(actors / "A" / "performance.weights.csv", a.scans->shapeNames);
+    d.calibration = readWeightsForShapes(actors / "A" / "calibration.weights.csv", a.scans->shapeNames);
+    d.options.maxFaceMarkers = 36;
+    DesignInput input;
+    input.scans = &*a.scans;
+    input.actorLayout = &a.layout;
+    input.weights = d.performance;
+    input.heldOutWeights = d.calibration;
+    d.designed = designLayout(input, d.options);
+    input.candidatesFrom = &a.layout;
+    d.hand = designLayout(input, d.options);
+    return d;
+  }();
+  return design;
+}
+
+std::vector<const DesignedMarker*> faceMarkers(const LayoutDesign& d) {
+  std::vector<const DesignedMarker*> out;
+  for (const DesignedMarker& m : d.markers)
+    if (m.role == MarkerRole::Face) out.push_back(&m);
+  return out;
+}
+
+}  // namespace
+
+TEST(DesignIct, MirrorPairsAreSymmetricWithin1Mm) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  // The data's README: the neutral is symmetric about x = 0 to 0.05 mm, an independent plane.
+  int pairs = 0;
+  for (const DesignedMarker* m : faceMarkers(d.designed)) {
+    const Eigen::Vector3d mirrored(-m->positionMm.x(), m->positionMm.y(), m->positionMm.z());
+    if (m->mirror.empty()) {
+      EXPECT_LT(std::abs(m->positionMm.x()), 1.0) << m->name << " is a midline marker";
+      continue;
+    }
+    for (const DesignedMarker& o : d.designed.markers)
+      if (o.name == m->mirror) {
+        EXPECT_LT((o.positionMm - mirrored).norm(), 1.0) << m->name << " / " << o.name;
+        EXPECT_EQ(o.mirror, m->name);
+        ++pairs;
+      }
+  }
+  EXPECT_GT(pairs, 20);
+}
+
+TEST(DesignIct, FaceMarkersKeepTheSpacingAndSitOnMovingVisibleSkin) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  const Scans& scans = *d.study.actors.front().scans;
+  const auto face = faceMarkers(d.designed);
+  ASSERT_EQ(face.size(), 36u);
+  for (std::size_t i = 0; i < face.size(); ++i)
+    for (std::size_t j = i + 1; j < face.size(); ++j)
+      EXPECT_GE((face[i]->positionMm - face[j]->positionMm).norm(),
+                d.options.candidates.minSpacingMm)
+          << face[i]->name << " and " << face[j]->name;
+  for (const DesignedMarker* m : face) {
+    ASSERT_TRUE(m->vertex);
+    const int v = *m->vertex;
+    double motion = 0;  // computed here from the scans, not taken from the design
+    for (const VertexMatrix& s : scans.shapes)
+      motion = std::max(motion, (s.row(v) - scans.neutral.row(v)).norm());
+    EXPECT_GT(motion, d.options.candidates.minMotionMm) << m->name << " is rigid";
+    EXPECT_EQ(d.designed.candidates.exclusion[v], SiteExclusion::None) << m->name;
+    EXPECT_EQ(m->positionMm, scans.neutral.row(v).transpose()) << m->name;
+    EXPECT_FALSE(m->landmark.text.empty()) << m->name;
+  }
+}
+
+TEST(DesignIct, ActorsHeadMarkersAreKeptAndProposedHeadSitesAreRigidAndSpread) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  const Scans& scans = *d.study.actors.front().scans;
+  int head = 0;
+  for (const DesignedMarker& m : d.designed.markers)
+    if (m.role == MarkerRole::Head) {
+      ++head;
+      EXPECT_TRUE(m.kept) << m.name;
+    }
+  EXPECT_EQ(head, 6);  // A's layout has 6 head markers
+  const std::vector<int>& sites = d.designed.candidates.headVertices;
+  ASSERT_GE(sites.size(), 4u);
+  for (int v : sites)
+    for (const VertexMatrix& s : scans.shapes)
+      EXPECT_LT((s.row(v) - scans.neutral.row(v)).norm(), 0.35) << "head site " << v;
+  for (std::size_t i = 0; i < sites.size(); ++i)
+    for (std::size_t j = i + 1; j < sites.size(); ++j)
+      EXPECT_GT((scans.neutral.row(sites[i]) - scans.neutral.row(sites[j])).norm(), 50.0);
+}
+
+TEST(DesignIct, DesignedLayoutRecoversUnseenWeightsNoWorseThanTheBestHandPlacedSubset) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  const Scans& scans = *d.study.actors.front().scans;
+  ASSERT_EQ(d.hand.faceVertices().size(), 36u);
+  // The same simulation for both: calibration truth, 0.2 mm noise, one noise seed.
+  const double designed = simulatedMse(scans, d.designed.faceVertices(), d.calibration, 0.2, 99,
+                                       SolverMode::Bounded);
+  const double hand =
+      simulatedMse(scans, d.hand.faceVertices(), d.calibration, 0.2, 99, SolverMode::Bounded);
+  std::cout << "calibration weight RMSE: designed 36 " << std::sqrt(designed)
+            << ", best 36 of the hand-placed 66 " << std::sqrt(hand) << "\n";
+  EXPECT_LE(std::sqrt(designed), std::sqrt(hand));
+}
+
+TEST(DesignIct, ReportedErrorsMatchAResimulationWithAnotherNoiseSeed) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  const Scans& scans = *d.study.actors.front().scans;
+  const std::vector<int> v = d.designed.faceVertices();
+  const double heldOut = simulatedMse(scans, v, d.calibration, 0.2, 12345, SolverMode::Bounded);
+  const double inSample = simulatedMse(scans, v, d.performance, 0.2, 12345, SolverMode::Bounded);
+  std::cout << "held out: reported " << d.designed.mseHeldout << ", re-simulated " << heldOut
+            << "; in sample: reported " << d.designed.mse << ", re-simulated " << inSample << "\n";
+  EXPECT_NEAR(d.designed.mseHeldout / heldOut, 1.0, 0.10);
+  EXPECT_NEAR(d.designed.mse / inSample, 1.0, 0.10);
+}
+
+TEST(DesignIct, SameSeedSameDesignForAnyThreadCount) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  const Actor& a = d.study.actors.front();
+  DesignOptions small;  // the built-in mix, few markers: seconds, not the full size
+  small.maxFaceMarkers = 10;
+  small.builtinCombinations = 100;
+  small.screenFrames = 60;
+  DesignInput input;
+  input.scans = &*a.scans;
+  input.actorLayout = &a.layout;
+  small.threads = 1;
+  const LayoutDesign one = designLayout(input, small);
+  small.threads = 2;
+  const LayoutDesign two = designLayout(input, small);
+  EXPECT_EQ(one.faceVertices(), two.faceVertices());
+  EXPECT_EQ(one.mse, two.mse);
+  EXPECT_EQ(one.mseHeldout, two.mseHeldout);
+  EXPECT_EQ(designedLayoutJson(one), designedLayoutJson(two));
+}
