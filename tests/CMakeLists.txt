@@ -29,7 +29,7 @@ markerlab_test(markerlab_analysis_tests LIBS markerlab_io markerlab_test_referen
 
 # The command line: exit status and messages.
 markerlab_test(markerlab_cli_tests LIBS markerlab_io nlohmann_json::nlohmann_json LABELS cli SOURCES cli/test_cli.cpp
-  cli/test_take_commands.cpp)
+  cli/test_take_commands.cpp cli/test_design_command.cpp)
 add_dependencies(markerlab_cli_tests markerlab-cli)
 target_compile_definitions(markerlab_cli_tests PRIVATE MARKERLAB_CLI="$<TARGET_FILE:markerlab-cli>"
                            MARKERLAB_CLI_HAS_GUI=$<BOOL:${MARKERLAB_BUILD_GUI}>)

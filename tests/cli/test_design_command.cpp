@@ -1,0 +1,100 @@
+// markerlab-cli design: what it writes, and the faults it refuses with exit status 1 and a
+// message naming the file and the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/cli_run.h"
+#include "io/layout_io.h"
+#include "temp_folder.h"
+#include "test_data.h"
+
+using markerlab::test::runCli;
+
+namespace {
+
+class DesignCommand : public markerlab::test::TempFolderTest {
+ protected:
+  std::string study(const std::filesystem::path& data) const {
+    return (data / "virtual-actors" / "virtual.study.json").string();
+  }
+};
+
+}  // namespace
+
+TEST_F(DesignCommand, WritesAPlacedLayoutTablesAndReportAndRefusesToOverwrite) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const auto out = dir_ / "A.layout.json";
+  const std::string args = "design " + study(data) + " --actor A --markers 8 --screen-frames 40 -o " +
+                           out.string() + " --quiet";
+  const auto r = runCli(args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const markerlab::Layout layout = markerlab::readLayout(out);
+  EXPECT_EQ(layout.faceMarkers().size(), 8u);
+  EXPECT_EQ(layout.headMarkers().size(), 6u);  // A's own head markers, kept
+  const auto j = nlohmann::json::parse(std::ifstream(out));
+  for (const auto& m : j["markers"]) {
+    ASSERT_TRUE(m.contains("vertex")) << m.dump();
+    ASSERT_EQ(m["position"].size(), 3u) << m.dump();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "A.table.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "A.table.csv"));
+  const auto report = nlohmann::json::parse(std::ifstream(dir_ / "A.report.json"));
+  EXPECT_EQ(report["face_markers"], 8);
+  EXPECT_GT(report["held_out"]["rmse"].get<double>(), 0.0);
+
+  const auto again = runCli(args);
+  EXPECT_EQ(again.status, 1);
+  EXPECT_NE(again.output.find(out.string() + ": exists already"), std::string::npos) << again.output;
+}
+
+TEST_F(DesignCommand, UnknownActorNamesTheStudyAndItsActors) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const auto r = runCli("design " + study(data) + " --actor Z --markers 8 -o " +
+                        (dir_ / "Z.layout.json").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find(study(data) + ": actors: no actor 'Z' (the study has A, B, C)"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST_F(DesignCommand, WeightsWithOtherShapesNameTheFileAndTheShape) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const auto wrong = write("wrong.weights.csv", "frame,jawOpen,smile\n0,0.5,0.1\n");
+  const auto r = runCli("design " + study(data) + " --actor A --markers 8 --weights " +
+                        wrong.string() + " -o " + (dir_ / "A.layout.json").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find(wrong.string() + ": header: shape 'smile' is not among the actor's 47 "
+                                           "scan shapes"),
+            std::string::npos)
+      << r.output;
+  const auto few = write("few.weights.csv", "frame,jawOpen\n0,0.5\n");
+  const auto f = runCli("design " + study(data) + " --actor A --markers 8 --weights " +
+                        few.string() + " -o " + (dir_ / "A.layout.json").string());
+  EXPECT_EQ(f.status, 1);
+  EXPECT_NE(f.output.find(few.string() + ": header: no column for the scan shape 'browDown_L' (1 "
+                                         "columns for 47 shapes)"),
+            std::string::npos)
+      << f.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "A.layout.json"));
+}
+
+TEST_F(DesignCommand, AnActorWithoutScansIsRefused) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const std::string sing = (data / "facial-sing" / "facial-sing.study.json").string();
+  const auto r = runCli("design " + sing + " --actor " + "FacialSing --markers 8 -o " +
+                        (dir_ / "F.layout.json").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find(sing), std::string::npos) << r.output;
+}
+
+TEST(DesignHelp, TheUsageListsDesign) {
+  const auto r = runCli("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("markerlab-cli design STUDY.json --actor NAME --markers N -o "
+                          "OUT.layout.json"),
+            std::string::npos);
+}
