@@ -1,13 +1,16 @@
 #include "design_command.h"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 #include "arguments.h"
 #include "core/design/layout_design.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "io/design_io.h"
 #include "io/file_error.h"
 #include "io/layout_io.h"
@@ -17,108 +20,140 @@ namespace markerlab::cli {
 
 namespace fs = std::filesystem;
 
-int designCommand(std::vector<std::string> args) {
-  const auto actorName = takeOption(args, "--actor");
+namespace {
+
+// What design and its bench share: the study, the actor, the options and the files they name.
+struct DesignRequest {
+  fs::path study;
+  std::string actor;
+  DesignOptions options;
+  std::optional<std::string> weights, heldOut, keep, candidates;
+};
+
+DesignRequest parseDesignRequest(std::vector<std::string>& args, const std::string& command) {
+  DesignRequest r;
+  const auto actor = takeOption(args, "--actor");
   const auto markers = takeOption(args, "--markers");
+  r.weights = takeOption(args, "--weights");
+  r.heldOut = takeOption(args, "--held-out-weights");
+  r.keep = takeOption(args, "--keep");
+  r.candidates = takeOption(args, "--candidates-from");
+  DesignOptions& o = r.options;
+  if (auto v = takeOption(args, "--min-spacing"))
+    o.candidates.minSpacingMm = parseNumber("--min-spacing", *v, 0.0, 1000.0);
+  if (auto v = takeOption(args, "--min-motion"))
+    o.candidates.minMotionMm = parseNumber("--min-motion", *v, 0.0, 1000.0);
+  if (auto v = takeOption(args, "--noise")) o.noiseMm = parseNumber("--noise", *v, 0.0, 1000.0);
+  if (auto v = takeOption(args, "--seed"))
+    o.seed = static_cast<std::uint64_t>(parseInteger("--seed", *v, 0, 1LL << 62));
+  if (auto v = takeOption(args, "--threads"))
+    o.threads = static_cast<int>(parseInteger("--threads", *v, 0, 1024));
+  if (auto v = takeOption(args, "--solver")) o.solver = parseSolverMode(*v);
+  if (auto v = takeOption(args, "--screen-frames"))
+    o.screenFrames = static_cast<int>(parseInteger("--screen-frames", *v, 1, 100000000));
+  if (auto v = takeOption(args, "--head-markers"))
+    o.candidates.headMarkers = static_cast<int>(parseInteger("--head-markers", *v, 4, 100));
+  r.study = onlyArgument(args, command, "STUDY.json");
+  if (!actor) usageError(command + " needs --actor NAME");
+  if (!markers) usageError(command + " needs --markers N");
+  r.actor = *actor;
+  o.maxFaceMarkers = static_cast<int>(parseInteger("--markers", *markers, 1, 100000));
+  return r;
+}
+
+// The files read and the actor found; the study and the layouts it points into stay alive.
+struct LoadedDesign {
+  Study study;
+  const Actor* actor = nullptr;
+  DesignInput input;
+  std::optional<Layout> keep, candidates;
+  std::string weightsSource = "built-in mix", heldOutSource = "built-in mix";
+};
+
+void load(const DesignRequest& r, LoadedDesign& l) {
+  l.study = readStudy(r.study, nullptr, r.options.threads);
+  std::string names;
+  for (const Actor& a : l.study.actors) {
+    names += (names.empty() ? "" : ", ") + a.name;
+    if (a.name == r.actor) l.actor = &a;
+  }
+  if (!l.actor)
+    throw FileError(r.study, "actors", "no actor '" + r.actor + "' (the study has " + names + ")");
+  if (!l.actor->scans || l.actor->scans->shapes.empty())
+    throw FileError(r.study, "actor '" + l.actor->name + "'",
+                    "has no scans: a layout is designed on the neutral scan and its shapes");
+  const Scans& scans = *l.actor->scans;
+  l.input.scans = &scans;
+  l.input.actorLayout = &l.actor->layout;
+  if (r.weights) {
+    l.input.weights = readWeightsForShapes(*r.weights, scans.shapeNames);
+    l.weightsSource = *r.weights;
+  }
+  if (r.heldOut) {
+    l.input.heldOutWeights = readWeightsForShapes(*r.heldOut, scans.shapeNames);
+    l.heldOutSource = *r.heldOut;
+  } else if (!r.weights) {
+    l.heldOutSource = "built-in mix, another draw";
+  }
+  if (r.keep) l.input.keep = &l.keep.emplace(readLayout(*r.keep));
+  if (r.candidates) l.input.candidatesFrom = &l.candidates.emplace(readLayout(*r.candidates));
+}
+
+LayoutDesign runDesign(const DesignRequest& r, const LoadedDesign& l, const Progress* progress) {
+  try {
+    return designLayout(l.input, r.options, progress);
+  } catch (const FileError&) {
+    throw;
+  } catch (const InputError& e) {
+    // A fault of a kept or candidate layout names its file.
+    const std::string what = e.what();
+    if (r.keep && what.starts_with("--keep")) throw FileError(*r.keep, "", what);
+    if (r.candidates && what.starts_with("candidates")) throw FileError(*r.candidates, "", what);
+    throw;
+  }
+}
+
+}  // namespace
+
+int designCommand(std::vector<std::string> args) {
   const auto out = takeOption(args, "-o", "--out");
-  const auto weightsFile = takeOption(args, "--weights");
-  const auto heldOutFile = takeOption(args, "--held-out-weights");
-  const auto keepFile = takeOption(args, "--keep");
-  const auto candidatesFile = takeOption(args, "--candidates-from");
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
   const bool figures = takeFlag(args, "--figures");
-  DesignOptions options;
-  if (auto v = takeOption(args, "--min-spacing"))
-    options.candidates.minSpacingMm = parseNumber("--min-spacing", *v, 0.0, 1000.0);
-  if (auto v = takeOption(args, "--min-motion"))
-    options.candidates.minMotionMm = parseNumber("--min-motion", *v, 0.0, 1000.0);
-  if (auto v = takeOption(args, "--noise"))
-    options.noiseMm = parseNumber("--noise", *v, 0.0, 1000.0);
-  if (auto v = takeOption(args, "--seed"))
-    options.seed = static_cast<std::uint64_t>(parseInteger("--seed", *v, 0, 1LL << 62));
-  if (auto v = takeOption(args, "--threads"))
-    options.threads = static_cast<int>(parseInteger("--threads", *v, 0, 1024));
-  if (auto v = takeOption(args, "--solver")) options.solver = parseSolverMode(*v);
-  if (auto v = takeOption(args, "--screen-frames"))
-    options.screenFrames = static_cast<int>(parseInteger("--screen-frames", *v, 1, 100000000));
-  if (auto v = takeOption(args, "--head-markers"))
-    options.candidates.headMarkers = static_cast<int>(parseInteger("--head-markers", *v, 4, 100));
-  const fs::path studyPath = onlyArgument(args, "design", "STUDY.json");
-  if (!actorName) usageError("design needs --actor NAME");
-  if (!markers) usageError("design needs --markers N");
+  const DesignRequest request = parseDesignRequest(args, "design");
   if (!out) usageError("design needs -o OUT.layout.json");
   if (figures) usageError("--figures: the head picture of a design is not available yet");
-  options.maxFaceMarkers = static_cast<int>(parseInteger("--markers", *markers, 1, 100000));
   const DesignOutputPaths paths = designOutputPaths(*out);
   // Refuse before the work, not after it.
   for (const fs::path& p : {paths.layout, paths.tableCsv, paths.tableMarkdown, paths.report})
     refuseToOverwrite(p, force);
 
-  if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
-  const Study study = readStudy(studyPath, nullptr, options.threads);
-  const Actor* actor = nullptr;
-  std::string names;
-  for (const Actor& a : study.actors) {
-    names += (names.empty() ? "" : ", ") + a.name;
-    if (a.name == *actorName) actor = &a;
-  }
-  if (!actor)
-    throw FileError(studyPath, "actors", "no actor '" + *actorName + "' (the study has " + names + ")");
-  if (!actor->scans || actor->scans->shapes.empty())
-    throw FileError(studyPath, "actor '" + actor->name + "'",
-                    "has no scans: a layout is designed on the neutral scan and its shapes");
-  const Scans& scans = *actor->scans;
-
-  DesignInput input;
-  input.scans = &scans;
-  input.actorLayout = &actor->layout;
-  DesignReportContext context;
-  context.weightsSource = "built-in mix";
-  context.heldOutSource = "built-in mix";
-  if (weightsFile) {
-    input.weights = readWeightsForShapes(*weightsFile, scans.shapeNames);
-    context.weightsSource = *weightsFile;
-  }
-  if (heldOutFile) {
-    input.heldOutWeights = readWeightsForShapes(*heldOutFile, scans.shapeNames);
-    context.heldOutSource = *heldOutFile;
-  } else if (!weightsFile) {
-    context.heldOutSource = "built-in mix, another draw";
-  }
-  std::optional<Layout> keep, candidates;
-  if (keepFile) input.keep = &keep.emplace(readLayout(*keepFile));
-  if (candidatesFile) input.candidatesFrom = &candidates.emplace(readLayout(*candidatesFile));
+  if (!quiet) std::cerr << "loading " << request.study.string() << "\n";
+  LoadedDesign loaded;
+  load(request, loaded);
   const Progress progress([&](const ProgressStep& s) {
     if (!quiet) std::cerr << std::lround(100 * s.fraction) << "% " << s.stage << "\n";
   });
-  LayoutDesign design;
-  try {
-    design = designLayout(input, options, &progress);
-  } catch (const FileError&) {
-    throw;
-  } catch (const InputError& e) {
-    // Name the file a kept or candidate layout came from.
-    const std::string what = e.what();
-    if (keepFile && what.starts_with("--keep")) throw FileError(*keepFile, "", what);
-    if (candidatesFile && what.starts_with("candidates")) throw FileError(*candidatesFile, "", what);
-    throw;
-  }
+  const LayoutDesign design = runDesign(request, loaded, &progress);
 
+  const DesignOptions& options = request.options;
+  DesignReportContext context;
   context.tool = std::string("markerlab ") + MARKERLAB_VERSION;
-  context.study = studyPath.string();
-  context.actor = actor->name;
+  context.study = request.study.string();
+  context.actor = loaded.actor->name;
+  context.weightsSource = loaded.weightsSource;
+  context.heldOutSource = loaded.heldOutSource;
   context.maxFaceMarkers = options.maxFaceMarkers;
   context.noiseMm = options.noiseMm;
   context.minSpacingMm = options.candidates.minSpacingMm;
   context.minMotionMm = options.candidates.minMotionMm;
   context.seed = options.seed;
-  context.shapeNames = scans.shapeNames;
+  context.shapeNames = loaded.actor->scans->shapeNames;
   writeDesign(paths, design, context, force);
 
   int face = 0, head = 0;
   for (const DesignedMarker& m : design.markers) (m.role == MarkerRole::Face ? face : head)++;
-  std::cout << "actor " << actor->name << ": " << face << " face + " << head
+  std::cout << "actor " << context.actor << ": " << face << " face + " << head
             << " head markers from " << design.candidateSites << " candidate sites ("
             << design.candidateUnits << " pairs and midline sites)\n"
             << "  expected weight RMSE " << std::setprecision(3) << std::sqrt(design.mse)
@@ -128,6 +163,27 @@ int designCommand(std::vector<std::string> args) {
             << " frames the choice did not see), noise " << options.noiseMm << " mm\n"
             << "wrote " << paths.layout.string() << ", " << paths.tableMarkdown.string() << ", "
             << paths.tableCsv.string() << " and " << paths.report.string() << "\n";
+  return 0;
+}
+
+int designBenchCommand(std::vector<std::string> args) {
+  const DesignRequest request = parseDesignRequest(args, "bench --design");
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  LoadedDesign loaded;
+  load(request, loaded);
+  const double loading = std::chrono::duration<double>(Clock::now() - started).count();
+  const auto designStarted = Clock::now();
+  const LayoutDesign d = runDesign(request, loaded, nullptr);
+  const double total = std::chrono::duration<double>(Clock::now() - designStarted).count();
+  std::cout << "bench --design: actor " << loaded.actor->name << ", " << request.options.maxFaceMarkers
+            << " markers from " << d.candidateSites << " candidate sites (" << d.candidateUnits
+            << " units, " << d.unitsAfterThinning << " after thinning), " << d.framesChosenOn
+            << " frames, threads " << resolveThreadCount(request.options.threads)
+            << "; loading took " << std::fixed << std::setprecision(3) << loading << " s\n"
+            << "design s   candidates s   choice s   held out s\n"
+            << std::setw(8) << total << std::setw(15) << d.timings.candidates << std::setw(11)
+            << d.timings.choice << std::setw(13) << d.timings.heldOut << "\n";
   return 0;
 }
 

@@ -3,6 +3,7 @@
 // 2 internal error.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +33,7 @@ Usage:
   markerlab-cli layout-from TAKE [--head NAME]... [-o LAYOUT.json] [--force]
   markerlab-cli design STUDY.json --actor NAME --markers N -o OUT.layout.json [options]
   markerlab-cli bench [STUDY.json] [--frames N] [options]
+  markerlab-cli bench --design STUDY.json --actor NAME --markers N [design's options]
   markerlab-cli --help | --version
 
 analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sweep and the
@@ -63,7 +65,8 @@ design   Designs a layout before the capture: marker sites on the actor's neutra
          See docs/layout-design.md.
 bench    Times the full default analysis (of STUDY.json, else the demo study): seconds per
          actor and stage, k-means runs per second. --frames N plays every performance take
-         forward and back until it has N frames (how cost grows with frames).
+         forward and back until it has N frames (how cost grows with frames). With
+         --design: the seconds of one design of the actor, per stage.
 
 Options of analyze and demo:
   --restarts N        k-means restarts per k (default 1000)
@@ -111,7 +114,13 @@ int main(int argc, char** argv) {
     if (command == "info") return markerlab::cli::infoCommand(args);
     if (command == "export-take") return markerlab::cli::exportTakeCommand(args);
     if (command == "layout-from") return markerlab::cli::layoutFromCommand(args);
-    if (command == "bench") return markerlab::cli::benchCommand(args);
+    if (command == "bench") {
+      if (const auto it = std::find(args.begin(), args.end(), "--design"); it != args.end()) {
+        args.erase(it);
+        return markerlab::cli::designBenchCommand(args);
+      }
+      return markerlab::cli::benchCommand(args);
+    }
     if (command == "evaluate") return markerlab::cli::evaluateCommand(args);
     if (command == "design") return markerlab::cli::designCommand(args);
     std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";

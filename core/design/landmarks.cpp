@@ -128,6 +128,23 @@ LandmarkPlace nearestLandmark(const std::vector<Landmark>& landmarks, const Face
   if (!best) return place;
   place.distanceMm = (best->positionMm - p).norm();
   std::ostringstream text;
+  if (place.distanceMm > 40.0) {
+    // Far from every landmark: the region says more than a distance to the nearest one.
+    double lowest = INFINITY, hindmost = INFINITY;
+    for (const Landmark& l : landmarks) {
+      const Eigen::Vector3d a = frame.local(l.positionMm);
+      lowest = std::min(lowest, a.y());
+      hindmost = std::min(hindmost, a.z());
+    }
+    const Eigen::Vector3d b = frame.local(p);
+    const std::string side = std::abs(b.x()) < 1.0 ? "" : b.x() > 0 ? " L" : " R";
+    if (b.y() < lowest - 20.0) place.text = "neck" + side;
+    else if (b.z() < hindmost - 20.0) place.text = "side of the head" + side;
+    if (!place.text.empty()) {
+      place.text += ", " + std::to_string(std::lround(place.distanceMm)) + " mm from " + best->name;
+      return place;
+    }
+  }
   text << best->name << (best->side.empty() ? "" : " " + best->side);
   if (place.distanceMm >= 3.0) {
     const Eigen::Vector3d a = frame.local(best->positionMm), b = frame.local(p);

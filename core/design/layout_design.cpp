@@ -1,6 +1,7 @@
 #include "core/design/layout_design.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <numeric>
@@ -88,6 +89,11 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
     occupied.col(static_cast<Eigen::Index>(k)) = scans.neutral.row(keptVertices.back()).transpose();
   }
 
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  };
+  auto started = Clock::now();
   if (progress) progress->report("design: candidate sites", 0.0);
   CandidateOptions candidateOptions = options.candidates;
   candidateOptions.threads = options.threads;
@@ -114,6 +120,8 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
     siteVertices.push_back(v);
   }
 
+  out.timings.candidates = seconds(started);
+  started = Clock::now();
   // The choice on the simulated performance.
   out.builtinChoice = !input.weights;
   const Eigen::MatrixXd weights =
@@ -131,6 +139,8 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
   out.mse = choice.error.mse();
   out.closedFormMse = judge.closedFormMse(choice.sites);
 
+  out.timings.choice = seconds(started);
+  started = Clock::now();
   // The expected error on weights the choice did not see, with another noise draw.
   std::vector<int> chosenVertices;
   for (int s : choice.sites) chosenVertices.push_back(siteVertices[s]);
@@ -147,6 +157,7 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
     out.mseHeldout = e.mse();
     out.shapeRmseHeldout = e.shapeRmse();
   }
+  out.timings.heldOut = seconds(started);
 
   // The markers: head first, then the face top to bottom, pairs named by number.
   const FaceFrame& frame = out.candidates.frame;

@@ -71,6 +71,11 @@ struct LayoutDesign {
   double mseHeldout = 0.0;              // on the held-out weights, another noise draw
   std::vector<double> shapeRmseHeldout;  // per shape, scans' order
   double closedFormMse = 0.0;           // the unconstrained solve's expected MSE of the set
+  // Wall-clock seconds per stage, for `bench` (never written to a file: output must not
+  // depend on timing).
+  struct Timings {
+    double candidates = 0.0, choice = 0.0, heldOut = 0.0;
+  } timings;
   std::vector<int> faceVertices() const;
 };
 
