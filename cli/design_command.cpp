@@ -160,8 +160,13 @@ int designCommand(std::vector<std::string> args) {
             << " on " << context.weightsSource << " (" << design.framesChosenOn
             << " frames, the choice's own), " << std::sqrt(design.mseHeldout) << " on "
             << context.heldOutSource << " (" << design.framesHeldOut
-            << " frames the choice did not see), noise " << options.noiseMm << " mm\n"
-            << "wrote " << paths.layout.string() << ", " << paths.tableMarkdown.string() << ", "
+            << " frames the choice did not see), noise " << options.noiseMm << " mm\n";
+  if (design.randomDraws > 0)
+    std::cout << "  random paired layouts of the same size: median weight RMSE "
+              << std::sqrt(design.randomMedianMse) << ", 10th percentile "
+              << std::sqrt(design.randomP10Mse) << "; " << design.randomPercentile << " % of "
+              << design.randomDraws << " do better\n";
+  std::cout << "wrote " << paths.layout.string() << ", " << paths.tableMarkdown.string() << ", "
             << paths.tableCsv.string() << " and " << paths.report.string() << "\n";
   return 0;
 }

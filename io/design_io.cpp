@@ -117,6 +117,9 @@ std::string designReportJson(const LayoutDesign& d, const DesignReportContext& c
     shapes[c.shapeNames[s]] = d.shapeRmseHeldout[s];
   j["held_out"]["shape_rmse"] = shapes;
   j["unconstrained_closed_form_mse"] = d.closedFormMse;
+  if (d.randomDraws > 0)
+    j["random"] = {{"draws", d.randomDraws}, {"mse_median", d.randomMedianMse},
+                   {"mse_p10", d.randomP10Mse}, {"percentile", d.randomPercentile}};
   return j.dump(2) + "\n";
 }
 

@@ -12,6 +12,8 @@
 #include "core/design/simulated_capture.h"
 #include "core/design/simulated_judge.h"
 #include "core/design/surface.h"
+#include "core/selection/random_layouts.h"
+#include "core/util/parallel.h"
 #include "core/util/error.h"
 
 namespace markerlab {
@@ -139,6 +141,30 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
   out.mse = choice.error.mse();
   out.closedFormMse = judge.closedFormMse(choice.sites);
 
+  // The chance band: random paired layouts of the same size from the same candidates.
+  if (options.randomDraws > 0) {
+    std::vector<int> sizes;
+    for (const auto& u : units) sizes.push_back(static_cast<int>(u.size()));
+    const int free = static_cast<int>(choice.sites.size()) - static_cast<int>(keptSites.size());
+    const std::vector<std::vector<int>> draws =
+        randomUnitLayouts(sizes, free, options.randomDraws, options.seed);
+    const FrameSelection frames = everyNthFrame(
+        judge.frameUsed(), strideForFrames(judge.frameUsed(), options.screenFrames));
+    std::vector<double> errors(draws.size());
+    parallelFor(0, static_cast<int>(draws.size()), options.threads, [&](int d) {
+      std::vector<int> sites = keptSites;
+      for (int u : draws[d]) sites.insert(sites.end(), units[u].begin(), units[u].end());
+      std::sort(sites.begin(), sites.end());
+      errors[d] = judge.judge(sites, &frames).mse();
+    });
+    const double designed = judge.judge(choice.sites, &frames).mse();
+    out.randomDraws = static_cast<int>(errors.size());
+    out.randomMedianMse = quantile(errors, 0.5);
+    out.randomP10Mse = quantile(errors, 0.1);
+    int below = 0;
+    for (double e : errors) below += e < designed;
+    out.randomPercentile = errors.empty() ? 0.0 : 100.0 * below / static_cast<double>(errors.size());
+  }
   out.timings.choice = seconds(started);
   started = Clock::now();
   // The expected error on weights the choice did not see, with another noise draw.

@@ -26,6 +26,7 @@ struct DesignOptions {
   SolverMode solver = SolverMode::Bounded;
   int screenFrames = 300;         // frames the greedy search judges its candidates on
   int builtinCombinations = 400;  // random sparse mixes of the built-in performance
+  int randomDraws = 100;  // random paired layouts of the design's size from the same candidates
   int threads = 0;
 };
 
@@ -71,6 +72,11 @@ struct LayoutDesign {
   double mseHeldout = 0.0;              // on the held-out weights, another noise draw
   std::vector<double> shapeRmseHeldout;  // per shape, scans' order
   double closedFormMse = 0.0;           // the unconstrained solve's expected MSE of the set
+  // The chance band (as analyze's): random unit layouts of the candidates with the design's
+  // number of face markers (kept ones included), on the capture the choice was made on, every
+  // n-th frame as the search saw it; the percentile is the share of them below the design.
+  int randomDraws = 0;
+  double randomMedianMse = 0.0, randomP10Mse = 0.0, randomPercentile = 0.0;
   // Wall-clock seconds per stage, for `bench` (never written to a file: output must not
   // depend on timing).
   struct Timings {

@@ -169,3 +169,51 @@ TEST(DesignIct, SameSeedSameDesignForAnyThreadCount) {
   EXPECT_EQ(one.mseHeldout, two.mseHeldout);
   EXPECT_EQ(designedLayoutJson(one), designedLayoutJson(two));
 }
+
+TEST(DesignIct, KeepExtendsALayoutByTheBestMarkersAroundIt) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  const Actor& a = d.study.actors.front();
+  Layout keep;  // A's head markers and four of its hand-placed face pairs
+  for (const LayoutMarker& m : a.layout.markers)
+    if (m.role == MarkerRole::Head || m.name.starts_with("EyelidUpper") ||
+        m.name.starts_with("MouthCorner") || m.name.starts_with("BrowMid") ||
+        m.name.starts_with("JawMid"))
+      keep.markers.push_back(m);
+  DesignOptions small;
+  small.maxFaceMarkers = 16;
+  small.builtinCombinations = 100;
+  small.screenFrames = 60;
+  small.randomDraws = 0;
+  DesignInput input;
+  input.scans = &*a.scans;
+  input.keep = &keep;
+  const LayoutDesign extended = designLayout(input, small);
+  const auto face = faceMarkers(extended);
+  ASSERT_EQ(face.size(), 16u);
+  int kept = 0;
+  for (const DesignedMarker* m : face) {
+    if (m->kept) {
+      ++kept;
+      EXPECT_NE(keep.indexOf(m->name), -1) << m->name;
+      continue;
+    }
+    for (const DesignedMarker* o : face) {
+      if (o == m) continue;
+      EXPECT_GE((m->positionMm - o->positionMm).norm(), small.candidates.minSpacingMm)
+          << m->name << " and " << o->name;
+    }
+  }
+  EXPECT_EQ(kept, 8);
+  int head = 0;
+  for (const DesignedMarker& m : extended.markers) head += m.role == MarkerRole::Head && m.kept;
+  EXPECT_EQ(head, 6);
+  EXPECT_NO_THROW(toLayout(extended).validate());
+}
+
+TEST(DesignIct, TheDesignBeatsRandomPairedLayoutsOfItsSize) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const IctDesign& d = ictDesign(data);
+  EXPECT_EQ(d.designed.randomDraws, 100);
+  EXPECT_EQ(d.designed.randomPercentile, 0.0);  // none of 100 random layouts does better
+}
