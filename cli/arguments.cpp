@@ -1,5 +1,6 @@
 #include "arguments.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -8,13 +9,35 @@
 
 namespace markerlab::cli {
 
-namespace fs = std::filesystem;
-
-[[noreturn]] void usageError(const std::string& what) {
+void usageError(const std::string& what) {
   throw InputError(what + " (see markerlab-cli --help)");
 }
 
-// Removes every "--name value" from args and returns the values in order.
+std::optional<std::string> takeOption(std::vector<std::string>& args, const std::string& name) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] != name) continue;
+    if (i + 1 >= args.size()) usageError(name + " needs a value");
+    std::string value = args[i + 1];
+    args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+    return value;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> takeRepeatedOption(std::vector<std::string>& args,
+                                            const std::string& name) {
+  std::vector<std::string> values;
+  while (auto v = takeOption(args, name)) values.push_back(*v);
+  return values;
+}
+
+bool takeFlag(std::vector<std::string>& args, const std::string& name) {
+  auto it = std::find(args.begin(), args.end(), name);
+  if (it == args.end()) return false;
+  args.erase(it);
+  return true;
+}
+
 std::vector<std::string> takeOptions(std::vector<std::string>& args, const std::string& name) {
   std::vector<std::string> values;
   for (std::size_t i = 0; i < args.size();) {
@@ -29,8 +52,8 @@ std::vector<std::string> takeOptions(std::vector<std::string>& args, const std::
   return values;
 }
 
-std::optional<std::string> takeOption(std::vector<std::string>& args, const std::string& name,
-                                      const std::string& alias) {
+std::optional<std::string> takeSingleOption(std::vector<std::string>& args,
+                                            const std::string& name, const std::string& alias) {
   std::vector<std::string> values = takeOptions(args, name);
   if (!alias.empty())
     for (std::string& v : takeOptions(args, alias)) values.push_back(std::move(v));
@@ -39,19 +62,6 @@ std::optional<std::string> takeOption(std::vector<std::string>& args, const std:
   return values.front();
 }
 
-bool takeFlag(std::vector<std::string>& args, const std::string& name) {
-  bool found = false;
-  for (auto it = args.begin(); it != args.end();)
-    if (*it == name) {
-      found = true;
-      it = args.erase(it);
-    } else {
-      ++it;
-    }
-  return found;
-}
-
-// The one positional argument left, after the options.
 std::string onlyArgument(const std::vector<std::string>& args, const std::string& command,
                          const std::string& what) {
   for (const std::string& a : args)
@@ -61,8 +71,8 @@ std::string onlyArgument(const std::vector<std::string>& args, const std::string
   return args.front();
 }
 
-void refuseToOverwrite(const fs::path& out, bool force) {
-  if (!force && fs::exists(out))
+void refuseToOverwrite(const std::filesystem::path& out, bool force) {
+  if (!force && std::filesystem::exists(out))
     throw FileError(out, "", "exists already; choose another name or pass --force");
 }
 

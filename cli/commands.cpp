@@ -1,7 +1,6 @@
 #include "commands.h"
 
-#include "arguments.h"
-
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +15,8 @@
 #include <optional>
 #include <sstream>
 
+#include "arguments.h"
+#include "figures_process.h"
 #include "core/study/analysis.h"
 #include "demo/demo_study.h"
 #include "core/util/error.h"
@@ -23,19 +24,19 @@
 #include "core/util/parallel.h"
 #include "core/util/simd.h"
 #include "io/c3d_reader.h"
+#include "core/study/consensus.h"
 #include "core/study/layout_score.h"
 #include "io/evaluation_io.h"
 #include "io/file_error.h"
 #include "io/file_kind.h"
 #include "io/json_util.h"
 #include "io/layout_io.h"
+#include "io/machine_info.h"
 #include "io/results_io.h"
 #include "io/scan_io.h"
+#include "io/sha256.h"
 #include "io/study_io.h"
 #include "io/take_io.h"
-#ifdef MARKERLAB_HAVE_FIGURES
-#include "gui/figures.h"
-#endif
 
 namespace markerlab::cli {
 
@@ -91,11 +92,15 @@ AnalysisParameters parseParameters(std::vector<std::string>& args) {
         p.greedy = true;
       else if (name == "random")
         random = true;
+      else if (name == "consensus")
+        p.consensus = true;
       else
-        usageError("--selectors: unknown selector '" + name + "' (expected pfa, greedy, random)");
+        usageError("--selectors: unknown selector '" + name +
+                   "' (expected pfa, greedy, random, consensus)");
     }
     if (!random) p.randomDraws = 0;
   }
+  if (takeFlag(args, "--consensus")) p.consensus = true;
   if (auto v = takeOption(args, "--random-draws"))
     p.randomDraws = static_cast<int>(parseInteger("--random-draws", *v, 0, 100000));
   if (auto v = takeOption(args, "--folds"))
@@ -203,6 +208,45 @@ LayoutToCompare layoutToCompare(const std::string& file) {
   return layout;
 }
 
+// One layout for every actor: per count every actor's error with the common set beside the
+// actor's own greedy set of that count, and the count the rule picks for the whole study.
+void printConsensus(const StudyAnalysis& analysis) {
+  if (analysis.actors.empty() || !analysis.actors.front().selection("consensus")) return;
+  const std::vector<SelectedSet>& sets = *analysis.actors.front().selection("consensus");
+  bool met = true;
+  const std::optional<int> best = consensusBest(analysis, analysis.parameters, &met);
+  std::cout << "one layout for every actor (consensus; weight MSE, in brackets the actor's own "
+               "greedy set):\n  markers";
+  for (const ActorAnalysis& a : analysis.actors) std::cout << std::setw(24) << a.name;
+  std::cout << "\n";
+  for (std::size_t c = sets.size(); c-- > 0;) {
+    const std::size_t count = sets[c].faceMarkers.size();
+    // The table reads from the complete set down; every fifth count and the chosen one.
+    if (count % 5 != 0 && !(best && static_cast<std::size_t>(*best) == c)) continue;
+    std::cout << "  " << std::setw(7) << count;
+    for (const ActorAnalysis& a : analysis.actors) {
+      const SelectedSet& mine = (*a.selection("consensus"))[c];
+      std::ostringstream cell;
+      cell << std::setprecision(3) << mine.error;
+      if (const std::vector<SelectedSet>* own = a.selection("greedy")) {
+        // The actor's own path may step over this count (pairs go two at a time).
+        std::string mineText = "-";
+        for (const SelectedSet& g : *own)
+          if (g.faceMarkers.size() == count) {
+            std::ostringstream e;
+            e << std::setprecision(3) << g.error;
+            mineText = e.str();
+          }
+        cell << " (" << mineText << ")";
+      }
+      std::cout << std::setw(24) << cell.str();
+    }
+    if (best && static_cast<std::size_t>(*best) == c) std::cout << "   <- best for every actor";
+    std::cout << "\n";
+  }
+  if (best && !met) std::cout << "  no count meets the rule for every actor: the lowest error\n";
+}
+
 void printSummary(const StudyAnalysis& analysis) {
   for (const ActorAnalysis& a : analysis.actors) {
     std::cout << "actor " << a.name << ": " << a.faceMarkerNames.size() << " face + "
@@ -224,19 +268,13 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
   const bool figures = takeFlag(args, "--figures");
-  std::vector<std::string> compare;
-  for (std::string& v : takeOptions(args, "--compare")) compare.push_back(std::move(v));
+  const std::vector<std::string> compare = takeRepeatedOption(args, "--compare");
+  // Only these actors, in the study's order: one task of a cluster job each (docs/cluster.md).
+  const std::vector<std::string> actors = takeRepeatedOption(args, "--actor");
   AnalysisParameters parameters = parseParameters(args);
   for (const std::string& file : compare) parameters.compare.push_back(layoutToCompare(file));
   if (!outOption) usageError("--out DIR is required");
-  if (figures) {
-#ifdef MARKERLAB_HAVE_FIGURES
-    if (const std::string why = gui::figuresUnavailableReason(); !why.empty())
-      throw InputError("--figures: " + why);
-#else
-    usageError("--figures needs markerlab-cli built with the GUI (MARKERLAB_BUILD_GUI=ON)");
-#endif
-  }
+  if (figures) requireFigures();
   const fs::path out = *outOption;
   fs::path studyPath;
   if (demo) {
@@ -260,34 +298,24 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
   if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
-  const Study study = readStudy(studyPath, &progress, parameters.pfa.threads);
-#ifdef MARKERLAB_HAVE_FIGURES
-  if (figures && !force)
-    for (const fs::path& p : gui::figurePaths(study, out))
-      if (fs::exists(p))
-        throw FileError(p, "", "exists already; choose another folder or pass --force");
-#endif
+  const Study study = readStudy(studyPath, &progress, parameters.pfa.threads, actors);
+  // The bytes just read, so that merge can tell parts of this study from parts of an edited one.
+  const std::string studySha256 = fileSha256(studyPath);
+  if (figures && !force) {
+    std::vector<std::string> names;
+    for (const Actor& a : study.actors) names.push_back(a.name);
+    refuseExistingFigures(names, out);
+  }
   const StudyAnalysis analysis = analyzeStudy(study, parameters, &progress);
   printer.finish();
-  writeResults(out, analysis, kTool, force, studyPath.string());
+  writeResults(out, analysis, kTool, force, studyPath.string(), studySha256);
   printSummary(analysis);
+  printConsensus(analysis);
   std::cout << "wrote " << (out / "results.json").string() << " and "
             << (out / "curve.csv").string() << "\n";
-#ifdef MARKERLAB_HAVE_FIGURES
-  if (figures) {
-    if (!quiet) std::cerr << "rendering the figures\n";
-    std::vector<fs::path> written;
-    try {
-      written = gui::writeFigures(study, analysis, out);
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      throw InputError(std::string("--figures: ") + e.what());
-    }
-    std::cout << "wrote " << written.size() << " figures in " << out.string() << "\n";
-  }
-#endif
-  return 0;
+  if (!figures) return 0;
+  if (!quiet) std::cerr << "rendering the figures\n";
+  return drawFigures(out / "results.json", quiet);
 }
 
 namespace {
@@ -470,11 +498,17 @@ void extendTake(Take& take, int frames) {
   take.positionsMm = std::move(extended);
 }
 
+// The most memory the process has held so far (Linux reports ru_maxrss in KiB).
+double peakResidentMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
 }  // namespace
 
 int evaluateCommand(std::vector<std::string> args) {
-  std::vector<std::string> layouts;
-  for (std::string& v : takeOptions(args, "--layout")) layouts.push_back(std::move(v));
+  const std::vector<std::string> layouts = takeRepeatedOption(args, "--layout");
   const auto outOption = takeOption(args, "--out");
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
@@ -548,6 +582,9 @@ int benchCommand(std::vector<std::string> args) {
   }
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
+  const double loadedMiB = peakResidentMiB();
+  // The machine with the table: figures from two machines or SIMD paths are not comparable.
+  std::cout << "machine: " << describeMachine(parameters.pfa.threads) << "\n";
   std::cout << "bench: " << (args.empty() ? std::string("built-in demo study") : args[0]) << ", "
             << parameters.pfa.restarts << " restarts, threads "
             << resolveThreadCount(parameters.pfa.threads) << ", simd " << toString(simdPath())
@@ -578,6 +615,10 @@ int benchCommand(std::vector<std::string> args) {
   std::cout << std::left << std::setw(12) << "total" << std::right << std::setw(8) << total
             << std::setw(70) << "" << std::setw(17) << std::setprecision(0)
             << (pfaTotal > 0 ? runs / pfaTotal : 0.0) << "\n";
+  // markerlab-cli maps no Qt or VTK, so the process's peak is the study's and the analysis's.
+  std::cout << "peak memory: " << std::setprecision(1) << loadedMiB
+            << " MiB resident after loading the study, " << peakResidentMiB()
+            << " MiB after the analysis (getrusage ru_maxrss)\n";
   return 0;
 }
 

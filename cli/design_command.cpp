@@ -32,26 +32,26 @@ struct DesignRequest {
 
 DesignRequest parseDesignRequest(std::vector<std::string>& args, const std::string& command) {
   DesignRequest r;
-  const auto actor = takeOption(args, "--actor");
-  const auto markers = takeOption(args, "--markers");
-  r.weights = takeOption(args, "--weights");
-  r.heldOut = takeOption(args, "--held-out-weights");
-  r.keep = takeOption(args, "--keep");
-  r.candidates = takeOption(args, "--candidates-from");
+  const auto actor = takeSingleOption(args, "--actor");
+  const auto markers = takeSingleOption(args, "--markers");
+  r.weights = takeSingleOption(args, "--weights");
+  r.heldOut = takeSingleOption(args, "--held-out-weights");
+  r.keep = takeSingleOption(args, "--keep");
+  r.candidates = takeSingleOption(args, "--candidates-from");
   DesignOptions& o = r.options;
-  if (auto v = takeOption(args, "--min-spacing"))
+  if (auto v = takeSingleOption(args, "--min-spacing"))
     o.candidates.minSpacingMm = parseNumber("--min-spacing", *v, 0.0, 1000.0);
-  if (auto v = takeOption(args, "--min-motion"))
+  if (auto v = takeSingleOption(args, "--min-motion"))
     o.candidates.minMotionMm = parseNumber("--min-motion", *v, 0.0, 1000.0);
-  if (auto v = takeOption(args, "--noise")) o.noiseMm = parseNumber("--noise", *v, 0.0, 1000.0);
-  if (auto v = takeOption(args, "--seed"))
+  if (auto v = takeSingleOption(args, "--noise")) o.noiseMm = parseNumber("--noise", *v, 0.0, 1000.0);
+  if (auto v = takeSingleOption(args, "--seed"))
     o.seed = static_cast<std::uint64_t>(parseInteger("--seed", *v, 0, 1LL << 62));
-  if (auto v = takeOption(args, "--threads"))
+  if (auto v = takeSingleOption(args, "--threads"))
     o.threads = static_cast<int>(parseInteger("--threads", *v, 0, 1024));
-  if (auto v = takeOption(args, "--solver")) o.solver = parseSolverMode(*v);
-  if (auto v = takeOption(args, "--screen-frames"))
+  if (auto v = takeSingleOption(args, "--solver")) o.solver = parseSolverMode(*v);
+  if (auto v = takeSingleOption(args, "--screen-frames"))
     o.screenFrames = static_cast<int>(parseInteger("--screen-frames", *v, 1, 100000000));
-  if (auto v = takeOption(args, "--head-markers"))
+  if (auto v = takeSingleOption(args, "--head-markers"))
     o.candidates.headMarkers = static_cast<int>(parseInteger("--head-markers", *v, 4, 100));
   r.study = onlyArgument(args, command, "STUDY.json");
   if (!actor) usageError(command + " needs --actor NAME");
@@ -116,7 +116,7 @@ LayoutDesign runDesign(const DesignRequest& r, const LoadedDesign& l, const Prog
 }  // namespace
 
 int designCommand(std::vector<std::string> args) {
-  const auto out = takeOption(args, "-o", "--out");
+  const auto out = takeSingleOption(args, "-o", "--out");
   const bool force = takeFlag(args, "--force");
   const bool quiet = takeFlag(args, "--quiet");
   const bool figures = takeFlag(args, "--figures");

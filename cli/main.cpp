@@ -27,6 +27,7 @@ const char* kUsage =
 Usage:
   markerlab-cli analyze STUDY.json --out DIR [options]
   markerlab-cli demo --out DIR [options]
+  markerlab-cli merge OUT_DIR PART_DIR... [--figures] [--force] [--allow-missing]
   markerlab-cli evaluate STUDY.json --layout L.layout.json [--layout ...] [--out DIR] [options]
   markerlab-cli info FILE
   markerlab-cli export-take TAKE [--layout LAYOUT.json] -o OUT.c3d|.trc|.csv [--force]
@@ -38,6 +39,11 @@ Usage:
 
 analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sweep and the
          evaluation. Writes DIR/results.json and DIR/curve.csv (and figures with --figures).
+merge    Joins the results.json of parts of one study (analyze --actor, one actor per task of
+         a cluster job) into OUT_DIR/results.json and curve.csv, the actors in the study's
+         order: what one analyze of the whole study writes. Refuses parts whose study,
+         parameters or tool version differ, or that hold the same actor, and a merge that
+         misses actors of the study unless --allow-missing.
 demo     Writes the built-in demo study (three synthetic actors) under DIR/study and analyses
          it into DIR. Needs no files.
 evaluate Scores layouts as analyze scores its sets: per actor the weight MSE against the
@@ -69,6 +75,7 @@ bench    Times the full default analysis (of STUDY.json, else the demo study): s
          --design: the seconds of one design of the actor, per stage.
 
 Options of analyze and demo:
+  --actor NAME        analyse only this actor of the study (repeatable; in the study's order)
   --restarts N        k-means restarts per k (default 1000)
   --seed S            random seed (default 1); the same seed gives the same output
   --threads T         worker threads (default: all cores); never changes the output
@@ -80,14 +87,27 @@ Options of analyze and demo:
   --basis-window W    hold (default: the run of frames the actor holds the expression) or a
                       number N for a fixed window of +-N frames
   --hold-tolerance MM how far a face marker may move and still be in the hold (default 1.0)
-  --best-rule R       knee (default) or threshold
+  --selectors LIST    comma list of pfa, greedy, random, consensus (default
+                      pfa,greedy,random); PFA always runs: it is the poster's reproduction
+  --consensus         also one greedy sequence for every actor on the mean of their errors
+                      (actors that share their face markers; the summary prints it per count)
+  --random-draws N    random paired layouts per marker count for the chance band (100)
+  --folds N           blocked folds over time for the held-out error (default 2; 1: none)
+  --screen-frames N   frames the greedy search screens candidates on (default 300)
+  --random-frames N   frames the chance band is judged on (default 60)
+  --compare L.json    score a layout on every actor beside the selectors (repeatable)
+  --best-rule R       rmse (default: the fewest markers with held-out weight RMSE at most
+                      --best-rmse, over every selector), knee or threshold
+  --best-rmse X       with rmse: the largest weight RMSE (default 0.05)
   --best-threshold X  with --best-rule threshold: the largest acceptable error
   --knee-weight X     with knee: weight of the error against the marker count (default 1)
   --absolute-rows     cluster |eigenvector rows| (the sign-invariant PFA variant)
+  --sweep-to-k-max    sweep every k, not only up to the first complete set
   --figures           also write, per actor, the error chart (DIR/ACTOR.curve.svg, .pdf,
                       .png: 85 x 65 mm, 300 dpi) and the head with the best set
                       (DIR/ACTOR.head.png), and DIR/curves.svg/.pdf/.png with every actor.
-                      Needs an X display for the head (xvfb-run -a on a server)
+                      Needs an X display for the head (xvfb-run -a on a server); drawn by
+                      markerlab-figures (beside markerlab-cli), which alone loads Qt and VTK
   --force             overwrite an existing DIR/results.json (and figures)
   --quiet             no progress output
 
@@ -123,6 +143,7 @@ int main(int argc, char** argv) {
     }
     if (command == "evaluate") return markerlab::cli::evaluateCommand(args);
     if (command == "design") return markerlab::cli::designCommand(args);
+    if (command == "merge") return markerlab::cli::mergeCommand(args);
     std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";
     return 1;
   } catch (const markerlab::Cancelled&) {

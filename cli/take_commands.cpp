@@ -20,8 +20,8 @@ namespace markerlab::cli {
 namespace fs = std::filesystem;
 
 int exportTakeCommand(std::vector<std::string> args) {
-  const auto out = takeOption(args, "-o", "--out");
-  const auto layoutPath = takeOption(args, "--layout");
+  const auto out = takeSingleOption(args, "-o", "--out");
+  const auto layoutPath = takeSingleOption(args, "--layout");
   const bool force = takeFlag(args, "--force");
   const fs::path takePath = onlyArgument(args, "export-take");
   if (!out) usageError("export-take needs -o OUT.c3d|.trc|.csv");
@@ -59,7 +59,7 @@ int exportTakeCommand(std::vector<std::string> args) {
 int layoutFromCommand(std::vector<std::string> args) {
   LayoutProposalOptions options;
   options.headMarkers = takeOptions(args, "--head");
-  const auto out = takeOption(args, "-o", "--out");
+  const auto out = takeSingleOption(args, "-o", "--out");
   const bool force = takeFlag(args, "--force");
   const fs::path takePath = onlyArgument(args, "layout-from");
   if (out) refuseToOverwrite(*out, force);

@@ -8,10 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
+#include "core/study/consensus.h"
+#include "csv_writer.h"
 #include "core/util/error.h"
 #include "file_error.h"
 #include "file_kind.h"
 #include "json_util.h"
+#include "selection_json.h"
 
 namespace markerlab {
 
@@ -20,10 +23,7 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-// JSON has no NaN: a value that does not exist is null.
-Json number(double v) {
-  return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
+Json number(double v) { return detail::jsonNumber(v); }
 
 std::string shortest(double v) {
   if (!std::isfinite(v)) return "";
@@ -64,24 +64,8 @@ Json setJson(const ActorAnalysis& a, const SweepPoint& s) {
   return j;
 }
 
-// One set of a selector: its count, PFA's k, the markers, its errors and per-shape RMSE.
 Json selectedJson(const ActorAnalysis& a, const SelectedSet& s) {
-  const bool weights = a.metric == ErrorMetric::WeightMse;
-  Json j;
-  j["count"] = s.faceMarkers.size();
-  if (s.k > 0) j["k"] = s.k;
-  Json names = Json::array();
-  for (int m : s.faceMarkers) names.push_back(a.faceMarkerNames[m]);
-  j["markers"] = std::move(names);
-  j[weights ? "mse" : "error"] = number(s.error);
-  if (s.errorHeldout) j[weights ? "mse_heldout" : "error_heldout"] = number(*s.errorHeldout);
-  if (weights && a.basis && s.shapeRmse.size() == a.basis->shapeNames.size()) {
-    Json shapes = Json::object();
-    for (std::size_t i = 0; i < s.shapeRmse.size(); ++i)
-      shapes[a.basis->shapeNames[i]] = number(s.shapeRmse[i]);
-    j["shape_rmse"] = std::move(shapes);
-  }
-  return j;
+  return detail::selectedSetJson(a, s);
 }
 
 Json selectionsJson(const ActorAnalysis& a) {
@@ -123,16 +107,53 @@ Json recommendationJson(const ActorAnalysis& a, const Recommendation& r) {
   return j;
 }
 
+// The study-level view of the consensus selector: per count the one set, and every actor's
+// error with it (each actor's own sets carry the same numbers under "consensus").
+Json consensusJson(const StudyAnalysis& analysis) {
+  if (analysis.actors.empty()) return nullptr;
+  const std::vector<SelectedSet>* first = analysis.actors.front().selection("consensus");
+  if (!first) return nullptr;
+  Json byCount = Json::array();
+  for (std::size_t c = 0; c < first->size(); ++c) {
+    Json e;
+    e["count"] = (*first)[c].faceMarkers.size();
+    Json names = Json::array();
+    for (int m : (*first)[c].faceMarkers)
+      names.push_back(analysis.actors.front().faceMarkerNames[m]);
+    e["markers"] = std::move(names);
+    Json mse = Json::object(), heldOut = Json::object();
+    for (const ActorAnalysis& a : analysis.actors) {
+      const std::vector<SelectedSet>* sets = a.selection("consensus");
+      if (!sets || c >= sets->size()) continue;
+      mse[a.name] = number((*sets)[c].error);
+      if ((*sets)[c].errorHeldout) heldOut[a.name] = number(*(*sets)[c].errorHeldout);
+    }
+    e["mse"] = std::move(mse);
+    if (!heldOut.empty()) e["mse_heldout"] = std::move(heldOut);
+    byCount.push_back(std::move(e));
+  }
+  Json j;
+  j["markers_by_count"] = std::move(byCount);
+  bool met = true;
+  if (const std::optional<int> best = consensusBest(analysis, analysis.parameters, &met)) {
+    j["best"] = {{"count", (*first)[*best].faceMarkers.size()},
+                 {"rule", toString(analysis.parameters.bestRule.kind)}};
+    if (!met) j["best"]["threshold_met"] = false;
+  }
+  return j;
+}
+
 }  // namespace
 
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
-                          const std::string& study) {
+                          const std::string& study, const std::string& studySha256) {
   const AnalysisParameters& p = analysis.parameters;
   Json j;
   j["format"] = "markerlab-results";
   j["version"] = 1;
   j["tool"] = tool;
   if (!study.empty()) j["study"] = study;
+  if (!studySha256.empty()) j["study_sha256"] = studySha256;
   Json& par = j["parameters"];
   par["restarts"] = p.pfa.restarts;
   par["variance"] = p.variance;
@@ -155,6 +176,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
   Json selectors = Json::array({"pfa"});
   if (p.greedy) selectors.push_back("greedy");
   if (p.randomDraws > 0) selectors.push_back("random");
+  if (p.consensus) selectors.push_back("consensus");
   par["selectors"] = std::move(selectors);
   par["random_draws"] = p.randomDraws;
   par["screen_frames"] = p.screenFrames;
@@ -218,7 +240,10 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
         e["layout"] = c.source;
         const Json set = selectedJson(a, c.set);
         for (auto it = set.begin(); it != set.end(); ++it) e[it.key()] = it.value();
-        if (c.randomDraws > 0) e["random_percentile"] = number(c.randomPercentile);
+        if (c.randomDraws > 0) {
+          e["random_percentile"] = number(c.randomPercentile);
+          e["random_draws"] = c.randomDraws;
+        }
         compared.push_back(std::move(e));
       }
       o["compared"] = std::move(compared);
@@ -233,6 +258,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
     }
     j["actors"].push_back(std::move(o));
   }
+  if (const Json c = consensusJson(analysis); !c.is_null()) j["consensus"] = c;
   return j.dump(2) + "\n";
 }
 
@@ -245,7 +271,7 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
     auto row = [&](const std::string& k, std::size_t markers, double error,
                    const std::string& selector, std::optional<double> heldOut) {
       const std::string e = shortest(error);
-      out += a.name + "," + k + "," + std::to_string(markers) + "," + (weights ? e : "") + "," +
+      out += csvField(a.name) + "," + k + "," + std::to_string(markers) + "," + (weights ? e : "") + "," +
              (weights ? "" : e) + "," + selector + "," + (heldOut ? shortest(*heldOut) : "") +
              "\n";
     };
@@ -267,28 +293,34 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
       row("", n, p.p10, "random_p10", std::nullopt);
       row("", n, p.p90, "random_p90", std::nullopt);
     }
+    // A compared layout's row names its file after the colon (quoted where it needs it).
+    for (const ComparedLayout& c : a.compared)
+      row("", c.set.faceMarkers.size(), c.set.error, csvField("compared:" + c.source),
+          c.set.errorHeldout);
   }
   return out;
 }
 
-void writeResults(const fs::path& folder, const StudyAnalysis& analysis, const std::string& tool,
-                  bool overwrite, const std::string& study) {
-  const fs::path results = outputFileIn(folder, "results.json", overwrite);
+std::string studyNameIn(const fs::path& folder, const std::string& study) {
+  if (study.empty() || study == kBuiltinDemoStudy) return study;
   std::error_code ec;
+  const fs::path absolute = fs::absolute(study, ec).lexically_normal();
+  const fs::path relative = absolute.lexically_relative(fs::absolute(folder, ec).lexically_normal());
+  return relative.empty() ? absolute.string() : relative.generic_string();
+}
+
+void writeResultsFiles(const fs::path& folder, const std::string& resultsJson,
+                       const std::string& curveCsv, bool overwrite) {
+  const fs::path results = outputFileIn(folder, "results.json", overwrite);
+  writeFileAtomically(folder / "curve.csv", curveCsv);
+  writeFileAtomically(results, resultsJson);
+}
+
+void writeResults(const fs::path& folder, const StudyAnalysis& analysis, const std::string& tool,
+                  bool overwrite, const std::string& study, const std::string& studySha256) {
   // Everything is serialised before anything is written, so a fault leaves no partial pair.
-  // The study is named relative to the results folder where it can be, so that a folder
-  // holding both can be moved or shared as a whole.
-  std::string studyName = study;
-  if (!study.empty() && study != kBuiltinDemoStudy) {
-    const fs::path absolute = fs::absolute(study, ec).lexically_normal();
-    const fs::path relative =
-        absolute.lexically_relative(fs::absolute(folder, ec).lexically_normal());
-    studyName = relative.empty() ? absolute.string() : relative.generic_string();
-  }
-  const std::string json = resultsToJson(analysis, tool, studyName);
-  const std::string csv = curveToCsv(analysis);
-  writeFileAtomically(folder / "curve.csv", csv);
-  writeFileAtomically(results, json);
+  const std::string json = resultsToJson(analysis, tool, studyNameIn(folder, study), studySha256);
+  writeResultsFiles(folder, json, curveToCsv(analysis), overwrite);
 }
 
 namespace {
@@ -378,6 +410,7 @@ AnalysisParameters readParameters(const Json& j, const fs::path& path) {
     p.greedy = std::find(selectors.begin(), selectors.end(), "greedy") != selectors.end();
     if (std::find(selectors.begin(), selectors.end(), "random") == selectors.end())
       p.randomDraws = 0;
+    p.consensus = std::find(selectors.begin(), selectors.end(), "consensus") != selectors.end();
   } else {
     // Written before the other selectors: PFA alone, in-sample.
     p.greedy = false;
@@ -577,6 +610,24 @@ ActorAnalysis readActorResults(const Json& o, const fs::path& path, const std::s
       a.bestThresholdMet = b["threshold_met"].is_boolean() && b["threshold_met"].get<bool>();
   }
   if (o.contains("selections")) readSelections(o, a, faceIndex, path, place);
+  if (o.contains("compared")) {
+    const Json& compared = o["compared"];
+    if (!compared.is_array()) throw FileError(path, place + ".compared", "expected an array");
+    for (std::size_t i = 0; i < compared.size(); ++i) {
+      const std::string cp = place + ".compared[" + std::to_string(i) + "]";
+      const Json& e = compared[i];
+      ComparedLayout c;
+      c.source = json_util::stringField(e, "layout", path, cp);
+      c.set = readSelectedSet(e, a, faceIndex, a.savedShapeNames, path, cp);
+      if (e.contains("random_percentile")) {
+        c.randomPercentile = numberOrNull(e, "random_percentile", path, cp);
+        c.randomDraws = e.contains("random_draws")
+                            ? static_cast<int>(json_util::integerField(e, "random_draws", path, cp))
+                            : 1;
+      }
+      a.compared.push_back(std::move(c));
+    }
+  }
   if (o.contains("best") && o["best"].contains("selector"))
     a.recommended =
         readRecommendation(o["best"], a, faceIndex, a.savedShapeNames, path, place + ".best");
@@ -613,6 +664,8 @@ ResultsFile readResults(const fs::path& path) {
     else
       out.study = (path.parent_path() / study).lexically_normal().string();
   }
+  if (j.contains("study_sha256"))
+    out.studySha256 = json_util::stringField(j, "study_sha256", path, "");
   out.analysis.parameters = readParameters(j, path);
   const Json& actors = json_util::field(j, "actors", path, "");
   if (!actors.is_array()) throw FileError(path, "actors", "expected an array");
@@ -660,10 +713,13 @@ StudyAnalysis resultsForStudy(const ResultsFile& results, const fs::path& result
     a.screenFrameStride = saved.screenFrameStride;
     a.folds = saved.folds;
     a.recommended = saved.recommended;
+    a.compared = saved.compared;
     if (a.basis && !saved.savedShapeNames.empty()) {
       for (auto& [selector, sets] : a.selections)
         for (SelectedSet& s : sets)
           reorderShapes(s, saved.savedShapeNames, a.basis->shapeNames, resultsPath, place);
+      for (ComparedLayout& c : a.compared)
+        reorderShapes(c.set, saved.savedShapeNames, a.basis->shapeNames, resultsPath, place);
       if (a.recommended)
         reorderShapes(a.recommended->set, saved.savedShapeNames, a.basis->shapeNames, resultsPath,
                       place);

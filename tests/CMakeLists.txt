@@ -15,12 +15,13 @@ endfunction()
 markerlab_test(markerlab_core_tests LIBS markerlab_core markerlab_demo markerlab_test_reference LABELS core SOURCES
   core/test_layout.cpp core/test_demo_study.cpp core/test_stabilizer.cpp
   core/test_weight_solver.cpp core/test_pfa.cpp core/test_evaluation.cpp core/test_kmeans_fast.cpp
-  core/test_solver_fast.cpp core/test_marker_data.cpp core/test_greedy.cpp core/test_design.cpp)
+  core/test_solver_fast.cpp core/test_marker_data.cpp core/test_greedy.cpp
+  core/test_consensus.cpp core/test_design.cpp)
 markerlab_test(markerlab_io_tests LIBS markerlab_io markerlab_demo LABELS io SOURCES
   io/test_atomic_file.cpp io/test_c3d.cpp io/test_csv_take.cpp io/test_scan_io.cpp
   io/test_weights_csv.cpp io/test_study_io.cpp io/test_take_formats.cpp
   io/test_layout_from_take.cpp io/test_layout_faults.cpp io/test_results_io.cpp
-  io/test_file_kind.cpp io/test_csv_writer.cpp)
+  io/test_file_kind.cpp io/test_csv_writer.cpp io/test_sha256.cpp)
 
 # The pipeline on the shared real and virtual data (skips without it).
 markerlab_test(markerlab_analysis_tests LIBS markerlab_io markerlab_test_reference LABELS analysis SOURCES
@@ -28,8 +29,15 @@ markerlab_test(markerlab_analysis_tests LIBS markerlab_io markerlab_test_referen
   analysis/test_design_ict.cpp)
 
 # The command line: exit status and messages.
-markerlab_test(markerlab_cli_tests LIBS markerlab_io nlohmann_json::nlohmann_json LABELS cli SOURCES cli/test_cli.cpp
-  cli/test_take_commands.cpp cli/test_design_command.cpp)
+markerlab_test(markerlab_cli_tests LIBS markerlab_io markerlab_demo nlohmann_json::nlohmann_json LABELS cli
+  SOURCES cli/test_cli.cpp cli/test_take_commands.cpp cli/test_cluster.cpp
+  cli/test_design_command.cpp)
 add_dependencies(markerlab_cli_tests markerlab-cli)
 target_compile_definitions(markerlab_cli_tests PRIVATE MARKERLAB_CLI="$<TARGET_FILE:markerlab-cli>"
                            MARKERLAB_CLI_HAS_GUI=$<BOOL:${MARKERLAB_BUILD_GUI}>)
+if(MARKERLAB_BUILD_GUI)
+  # --figures runs markerlab-figures beside markerlab-cli.
+  add_dependencies(markerlab_cli_tests markerlab-figures)
+  target_compile_definitions(markerlab_cli_tests PRIVATE
+                             MARKERLAB_FIGURES="$<TARGET_FILE:markerlab-figures>")
+endif()
