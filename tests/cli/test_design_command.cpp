@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "cli/cli_run.h"
 #include "io/layout_io.h"
@@ -63,22 +64,23 @@ TEST_F(DesignCommand, UnknownActorNamesTheStudyAndItsActors) {
 
 TEST_F(DesignCommand, WeightsWithOtherShapesNameTheFileAndTheShape) {
   MARKERLAB_REQUIRE_DATA(data);
-  const auto wrong = write("wrong.weights.csv", "frame,jawOpen,smile\n0,0.5,0.1\n");
-  const auto r = runCli("design " + study(data) + " --actor A --markers 8 --weights " +
-                        wrong.string() + " -o " + (dir_ / "A.layout.json").string());
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find(wrong.string() + ": header: shape 'smile' is not among the actor's 47 "
-                                           "scan shapes"),
-            std::string::npos)
-      << r.output;
-  const auto few = write("few.weights.csv", "frame,jawOpen\n0,0.5\n");
-  const auto f = runCli("design " + study(data) + " --actor A --markers 8 --weights " +
-                        few.string() + " -o " + (dir_ / "A.layout.json").string());
-  EXPECT_EQ(f.status, 1);
-  EXPECT_NE(f.output.find(few.string() + ": header: no column for the scan shape 'browDown_L' (1 "
-                                         "columns for 47 shapes)"),
-            std::string::npos)
-      << f.output;
+  // Each file, and what the message must say after "FILE: header: ".
+  const std::pair<std::string, std::string> cases[] = {
+      {"frame,jawOpen,smile\n0,0.5,0.1\n", "shape 'smile' is not among the actor's 47 scan shapes"},
+      {"frame,jawOpen\n0,0.5\n",
+       "no column for the scan shape 'browDown_L' (1 columns for 47 shapes)"}};
+  int n = 0;
+  for (const auto& [text, message] : cases) {
+    // Appended, not "w" + std::to_string(...): GCC 12's -Wrestrict misfires on literal + string&&.
+    std::string name = "w";
+    name += std::to_string(++n);
+    name += ".weights.csv";
+    const auto file = write(name, text);
+    const auto r = runCli("design " + study(data) + " --actor A --markers 8 --weights " +
+                          file.string() + " -o " + (dir_ / "A.layout.json").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find(file.string() + ": header: " + message), std::string::npos) << r.output;
+  }
   EXPECT_FALSE(std::filesystem::exists(dir_ / "A.layout.json"));
 }
 
