@@ -46,41 +46,6 @@ namespace {
 
 const std::string kTool = std::string("markerlab ") + MARKERLAB_VERSION;
 
-long long parseInteger(const std::string& name, const std::string& text, long long min,
-                       long long max) {
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty())
-    usageError(name + " expects a whole number, got '" + text + "'");
-  if (v < min || v > max)
-    usageError(name + " must be in " + std::to_string(min) + ".." + std::to_string(max) + ", got " +
-               text);
-  return v;
-}
-
-double parseNumber(const std::string& name, const std::string& text, double min, double max) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v))
-    usageError(name + " expects a number, got '" + text + "'");
-  if (v < min || v > max) {
-    std::ostringstream s;
-    s << name << " must be in " << min << ".." << max << ", got " << text;
-    usageError(s.str());
-  }
-  return v;
-}
-
 AnalysisParameters parseParameters(std::vector<std::string>& args) {
   AnalysisParameters p = AnalysisParameters::toolDefaults();
   if (auto v = takeOption(args, "--restarts"))

@@ -3,6 +3,7 @@
 // 2 internal error.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 
 #include "commands.h"
 #include "core/util/error.h"
+#include "design_command.h"
 #include "take_commands.h"
 
 namespace {
@@ -30,7 +32,9 @@ Usage:
   markerlab-cli info FILE
   markerlab-cli export-take TAKE [--layout LAYOUT.json] -o OUT.c3d|.trc|.csv [--force]
   markerlab-cli layout-from TAKE [--head NAME]... [-o LAYOUT.json] [--force]
+  markerlab-cli design STUDY.json --actor NAME --markers N -o OUT.layout.json [options]
   markerlab-cli bench [STUDY.json] [--frames N] [options]
+  markerlab-cli bench --design STUDY.json --actor NAME --markers N [design's options]
   markerlab-cli --help | --version
 
 analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sweep and the
@@ -54,9 +58,21 @@ layout-from  Proposes a layout for a take: the --head markers (at least 3) remov
          motion; left/right pairs come from the names and are confirmed by mirror symmetry
          (or from symmetry alone when the names carry no side). The layout goes to stdout
          (or -o); unpaired and left-out markers, with the reason, to stderr.
+design   Designs a layout before the capture: marker sites on the actor's neutral scan
+         (moving, visible skin, in mirror pairs, --min-spacing apart), chosen by the greedy
+         search on a simulated capture (--weights FILE.weights.csv, else a built-in mix of
+         every shape alone and random sparse mixes, plus --noise). Writes OUT.layout.json
+         (vertex and position per marker), OUT.table.md/.csv (name, side, position, nearest
+         landmark) and OUT.report.json (the expected weight error, in sample and on weights
+         the choice did not see). Options: --min-spacing MM (8), --min-motion MM (0.3),
+         --noise MM (0.2), --held-out-weights FILE, --keep L.layout.json (extend a layout),
+         --candidates-from L.layout.json (choose among a layout's markers), --head-markers N
+         (4), --seed S, --threads T, --solver MODE, --screen-frames N, --force, --quiet.
+         See docs/layout-design.md.
 bench    Times the full default analysis (of STUDY.json, else the demo study): seconds per
          actor and stage, k-means runs per second. --frames N plays every performance take
-         forward and back until it has N frames (how cost grows with frames).
+         forward and back until it has N frames (how cost grows with frames). With
+         --design: the seconds of one design of the actor, per stage.
 
 Options of analyze and demo:
   --actor NAME        analyse only this actor of the study (repeatable; in the study's order)
@@ -118,8 +134,15 @@ int main(int argc, char** argv) {
     if (command == "info") return markerlab::cli::infoCommand(args);
     if (command == "export-take") return markerlab::cli::exportTakeCommand(args);
     if (command == "layout-from") return markerlab::cli::layoutFromCommand(args);
-    if (command == "bench") return markerlab::cli::benchCommand(args);
+    if (command == "bench") {
+      if (const auto it = std::find(args.begin(), args.end(), "--design"); it != args.end()) {
+        args.erase(it);
+        return markerlab::cli::designBenchCommand(args);
+      }
+      return markerlab::cli::benchCommand(args);
+    }
     if (command == "evaluate") return markerlab::cli::evaluateCommand(args);
+    if (command == "design") return markerlab::cli::designCommand(args);
     if (command == "merge") return markerlab::cli::mergeCommand(args);
     std::cerr << "markerlab-cli: unknown command '" << command << "' (see --help)\n";
     return 1;
