@@ -24,11 +24,16 @@ struct IctDesign {
   DesignOptions options;
 };
 
+const Study& virtualStudy(const std::filesystem::path& data) {
+  static const Study study = readStudy(data / "virtual-actors" / "virtual.study.json");
+  return study;
+}
+
 const IctDesign& ictDesign(const std::filesystem::path& data) {
   static const IctDesign design = [&] {
     IctDesign d;
     const std::filesystem::path actors = data / "virtual-actors";
-    d.study = readStudy(actors / "virtual.study.json");
+    d.study = virtualStudy(data);
     const Actor& a = d.study.actors.front();
     d.performance = readWeightsForShapes(actors / "A" / "performance.weights.csv", a.scans->shapeNames);
     d.calibration = readWeightsForShapes(actors / "A" / "calibration.weights.csv", a.scans->shapeNames);
@@ -55,9 +60,8 @@ std::vector<const DesignedMarker*> faceMarkers(const LayoutDesign& d) {
 
 }  // namespace
 
-TEST(DesignIct, MirrorPairsAreSymmetricWithin1Mm) {
-  MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
+static void mirrorPairsAreSymmetricWithin1Mm(const IctDesign& d) {
+  SCOPED_TRACE("MirrorPairsAreSymmetricWithin1Mm");
   // The data's README: the neutral is symmetric about x = 0 to 0.05 mm, an independent plane.
   int pairs = 0;
   for (const DesignedMarker* m : faceMarkers(d.designed)) {
@@ -76,9 +80,8 @@ TEST(DesignIct, MirrorPairsAreSymmetricWithin1Mm) {
   EXPECT_GT(pairs, 20);
 }
 
-TEST(DesignIct, FaceMarkersKeepTheSpacingAndSitOnMovingVisibleSkin) {
-  MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
+static void faceMarkersKeepTheSpacingAndSitOnMovingVisibleSkin(const IctDesign& d) {
+  SCOPED_TRACE("FaceMarkersKeepTheSpacingAndSitOnMovingVisibleSkin");
   const Scans& scans = *d.study.actors.front().scans;
   const auto face = faceMarkers(d.designed);
   ASSERT_EQ(face.size(), 36u);
@@ -100,9 +103,8 @@ TEST(DesignIct, FaceMarkersKeepTheSpacingAndSitOnMovingVisibleSkin) {
   }
 }
 
-TEST(DesignIct, ActorsHeadMarkersAreKeptAndProposedHeadSitesAreRigidAndSpread) {
-  MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
+static void actorsHeadMarkersAreKeptAndProposedHeadSitesAreRigidAndSpread(const IctDesign& d) {
+  SCOPED_TRACE("ActorsHeadMarkersAreKeptAndProposedHeadSitesAreRigidAndSpread");
   const Scans& scans = *d.study.actors.front().scans;
   int head = 0;
   for (const DesignedMarker& m : d.designed.markers)
@@ -121,9 +123,8 @@ TEST(DesignIct, ActorsHeadMarkersAreKeptAndProposedHeadSitesAreRigidAndSpread) {
       EXPECT_GT((scans.neutral.row(sites[i]) - scans.neutral.row(sites[j])).norm(), 50.0);
 }
 
-TEST(DesignIct, DesignedLayoutRecoversUnseenWeightsNoWorseThanTheBestHandPlacedSubset) {
-  MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
+static void designedLayoutRecoversUnseenWeightsNoWorseThanTheBestHandPlacedSubset(const IctDesign& d) {
+  SCOPED_TRACE("DesignedLayoutRecoversUnseenWeightsNoWorseThanTheBestHandPlacedSubset");
   const Scans& scans = *d.study.actors.front().scans;
   ASSERT_EQ(d.hand.faceVertices().size(), 36u);
   // The same simulation for both: calibration truth, 0.2 mm noise, one noise seed.
@@ -136,9 +137,8 @@ TEST(DesignIct, DesignedLayoutRecoversUnseenWeightsNoWorseThanTheBestHandPlacedS
   EXPECT_LE(std::sqrt(designed), std::sqrt(hand));
 }
 
-TEST(DesignIct, ReportedErrorsMatchAResimulationWithAnotherNoiseSeed) {
-  MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
+static void reportedErrorsMatchAResimulationWithAnotherNoiseSeed(const IctDesign& d) {
+  SCOPED_TRACE("ReportedErrorsMatchAResimulationWithAnotherNoiseSeed");
   const Scans& scans = *d.study.actors.front().scans;
   const std::vector<int> v = d.designed.faceVertices();
   const double heldOut = simulatedMse(scans, v, d.calibration, 0.2, 12345, SolverMode::Bounded);
@@ -151,8 +151,7 @@ TEST(DesignIct, ReportedErrorsMatchAResimulationWithAnotherNoiseSeed) {
 
 TEST(DesignIct, SameSeedSameDesignForAnyThreadCount) {
   MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
-  const Actor& a = d.study.actors.front();
+  const Actor& a = virtualStudy(data).actors.front();
   DesignOptions small;  // the built-in mix, few markers: seconds, not the full size
   small.maxFaceMarkers = 10;
   small.builtinCombinations = 100;
@@ -172,8 +171,7 @@ TEST(DesignIct, SameSeedSameDesignForAnyThreadCount) {
 
 TEST(DesignIct, KeepExtendsALayoutByTheBestMarkersAroundIt) {
   MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
-  const Actor& a = d.study.actors.front();
+  const Actor& a = virtualStudy(data).actors.front();
   Layout keep;  // A's head markers and four of its hand-placed face pairs
   for (const LayoutMarker& m : a.layout.markers)
     if (m.role == MarkerRole::Head || m.name.starts_with("EyelidUpper") ||
@@ -211,9 +209,20 @@ TEST(DesignIct, KeepExtendsALayoutByTheBestMarkersAroundIt) {
   EXPECT_NO_THROW(toLayout(extended).validate());
 }
 
-TEST(DesignIct, TheDesignBeatsRandomPairedLayoutsOfItsSize) {
-  MARKERLAB_REQUIRE_DATA(data);
-  const IctDesign& d = ictDesign(data);
+static void theDesignBeatsRandomPairedLayoutsOfItsSize(const IctDesign& d) {
+  SCOPED_TRACE("TheDesignBeatsRandomPairedLayoutsOfItsSize");
   EXPECT_EQ(d.designed.randomDraws, 100);
   EXPECT_EQ(d.designed.randomPercentile, 0.0);  // none of 100 random layouts does better
+}
+
+// One test for everything judged on the shared design: each test is its own process under
+// ctest, and the design takes a quarter of a minute.
+TEST(DesignIct, ActorAsLayoutOnTheIctScans) {
+  MARKERLAB_REQUIRE_DATA(data);
+  mirrorPairsAreSymmetricWithin1Mm(ictDesign(data));
+  faceMarkersKeepTheSpacingAndSitOnMovingVisibleSkin(ictDesign(data));
+  actorsHeadMarkersAreKeptAndProposedHeadSitesAreRigidAndSpread(ictDesign(data));
+  designedLayoutRecoversUnseenWeightsNoWorseThanTheBestHandPlacedSubset(ictDesign(data));
+  reportedErrorsMatchAResimulationWithAnotherNoiseSeed(ictDesign(data));
+  theDesignBeatsRandomPairedLayoutsOfItsSize(ictDesign(data));
 }
