@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -262,7 +263,10 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
   return j.dump(2) + "\n";
 }
 
-std::string curveToCsv(const StudyAnalysis& analysis) {
+namespace {
+
+std::string curveTable(const StudyAnalysis& analysis,
+                       const std::function<std::string(double)>& format) {
   // formats.md's columns, then the plain-capture metric; the one that does not apply is empty.
   // Then the selector of the row and its held-out error (formats.md, "Selections").
   std::string out = "actor,k,markers,mse,reconstruction_mm,selector,mse_heldout\n";
@@ -270,9 +274,9 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
     const bool weights = a.metric == ErrorMetric::WeightMse;
     auto row = [&](const std::string& k, std::size_t markers, double error,
                    const std::string& selector, std::optional<double> heldOut) {
-      const std::string e = shortest(error);
+      const std::string e = format(error);
       out += csvField(a.name) + "," + k + "," + std::to_string(markers) + "," + (weights ? e : "") + "," +
-             (weights ? "" : e) + "," + selector + "," + (heldOut ? shortest(*heldOut) : "") +
+             (weights ? "" : e) + "," + selector + "," + (heldOut ? format(*heldOut) : "") +
              "\n";
     };
     const std::vector<SelectedSet>* pfa = a.selection("pfa");
@@ -299,6 +303,15 @@ std::string curveToCsv(const StudyAnalysis& analysis) {
           c.set.errorHeldout);
   }
   return out;
+}
+
+}  // namespace
+
+std::string curveToCsv(const StudyAnalysis& analysis) { return curveTable(analysis, shortest); }
+
+std::string curveToCsvToRead(const StudyAnalysis& analysis) {
+  // An error that does not exist stays an empty field, as in curve.csv.
+  return curveTable(analysis, [](double v) { return std::isfinite(v) ? csvNumber(v) : ""; });
 }
 
 std::string studyNameIn(const fs::path& folder, const std::string& study) {

@@ -15,7 +15,10 @@ inline const std::string kBuiltinDemoStudy = "builtin:demo";
 // `study_sha256` so that `merge` can tell parts of the same study from parts of an edited one.
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
                           const std::string& study = "", const std::string& studySha256 = "");
+// curve.csv: every number with the digits that read back to its bits (scripts compare runs).
 std::string curveToCsv(const StudyAnalysis& analysis);
+// The same table for a spreadsheet: numbers with at most 6 significant digits (csvNumber).
+std::string curveToCsvToRead(const StudyAnalysis& analysis);
 
 // Writes folder/results.json and folder/curve.csv, each to a temporary file renamed into
 // place. An existing results.json is an error unless `overwrite`. `study` (a path, or

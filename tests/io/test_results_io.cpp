@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "demo/demo_study.h"
+#include "io/csv_writer.h"
 #include "io/file_error.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
@@ -177,6 +178,43 @@ TEST_F(ResultsIo, ComparedLayoutsAndTheConsensusComeBackAndGiveTheSameFile) {
   const std::string csv = curveToCsv(analysis);
   const std::string row = analysis.actors[0].name + ",,4,0.03125,,\"compared:lab, 2025.layout.json\",0.0625\n";
   EXPECT_NE(csv.find(row), std::string::npos) << csv.substr(0, 400);
+}
+
+TEST_F(ResultsIo, TheCurveToReadHasSixDigitsWhereCurveCsvHasEveryBit) {
+  const std::string full = curveToCsv(demoAnalysis());
+  const std::string toRead = curveToCsvToRead(demoAnalysis());
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+    return out;
+  };
+  const std::vector<std::string> a = lines(full), b = lines(toRead);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a[0], b[0]);
+  int shortened = 0;
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    const std::vector<std::string> x = fields(a[i]), y = fields(b[i]);
+    ASSERT_EQ(x.size(), y.size()) << a[i];
+    for (std::size_t f = 0; f < x.size(); ++f) {
+      if (f != 3 || x[f].empty()) {
+        EXPECT_EQ(x[f], y[f]) << a[i];
+        continue;
+      }
+      // The MSE column: the same value, rounded to 6 significant digits.
+      const double v = std::stod(x[f]);
+      EXPECT_EQ(y[f], csvNumber(v)) << a[i];
+      EXPECT_NEAR(std::stod(y[f]), v, 5e-6 * std::abs(v)) << a[i];
+      shortened += y[f].size() < x[f].size();
+    }
+  }
+  EXPECT_GT(shortened, 0);
 }
 
 TEST_F(ResultsIo, NamesTheStudyRelativeToTheResultsFolder) {
