@@ -72,7 +72,8 @@ void MainWindow::exportCurveCsv(const QString& path) const {
       if (auto r = result(QString::fromStdString(a.name))) analysis.actors.push_back(*r);
   if (analysis.actors.empty())
     throw std::runtime_error("no curves to export: run the analysis first");
-  saveText(path, QByteArray::fromStdString(curveToCsv(analysis)));
+  // A table for a spreadsheet: 6 significant digits, not the 17 that curve.csv keeps.
+  saveText(path, QByteArray::fromStdString(curveToCsvToRead(analysis)));
 }
 
 void MainWindow::saveResults(const QString& folder) {

@@ -213,6 +213,22 @@ TEST_F(MainWindowTest, ExportsReadBack) {
   QFile csv(dir + "/curve.csv");
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
   EXPECT_TRUE(csv.readLine().startsWith("actor,k,markers,mse"));
+  // A table for a spreadsheet: no number carries more than 6 significant digits.
+  int numbers = 0;
+  while (!csv.atEnd())
+    for (const QByteArray& field : csv.readLine().trimmed().split(',')) {
+      bool isNumber = false;
+      field.toDouble(&isNumber);
+      if (!isNumber) continue;
+      ++numbers;
+      const QByteArray mantissa = field.split('e').front();
+      int digits = 0;
+      bool leading = true;
+      for (char c : mantissa)
+        if (c >= '0' && c <= '9' && !(leading && c == '0')) ++digits, leading = false;
+      EXPECT_LE(digits, 6) << field.toStdString();
+    }
+  EXPECT_GT(numbers, 10);
 }
 
 TEST_F(MainWindowTest, AnimationMorphsBothHeadsAndFindsTheWorstFrame) {
