@@ -297,7 +297,10 @@ PfaSweep pfaSweepOf(const FrameMatrix& samples, const FeatureGroups& groups,
     throw InputError("actor '" + actor + "': only " + std::to_string(samples.rows()) +
                      " frames are complete after gap filling; PCA needs at least 2");
   PcaResult pca = principalComponents(samples, parameters.variance);
-  PfaSweep sweep = runPfa(pca.components, groups, parameters.pfa, progress, start, span);
+  // Its steps named after the actor, as every other stage of the actor is.
+  std::optional<Progress> part;
+  if (progress) part.emplace(progress, start, span, "actor " + actor + ": ");
+  PfaSweep sweep = runPfa(pca.components, groups, parameters.pfa, part ? &*part : nullptr, 0.0, 1.0);
   if (pcaOut) *pcaOut = std::move(pca);
   return sweep;
 }
@@ -339,7 +342,8 @@ std::vector<SelectedSet>* findSelection(ActorAnalysis& out, const std::string& s
 void heldOutErrors(ActorAnalysis& out, const PcaInput& input, const FeatureGroups& groups,
                    const detail::SelectionUnits& units, const detail::SetJudge& judge,
                    const AnalysisParameters& parameters, const Progress* progress,
-                   const std::function<void(const std::string&, double)>& report) {
+                   const std::function<void(const std::string&, double)>& report,
+                   double progressStart, double progressSpan, const std::string& actor) {
   const int folds = parameters.folds;
   std::vector<SelectedSet>* pfa = findSelection(out, "pfa");
   std::vector<SelectedSet>* greedy = findSelection(out, "greedy");
@@ -381,7 +385,16 @@ void heldOutErrors(ActorAnalysis& out, const PcaInput& input, const FeatureGroup
       const FrameSelection screen =
           everyNthFrame(training, strideForFrames(training, parameters.screenFrames));
       const std::vector<SelectedSet> foldSets =
-          detail::runGreedy(judge, units, &training, &screen, parameters, progress);
+          [&] {
+            // The fold's search reports within the second half of the fold's share.
+            std::optional<Progress> part;
+            if (progress)
+              part.emplace(progress, progressStart + progressSpan * (fold + 0.5) / folds,
+                           progressSpan * 0.5 / folds,
+                           "actor " + actor + ": fold " + std::to_string(fold + 1) + ": ");
+            return detail::runGreedy(judge, units, &training, &screen, parameters,
+                                     part ? &*part : nullptr);
+          }();
       std::vector<std::vector<int>> sets;
       for (const SelectedSet& s : foldSets) sets.push_back(s.faceMarkers);
       out.greedyFoldSets.push_back(foldSets);
@@ -562,7 +575,8 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     heldOutErrors(out, input, featureGroups, units, judge, parameters, progress,
                           [&](const std::string& stage, double within) {
                             report(stage, 0.7 + 0.3 * within);
-                          });
+                          },
+                          progressStart + progressSpan * 0.7, progressSpan * 0.3, actor.name);
     out.timings.folds = seconds(foldsStarted);
   }
 

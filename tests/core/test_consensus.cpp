@@ -4,7 +4,9 @@
 // actor's own at any count where it has one, in sample and held out.
 #include <gtest/gtest.h>
 
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "core/study/analysis.h"
 #include "core/study/consensus.h"
@@ -43,7 +45,33 @@ TEST(Consensus, OfTwoCopiesOfOneActorIsNoWorseThanThatActorsOwnGreedy) {
   AnalysisParameters p = smallGreedyAnalysis();
   p.consensus = true;
   p.folds = 2;
-  const StudyAnalysis analysis = analyzeStudy(twins, p);
+  std::mutex mutex;
+  std::vector<ProgressStep> steps;
+  const Progress progress([&](const ProgressStep& step) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    steps.push_back(step);
+  });
+  const StudyAnalysis analysis = analyzeStudy(twins, p, &progress);
+  // Every stage stays within its part of the bar: each actor its 35 %, the common search the
+  // last 30 %; greedy's steps, in sample and in the folds, within their actor's part.
+  ASSERT_FALSE(steps.empty());
+  int commonSteps = 0, greedySteps = 0;
+  for (const ProgressStep& step : steps) {
+    double from = 0.0, to = 1.0;
+    if (step.stage.starts_with("actor " + twins.actors[1].name + ":"))
+      from = 0.35, to = 0.7;
+    else if (step.stage.starts_with("actor " + twins.actors[0].name + ":"))
+      from = 0.0, to = 0.35;
+    else if (step.stage.starts_with("every actor: "))
+      from = 0.7, ++commonSteps;
+    else
+      ADD_FAILURE() << "a stage that names no part: " << step.stage;
+    greedySteps += step.stage.find("greedy:") != std::string::npos;
+    EXPECT_GE(step.fraction, from - 1e-12) << step.stage;
+    EXPECT_LE(step.fraction, to + 1e-12) << step.stage;
+  }
+  EXPECT_GT(commonSteps, 0);
+  EXPECT_GT(greedySteps, 0);
   ASSERT_EQ(analysis.actors.size(), 2u);
   const std::vector<SelectedSet>& first = *analysis.actors[0].selection("consensus");
   const std::vector<SelectedSet>& second = *analysis.actors[1].selection("consensus");
