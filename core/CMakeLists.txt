@@ -5,7 +5,7 @@ add_library(markerlab_core
   capture/take.cpp capture/layout.cpp capture/marker_data.cpp capture/stabilizer.cpp
   capture/layout_from_take.cpp
   animation/scans.cpp animation/basis.cpp animation/weight_solver.cpp animation/head_model.cpp
-  animation/take_weights.cpp
+  animation/take_weights.cpp animation/shape_focus.cpp
   animation/detail/solver_kernels.cpp animation/detail/cholesky_rows.cpp
   animation/detail/factor_cache.cpp animation/detail/box_qp.cpp
   selection/pca.cpp selection/kmeans.cpp selection/pfa.cpp selection/greedy.cpp
