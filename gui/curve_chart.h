@@ -1,7 +1,10 @@
 #pragma once
-// The error curve of every analysed actor (the poster's Figure 2): error against the number
-// of face markers or against k, one line with points per actor, each actor's best set in a
-// hollow black ring, the selected point in a second ring. Click a point to select that set.
+// The error curve of every analysed actor (the poster's Figure 2, with the selectors beside
+// PFA): error against the number of face markers or against k. Per actor, in its colour: every
+// selector's sets as a line with points (a shape and a dash per selector), the compared
+// layouts as labelled points, the random band as a shaded 10-90 % area with its median dashed;
+// each actor's best set in a hollow black ring, the current set in a second ring. Hover shows
+// a point's count, error and selector; a click on any point makes that set current.
 #include <QChart>
 #include <QPointF>
 #include <QString>
@@ -10,12 +13,22 @@
 
 #include "curve_model.h"
 
+class QAreaSeries;
 class QChartView;
 class QAbstractAxis;
+class QLineSeries;
 class QScatterSeries;
 class QXYSeries;
 
 namespace markerlab::gui {
+
+// One set on the chart: its actor, the selector key (curve_model.h), its count and PFA's k.
+struct ChartSet {
+  QString actor, selector;
+  int count = -1, k = 0;
+  bool valid() const { return !actor.isEmpty() && count >= 0; }
+  bool operator==(const ChartSet&) const = default;
+};
 
 class CurveChart : public QWidget {
   Q_OBJECT
@@ -23,64 +36,107 @@ class CurveChart : public QWidget {
   enum class XAxis { Markers, K };
 
   explicit CurveChart(QWidget* parent = nullptr);
+  ~CurveChart() override;
 
-  // Adds the actor's curve, or replaces it in place (same colour and legend position) when a
-  // curve of that actor is shown already: results arrive actor by actor and may be re-run.
+  // Adds the actor's curves, or replaces them in place (same colour and legend position) when
+  // the actor is shown already: results arrive actor by actor and may be re-run.
   void setCurve(const ActorCurve& curve);
   void removeCurve(const QString& actor);
   void clear();
 
+  // The error axis' title while no curve is shown: a study of plain captures says mm before
+  // its run, not weight MSE.
+  void setEmptyMetric(bool reconstruction);
+
+  // Against k only PFA has a place: the other selectors and the band are hidden.
   void setXAxis(XAxis axis);
   XAxis xAxis() const { return xAxis_; }
   // Log or linear error axis (every error axis when actors mix metrics). A log axis cannot
   // show errors <= 0 (the complete set has error 0): those points are left out while it is on.
   void setLogarithmic(bool log);
   bool logarithmic() const { return log_; }
+  // Held-out errors (each selector's error on frames it never saw) instead of the errors over
+  // every frame; sets without one are left out. The band stays: a random layout saw no frames.
+  void setHeldOut(bool heldOut);
+  bool heldOut() const { return heldOut_; }
 
-  // Rings the point of that actor and k; an unknown actor or k (e.g. "" and -1) clears the
-  // ring. Does not emit pointClicked: it is how the rest of the window reports a selection.
-  void setSelected(const QString& actor, int k);
-  QString selectedActor() const { return selectedActor_; }
-  int selectedK() const { return selectedK_; }
+  // Rings that set; an invalid or unknown one clears the ring. Does not emit setClicked: it is
+  // how the rest of the window reports the current set.
+  void setSelected(const ChartSet& set);
+  void setSelected(const QString& actor, int k);  // PFA's set at k
+  ChartSet selected() const { return selected_; }
+  QString selectedActor() const { return selected_.actor; }
+  int selectedK() const { return selected_.k; }
 
-  int seriesCount() const;                        // actors shown
-  int pointCount(const QString& actor) const;     // points plotted (finite, > 0 on a log axis)
+  int seriesCount() const;  // actors shown
+  // Points plotted of one selector (finite, > 0 on a log axis; default PFA).
+  int pointCount(const QString& actor, const QString& selector = kPfa) const;
+  int bandPointCount(const QString& actor) const;  // counts the band is drawn at
   QPointF bestPoint(const QString& actor) const;  // (x, y) of the best ring; NaN if not plotted
-  // The chart-value position of point i of the actor; NaN when it is not plotted.
-  QPointF pointValue(const QString& actor, int i) const;
+  // The chart-value position of point i of a selector; NaN when it is not plotted.
+  QPointF pointValue(const QString& actor, int i, const QString& selector = kPfa) const;
   const std::vector<ActorCurve>& curves() const { return curves_; }
+
+  // The set nearest to a position in the view (its viewport's pixels) within a few pixels,
+  // over every actor and selector, and the text hover shows there ("" for nothing).
+  ChartSet setAt(QPoint viewPosition) const;
+  QString hoverTextAt(QPoint viewPosition) const;
+  QString hoverText() const { return hoverText_; }  // what the pointer shows now
+  // Where a set's point is in the view's viewport (for tests); (-1, -1) when not plotted.
+  QPoint viewPositionOf(const ChartSet& set) const;
 
   QChart* chart() const { return chart_; }
   QChartView* view() const { return view_; }
 
  signals:
-  void pointClicked(const QString& actor, int k);
+  void setClicked(const markerlab::gui::ChartSet& set);
+  void pointClicked(const QString& actor, int k);  // a PFA point: its k
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
-  // The series of one actor, parallel to curves_. Series and axes live as long as what they
-  // show: Qt Charts deletes the graphics of a removed series or axis only later, from the event
-  // loop, so rebuilding them would leave stale axes in a figure exported straight after a
-  // change, and would delete a series inside its own clicked signal.
-  struct Shown {
-    QXYSeries* line = nullptr;
+  // The series of one selector of one actor.
+  struct ShownSelector {
+    QString selector;
+    QLineSeries* line = nullptr;  // none for a compared layout
     QScatterSeries* points = nullptr;
+    std::vector<int> plotted;  // index into the selector's points of each point shown
+  };
+  // The series of one actor, parallel to curves_. Series and axes live as long as what they
+  // show: Qt Charts deletes the graphics of a removed axis only later, from the event loop,
+  // so rebuilding them would leave stale axes in a figure exported straight after a change.
+  struct Shown {
+    std::vector<ShownSelector> selectors;
+    QAreaSeries* band = nullptr;  // owns its upper and lower lines
+    QLineSeries* median = nullptr;
     QScatterSeries* ring = nullptr;  // the best set
-    std::vector<int> plotted;        // sweep index of each point of `points`
+    QLineSeries* key = nullptr;      // the legend entry naming the actor, in its colour
+    std::vector<int> bandPlotted;    // index into the band of each count drawn
+  };
+  struct Hit {
+    int actor = -1, selector = -1, point = -1;  // selector -1 and point >= 0: the band
   };
 
-  Shown makeSeries(int slot);
-  void dropSeries(const Shown& s);
-  void refresh();  // points, axes, ranges and titles from curves_, xAxis_ and log_
-  bool plottable(const ActorCurve& c, int i) const;
-  double xOf(const ActorCurve& c, int i) const;
+  void syncSelectors(std::size_t a);
+  ShownSelector makeSelector(std::size_t slot, const SelectorCurve& curve);
+  Shown makeShown(std::size_t slot);
+  void dropSeries(QAbstractSeries* s);
+  void dropShown(Shown& s);
+  QScatterSeries* legendKeyFor(const SelectorCurve& curve);
+  void refresh();  // points, axes, ranges and titles from curves_ and the toggles
+  bool plottable(const ChartPoint& p, const QString& selector) const;
+  double xOf(const ChartPoint& p) const;
+  double yOf(const ChartPoint& p) const { return shownError(p, heldOut_); }
   int indexOf(const QString& actor) const;
-  // The plotted point of actor `a` nearest to `value` on screen, as a sweep index, or -1.
-  int nearestPoint(int a, const QPointF& value) const;
-  void onClicked(int a, const QPointF& value);
-  void onHovered(int a, const QPointF& value, bool state);
+  Hit hitAt(QPoint viewPosition) const;
+  QPointF viewPosition(QPointF value, QAbstractSeries* series) const;
   void updateSelectionRing();
   QAbstractAxis* yAxisOf(const ActorCurve& c) const;
-  static void attachY(QAbstractSeries* s, QAbstractAxis* y);
+  void attachBoth(QAbstractSeries* s, QAbstractAxis* y);
+  void place(QXYSeries* series, const QList<QPointF>& points, QAbstractAxis* y);
+  void setYRanges(const double (&yMin)[2], const double (&yMax)[2], bool anyMse, bool anyMm);
+  std::vector<QAbstractSeries*> seriesOf(const Shown& s) const;
 
   QChart* chart_ = nullptr;  // owned by view_; owns the series and axes
   QAbstractAxis* x_ = nullptr;
@@ -89,15 +145,20 @@ class CurveChart : public QWidget {
   QAbstractAxis* y_[2][2] = {{nullptr, nullptr}, {nullptr, nullptr}};
   QChartView* view_ = nullptr;
   QScatterSeries* selectionRing_ = nullptr;
+  std::vector<std::pair<QString, QScatterSeries*>> selectorKeys_;  // legend: shape per selector
   std::vector<ActorCurve> curves_;
   std::vector<Shown> shown_;
-  std::vector<int> colourSlot_;  // per curve: palette index, fixed when first added
-  int nextColourSlot_ = 0;
+  std::vector<std::size_t> colourSlot_;  // per curve: palette index, fixed when first added
+  std::size_t nextColourSlot_ = 0;
   bool mixed_ = false;  // actors mix weight MSE and reconstruction error
+  bool emptyReconstruction_ = false;
   XAxis xAxis_ = XAxis::Markers;
   bool log_ = false;
-  QString selectedActor_;
-  int selectedK_ = -1;
+  bool heldOut_ = false;
+  ChartSet selected_;
+  QString hoverText_;
 };
 
 }  // namespace markerlab::gui
+
+Q_DECLARE_METATYPE(markerlab::gui::ChartSet)
