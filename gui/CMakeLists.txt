@@ -2,9 +2,9 @@
 set(CMAKE_AUTOMOC ON)
 add_library(markerlab_gui STATIC
   vtk_view.cpp head_scene.cpp analysis_job.cpp main_window.cpp main_menus.cpp job_wiring.cpp
-  actor_display.cpp export_actions.cpp drop_handling.cpp recent_files.cpp head_png_dialog.cpp
+  actor_display.cpp set_display.cpp export_actions.cpp drop_handling.cpp recent_files.cpp head_png_dialog.cpp
   run_dialog.cpp
-  animation_view.cpp curve_chart.cpp curve_model.cpp chart_export.cpp figures.cpp)
+  animation_view.cpp curve_chart.cpp curve_model.cpp shape_chart.cpp shape_model.cpp chart_export.cpp figures.cpp)
 target_include_directories(markerlab_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_gui PUBLIC markerlab_io markerlab_demo Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   Qt6::Svg ${VTK_LIBRARIES})

@@ -97,6 +97,8 @@ void MainWindow::selectActor(const QString& actor) {
     kSlider_->setEnabled(false);
     kSlider_->blockSignals(false);
     currentK_ = -1;
+    currentSet_ = {};
+    refreshShapeBars();
     kLabel_->setText("k: -");
     headScene_->clearSelection();
     animation_->setActor(&loaded_->study.actors[index], &loaded_->heads[index], nullptr);
@@ -120,9 +122,11 @@ void MainWindow::selectK(int k) {
                        .arg(k)
                        .arg(p.faceMarkers.size())
                        .arg(index == r->best ? " (best)" : ""));
+  currentSet_ = {currentActor_, kPfa, static_cast<int>(p.faceMarkers.size()), k};
   refreshHead();
   chart_->setSelected(currentActor_, k);
   animation_->setComparedSet(p.faceMarkers, k);
+  refreshShapeBars();
 }
 
 void MainWindow::refreshHead() {

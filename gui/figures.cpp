@@ -6,6 +6,7 @@
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
 #include <QApplication>
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -15,6 +16,8 @@
 #include "curve_chart.h"
 #include "curve_model.h"
 #include "head_scene.h"
+#include "shape_chart.h"
+#include "shape_model.h"
 
 namespace markerlab::gui {
 
@@ -29,16 +32,35 @@ std::string fileStem(const std::string& actor) {
   return out.empty() ? "actor" : out;
 }
 
-void writeChart(CurveChart& chart, const fs::path& stem, const QString& title,
-                std::vector<fs::path>& written) {
+void writeChart(QChart* chart, const fs::path& stem, const QString& title,
+                std::vector<fs::path>& written, double heightMm = kFigureHeightMm) {
   const QString base = QString::fromStdString(stem.string());
-  exportChartSvg(chart.chart(), base + ".svg", kFigureWidthMm, kFigureHeightMm, title);
-  exportChartPdf(chart.chart(), base + ".pdf", kFigureWidthMm, kFigureHeightMm, title);
-  exportChartPng(chart.chart(), base + ".png", kFigureWidthMm, kFigureHeightMm, kFigureDpi, title);
+  exportChartSvg(chart, base + ".svg", kFigureWidthMm, heightMm, title);
+  exportChartPdf(chart, base + ".pdf", kFigureWidthMm, heightMm, title);
+  exportChartPng(chart, base + ".png", kFigureWidthMm, heightMm, kFigureDpi, title);
   for (const char* ext : {".svg", ".pdf", ".png"}) written.push_back(stem.string() + ext);
 }
 
+// The best set's per-expression bars, PFA's of the same size beside a set of another
+// selector; false when the best set has no per-shape errors (a plain capture).
+bool writeShapeBars(const ActorAnalysis& a, const fs::path& stem, std::vector<fs::path>& written) {
+  const std::optional<SetKey> best = bestSetOf(a);
+  if (!best) return false;
+  const std::optional<ShapeBars> bars = barsOf(a, best->selector, best->count, best->k);
+  if (!bars) return false;
+  ShapeErrorChart chart;
+  chart.setBars(shapeNamesOf(a), *bars, pfaBarsBeside(a, best->selector, best->count));
+  writeChart(chart.chart(), stem, QString::fromStdString(a.name) + " — best set per expression",
+             written, shapeFigureHeightMm(static_cast<int>(bars->rmse.size())));
+  return true;
+}
+
 }  // namespace
+
+double shapeFigureHeightMm(int shapes) {
+  // Two bars and a 7 pt label per shape need about 3.5 mm; never shorter than the curve's.
+  return std::clamp(18.0 + 3.5 * shapes, kFigureHeightMm, 240.0);
+}
 
 void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnalysis* analysis,
                    const SweepPoint* point, const fs::path& path, int width, int height,
@@ -86,6 +108,9 @@ std::vector<fs::path> figurePaths(const Study& study, const fs::path& folder) {
   for (const Actor& a : study.actors) {
     for (const char* suffix : {".curve.svg", ".curve.pdf", ".curve.png", ".head.png"})
       out.push_back(folder / (fileStem(a.name) + suffix));
+    if (!a.isPlainCapture())  // a plain capture has no blendshapes, so no per-shape error
+      for (const char* suffix : {".shapes.svg", ".shapes.pdf", ".shapes.png"})
+        out.push_back(folder / (fileStem(a.name) + suffix));
   }
   for (const char* name : {"curves.svg", "curves.pdf", "curves.png"}) out.push_back(folder / name);
   return out;
@@ -123,15 +148,16 @@ std::vector<fs::path> writeFigures(const Study& study, const StudyAnalysis& anal
     CurveChart one;
     one.setCurve(curve);
     all.setCurve(curve);
-    writeChart(one, folder / (fileStem(a.name) + ".curve"), QString::fromStdString(a.name),
+    writeChart(one.chart(), folder / (fileStem(a.name) + ".curve"), QString::fromStdString(a.name),
                written);
+    writeShapeBars(a, folder / (fileStem(a.name) + ".shapes"), written);
     const HeadModel head = makeHeadModel(*actor);
     const SweepPoint* best = a.best >= 0 ? &a.sweep[a.best] : nullptr;
     const fs::path headPath = folder / (fileStem(a.name) + ".head.png");
     renderHeadPng(head, actor->layout, &a, best, headPath, 1600, 1200, true);
     written.push_back(headPath);
   }
-  writeChart(all, folder / "curves", QString(), written);
+  writeChart(all.chart(), folder / "curves", QString(), written);
   return written;
 }
 

@@ -22,9 +22,11 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
                    const SweepPoint* point, const std::filesystem::path& path, int width,
                    int height, bool scalarBar, vtkCamera* camera = nullptr);
 
-// What writeFigures writes into `folder`: per actor <actor>.curve.svg, .pdf, .png and
-// <actor>.head.png (the best set), and curves.svg, .pdf, .png with every actor. For the check
-// before a run that nothing would be overwritten.
+// What writeFigures writes into `folder`: per actor <actor>.curve.svg, .pdf, .png (every
+// selector, the random band, the compared layouts), <actor>.head.png (the best set) and, for
+// an actor with blendshapes, <actor>.shapes.svg, .pdf, .png (the best set's per-expression
+// error); and curves.svg, .pdf, .png with every actor. For the check before a run that nothing
+// would be overwritten.
 std::vector<std::filesystem::path> figurePaths(const Study& study,
                                                const std::filesystem::path& folder);
 
@@ -32,6 +34,9 @@ std::vector<std::filesystem::path> figurePaths(const Study& study,
 // Returns the files written.
 std::vector<std::filesystem::path> writeFigures(const Study& study, const StudyAnalysis& analysis,
                                                 const std::filesystem::path& folder);
+
+// The height of the per-expression figure (one column wide) for that many shapes, in mm.
+double shapeFigureHeightMm(int shapes);
 
 // Why figures cannot be rendered here ("" if they can): VTK needs an X display.
 std::string figuresUnavailableReason();

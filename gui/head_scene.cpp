@@ -95,7 +95,8 @@ HeadScene::HeadScene(vtkRenderer* renderer) : renderer_(renderer) {
 }
 
 HeadScene::~HeadScene() {
-  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get()})
+  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get(),
+                      highlightActor_.Get()})
     if (a) renderer_->RemoveActor(a);
   renderer_->RemoveActor2D(scalarBar_);
 }
@@ -107,7 +108,8 @@ Eigen::Vector3d HeadScene::colourOf(double frequency) const {
 }
 
 void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
-  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get()})
+  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get(),
+                      highlightActor_.Get()})
     if (a) renderer_->RemoveActor(a);
   model_ = model;
   layout_ = layout;
@@ -228,6 +230,15 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
   renderer_->AddActor(faceActor_);
   renderer_->AddActor(headActor_);
   renderer_->AddActor(ringActor_);
+  // Markers pointed out from elsewhere (a shape's): orange, outside the set's black cage.
+  highlightGlyphs_ = vtkSmartPointer<vtkPolyData>::New();
+  highlightActor_ = glyphActor(highlightGlyphs_, markerRadius_ * 2.6, false, 10);
+  highlightActor_->GetProperty()->SetRepresentationToWireframe();
+  highlightActor_->GetProperty()->SetColor(0.95, 0.45, 0.0);
+  highlightActor_->GetProperty()->SetLineWidth(2.0);
+  highlightActor_->GetProperty()->LightingOff();
+  renderer_->AddActor(highlightActor_);
+  highlighted_.clear();
   rebuildMarkers();
   setCamera(CameraPreset::Front);
 }
@@ -235,7 +246,11 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
 void HeadScene::rebuildMarkers() {
   auto facePoints = vtkSmartPointer<vtkPoints>::New(),
        headPoints = vtkSmartPointer<vtkPoints>::New(),
-       ringPoints = vtkSmartPointer<vtkPoints>::New();
+       ringPoints = vtkSmartPointer<vtkPoints>::New(),
+       highlightPoints = vtkSmartPointer<vtkPoints>::New();
+  for (int m : highlighted_)
+    if (m >= 0 && m < static_cast<int>(layout_.markers.size()) && model_.placed[m])
+      highlightPoints->InsertNextPoint(&markerPositions_(m, 0));
   auto frequency = vtkSmartPointer<vtkDoubleArray>::New();
   frequency->SetName("frequency");
   auto scale = vtkSmartPointer<vtkDoubleArray>::New();
@@ -259,7 +274,10 @@ void HeadScene::rebuildMarkers() {
   faceGlyphs_->GetPointData()->AddArray(scale);
   headGlyphs_->SetPoints(headPoints);
   ringGlyphs_->SetPoints(ringPoints);
-  for (vtkPolyData* d : {faceGlyphs_.Get(), headGlyphs_.Get(), ringGlyphs_.Get()}) d->Modified();
+  highlightGlyphs_->SetPoints(highlightPoints);
+  for (vtkPolyData* d :
+       {faceGlyphs_.Get(), headGlyphs_.Get(), ringGlyphs_.Get(), highlightGlyphs_.Get()})
+    d->Modified();
 }
 
 void HeadScene::setSelection(const std::vector<double>& frequency,
@@ -270,6 +288,11 @@ void HeadScene::setSelection(const std::vector<double>& frequency,
   frequency_.resize(layout_.markers.size(), 0.0);
   selected_.resize(layout_.markers.size(), 0);
   rebuildMarkers();
+}
+
+void HeadScene::setHighlighted(const std::vector<int>& layoutMarkers) {
+  highlighted_ = layoutMarkers;
+  if (hasModel_) rebuildMarkers();
 }
 
 void HeadScene::clearSelection() {

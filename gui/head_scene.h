@@ -37,6 +37,10 @@ class HeadScene {
   // face-marker indices mapped to the layout's.
   void setSelection(const ActorAnalysis& analysis, const SweepPoint& point);
   void clearSelection();
+  // Layout markers to point out (the markers that see a shape most): a bright orange cage,
+  // larger than the set's, over whatever the selection shows. Empty: none.
+  void setHighlighted(const std::vector<int>& layoutMarkers);
+  const std::vector<int>& highlighted() const { return highlighted_; }
   // Morphed vertex positions (same count as the neutral); marker glyphs on vertices follow.
   void setMeshPoints(const VertexMatrix& vertices);
   void setScalarBarVisible(bool visible);
@@ -63,14 +67,15 @@ class HeadScene {
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> markerPositions_;
   std::vector<double> frequency_;
   std::vector<char> selected_;
+  std::vector<int> highlighted_;
   double markerRadius_ = 2.0;
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero(), front_{0, 0, 1}, up_{0, 1, 0}, left_{1, 0, 0};
   double extent_ = 200.0;
 
   vtkSmartPointer<vtkPolyData> mesh_;
   vtkSmartPointer<vtkActor> meshActor_;
-  vtkSmartPointer<vtkPolyData> faceGlyphs_, headGlyphs_, ringGlyphs_;
-  vtkSmartPointer<vtkActor> faceActor_, headActor_, ringActor_;
+  vtkSmartPointer<vtkPolyData> faceGlyphs_, headGlyphs_, ringGlyphs_, highlightGlyphs_;
+  vtkSmartPointer<vtkActor> faceActor_, headActor_, ringActor_, highlightActor_;
   vtkSmartPointer<vtkLookupTable> colours_;
   vtkSmartPointer<vtkScalarBarActor> scalarBar_;
 };

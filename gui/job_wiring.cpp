@@ -5,6 +5,7 @@
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
+#include <algorithm>
 #include <cmath>
 
 #include "gui/animation_view.h"
@@ -42,6 +43,10 @@ void MainWindow::onStudyLoaded(std::shared_ptr<const LoadedStudy> study) {
   loaded_ = std::move(study);
   results_.clear();
   chart_->clear();
+  // Before any run the error axis already names the study's metric.
+  chart_->setEmptyMetric(!loaded_->study.actors.empty() &&
+                         std::all_of(loaded_->study.actors.begin(), loaded_->study.actors.end(),
+                                     [](const Actor& a) { return a.isPlainCapture(); }));
   log(QString("loaded %1: %2 actors").arg(loaded_->source).arg(loaded_->study.actors.size()));
   statusText_->setText(QString("%1 — Analysis › Run to select markers").arg(loaded_->source));
   if (!loaded_->source.startsWith("built-in")) recent_->add(loaded_->source);

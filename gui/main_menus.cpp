@@ -149,6 +149,10 @@ void MainWindow::buildViewMenu() {
   auto* logAxis = view->addAction("Logarithmic error axis");
   logAxis->setCheckable(true);
   connect(logAxis, &QAction::toggled, chart_, &CurveChart::setLogarithmic);
+  // Each selector's error on frames it never saw (--folds): what a choice is worth on new data.
+  auto* heldOut = view->addAction("Held-out error");
+  heldOut->setCheckable(true);
+  connect(heldOut, &QAction::toggled, chart_, &CurveChart::setHeldOut);
   view->addAction("Reset camera", this, [this] {
     headScene_->resetCamera();
     headView_->requestRender();

@@ -24,6 +24,7 @@
 #include "gui/curve_chart.h"
 #include "gui/head_scene.h"
 #include "gui/recent_files.h"
+#include "gui/shape_chart.h"
 #include "gui/vtk_view.h"
 
 namespace markerlab::gui {
@@ -122,11 +123,11 @@ QDockWidget* MainWindow::buildDocks() {
   });
   dock("Study", tree_, Qt::LeftDockWidgetArea);
   chart_ = new CurveChart;
-  connect(chart_, &CurveChart::pointClicked, this, [this](const QString& actor, int k) {
-    if (actor != currentActor_) selectActor(actor);
-    selectK(k);
-  });
+  connect(chart_, &CurveChart::setClicked, this, &MainWindow::selectSet);
   QDockWidget* curves = dock("Curves", chart_, Qt::RightDockWidgetArea);
+  shapes_ = new ShapeErrorChart;
+  connect(shapes_, &ShapeErrorChart::shapeClicked, this, &MainWindow::showShape);
+  splitDockWidget(curves, dock("Expressions", shapes_, Qt::RightDockWidgetArea), Qt::Vertical);
   animation_ = new AnimationView;
   dock("Animation", animation_, Qt::BottomDockWidgetArea);
   log_ = new QPlainTextEdit;

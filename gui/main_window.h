@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "gui/analysis_job.h"
+#include "gui/curve_chart.h"
 
 class QDockWidget;
 class QLabel;
@@ -25,6 +26,7 @@ class AnimationView;
 class CurveChart;
 class HeadScene;
 class RecentFiles;
+class ShapeErrorChart;
 class VtkView;
 
 class MainWindow : public QMainWindow {
@@ -46,6 +48,12 @@ class MainWindow : public QMainWindow {
   void cancel();
   void selectActor(const QString& actor);
   void selectK(int k);  // of the current actor
+  // Any set on the chart (any selector's, a compared layout): current on the head, the
+  // animation, the chart's ring and the per-expression bars (set_display.cpp).
+  void selectSet(const ChartSet& set);
+  ChartSet currentSet() const { return currentSet_; }
+  // A shape of the bars: its markers ringed on the head, the animation at its strongest frame.
+  void showShape(int shape);
 
   // State, for tests and exports.
   bool busy() const { return runner_->busy(); }
@@ -54,6 +62,7 @@ class MainWindow : public QMainWindow {
   QString currentActor() const { return currentActor_; }
   int currentK() const { return currentK_; }
   CurveChart* chart() const { return chart_; }
+  ShapeErrorChart* shapeChart() const { return shapes_; }
   VtkView* headView() const { return headView_; }
   HeadScene* headScene() const { return headScene_.get(); }
   AnimationView* animation() const { return animation_; }
@@ -126,6 +135,7 @@ class MainWindow : public QMainWindow {
   const Actor* actorNamed(const QString& name) const;
   int actorIndex(const QString& name) const;
   const SweepPoint* currentPoint() const;
+  void refreshShapeBars();  // the current set's bars beside PFA's of its size (set_display.cpp)
 
   JobRunner* runner_;
   std::shared_ptr<const LoadedStudy> loaded_;
@@ -135,6 +145,7 @@ class MainWindow : public QMainWindow {
   enum class Job { None, Loading, Analysing } job_ = Job::None;  // what a failure interrupted
   QString currentActor_;
   int currentK_ = -1;
+  ChartSet currentSet_;  // what the chart, the head and the bars show
   double lastProgress_ = 0.0;
   QString picked_;
 
@@ -144,6 +155,7 @@ class MainWindow : public QMainWindow {
   QSlider* kSlider_;
   QLabel *kLabel_, *markerInfo_, *statusText_;
   CurveChart* chart_;
+  ShapeErrorChart* shapes_;
   AnimationView* animation_;
   QPlainTextEdit* log_;
   QProgressBar* progress_;
