@@ -2,6 +2,7 @@
 // head and the curves, cancel a long run, export. Needs an X display (xvfb-run).
 #include <gtest/gtest.h>
 
+#include <QChartView>
 #include <QCoreApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -19,6 +20,7 @@
 #include <vector>
 #include <limits>
 
+#include "core/animation/shape_focus.h"
 #include "demo/demo_study.h"
 #include "gui/animation_view.h"
 #include "gui/chart_export.h"
@@ -26,6 +28,7 @@
 #include "gui/figures.h"
 #include "gui/head_scene.h"
 #include "gui/main_window.h"
+#include "gui/shape_chart.h"
 #include "gui/vtk_view.h"
 #include "image_compare.h"
 #include "io/layout_io.h"
@@ -124,6 +127,13 @@ std::vector<std::vector<std::string>> parseCsv(const std::string& text) {
 }
 
 }  // namespace
+
+namespace markerlab::gui {
+void PrintTo(const ChartSet& s, std::ostream* os) {
+  *os << s.actor.toStdString() << " " << s.selector.toStdString() << " " << s.count << " k "
+      << s.k;
+}
+}  // namespace markerlab::gui
 
 TEST_F(MainWindowTest, RunningTheAnalysisFillsTheChartWithOneCurvePerActor) {
   ASSERT_EQ(window_->study()->study.actors.size(), 3u);
@@ -507,4 +517,75 @@ TEST_F(MainWindowTest, TheSelectionCsvKeepsANameWithACommaAndQuotesInOneCell) {
   }
   EXPECT_EQ(selected, static_cast<int>(p->faceMarkers.size()));
   QDir(dir).removeRecursively();
+}
+
+// Issue 12: a greedy point clicked on the chart is the current set everywhere, its bars stand
+// beside PFA's of its size, and a shape clicked on the bars points at its markers on the head
+// and at its strongest frame in the animation.
+TEST_F(MainWindowTest, AnySetOnTheChartBecomesCurrentAndItsShapesPointAtMarkersAndAFrame) {
+  AnalysisParameters p;
+  p.pfa.restarts = 5;
+  p.pfa.kMax = 8;
+  p.greedy = true;
+  p.randomDraws = 10;
+  p.screenFrames = 60;
+  p.randomFrames = 30;
+  QSignalSpy done(window_.get(), &MainWindow::analysisFinished);
+  window_->runAnalysis(p);
+  ASSERT_TRUE(waitFor(done, 120000));
+  const QString actor = window_->currentActor();
+  auto r = window_->result(actor);
+  ASSERT_TRUE(r && r->selection("greedy") && !r->selection("greedy")->empty());
+  EXPECT_EQ(window_->chart()->bandPointCount(actor), static_cast<int>(r->randomBand.size()));
+  // A click on the chart makes the set under the pointer current, whichever selector's.
+  const SelectedSet& last = r->selection("greedy")->back();
+  const QPoint at = window_->chart()->viewPositionOf(
+      {actor, "greedy", static_cast<int>(last.faceMarkers.size()), 0});
+  ASSERT_GE(at.x(), 0);
+  const ChartSet under = window_->chart()->setAt(at);
+  ASSERT_TRUE(under.valid());
+  QTest::mouseClick(window_->chart()->view()->viewport(), Qt::LeftButton, Qt::NoModifier, at);
+  EXPECT_EQ(window_->currentSet(), under);
+  EXPECT_EQ(window_->chart()->selected(), under);
+
+  // A greedy set of a size PFA also has, so that the bars have a second set.
+  const SelectedSet* greedy = nullptr;
+  const SweepPoint* same = nullptr;
+  for (const SelectedSet& s : *r->selection("greedy"))
+    for (const SweepPoint& sp : r->sweep)
+      if (!greedy && sp.faceMarkers.size() == s.faceMarkers.size()) greedy = &s, same = &sp;
+  ASSERT_NE(greedy, nullptr) << "no greedy set with as many markers as a PFA set";
+  const ChartSet set{actor, "greedy", static_cast<int>(greedy->faceMarkers.size()), 0};
+  window_->selectSet(set);
+  EXPECT_EQ(window_->currentSet(), set);
+  EXPECT_EQ(window_->chart()->selected(), set);
+
+  ShapeErrorChart* bars = window_->shapeChart();
+  ASSERT_EQ(bars->setCount(), 2);
+  EXPECT_EQ(bars->setLabel(0), QString("greedy, %1 markers").arg(set.count));
+  EXPECT_TRUE(bars->setLabel(1).startsWith(QString("PFA, %1 markers").arg(set.count)));
+  ASSERT_EQ(greedy->shapeRmse.size(), r->basis->shapeNames.size());
+  for (std::size_t s = 0; s < greedy->shapeRmse.size(); ++s)
+    EXPECT_EQ(bars->value(0, static_cast<int>(s)), greedy->shapeRmse[s]);
+
+  // The worst shape of the set, clicked on its row.
+  const int shape = bars->rowOrder().front();
+  QTest::mouseClick(bars->view()->viewport(), Qt::LeftButton, Qt::NoModifier,
+                    bars->viewPositionOfRow(shape));
+  EXPECT_EQ(bars->highlightedShape(), shape);
+  std::vector<int> expected;
+  for (int m : markersSeeingShape(*r->basis, shape, 6, 0.5))
+    expected.push_back(r->faceMarkerLayoutIndex[m]);
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(window_->headScene()->highlighted(), expected);
+  const int frame = strongestFrame(r->referenceWeights.front(), shape);
+  ASSERT_GE(frame, 0);
+  EXPECT_EQ(window_->animation()->frame(), frame);
+  EXPECT_GT(r->referenceWeights.front()(frame, shape), 0.5);  // the shape is really held there
+
+  // Back to a PFA point: the k slider's set again, bars of that set alone.
+  window_->selectK(same->k);
+  EXPECT_EQ(window_->currentSet().selector, "pfa");
+  EXPECT_EQ(bars->setCount(), 1);
+  EXPECT_TRUE(window_->headScene()->highlighted().empty());
 }
