@@ -80,6 +80,11 @@ CurveChart::CurveChart(QWidget* parent) : QWidget(parent) {
   chart_->setMargins(QMargins(4, 4, 4, 4));
   chart_->legend()->setAlignment(Qt::AlignTop);
   chart_->legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);
+  // Actors, selectors, the band and the best ring share one row in a journal column: a
+  // smaller font, or Qt elides every entry to "...".
+  QFont legendFont = chart_->legend()->font();
+  legendFont.setPointSizeF(legendFont.pointSizeF() * 0.85);
+  chart_->legend()->setFont(legendFont);
 
   auto* x = new QValueAxis;
   x->setLabelFormat(QStringLiteral("%d"));
@@ -106,6 +111,17 @@ CurveChart::CurveChart(QWidget* parent) : QWidget(parent) {
       axis->setVisible(false);
     }
   }
+
+  // The band's legend entry: a shaded square. An area series' own entry is elided by Qt
+  // Charts to "random b..." in a journal column however short its name.
+  bandKey_ = new QScatterSeries;
+  bandKey_->setName(QStringLiteral("random band, 10-90 %"));
+  bandKey_->setMarkerShape(QScatterSeries::MarkerShapeRectangle);
+  bandKey_->setMarkerSize(11.0);
+  bandKey_->setColor(QColor(0, 0, 0, 45));
+  bandKey_->setBorderColor(QColor(0, 0, 0, 90));
+  chart_->addSeries(bandKey_);
+  attachBoth(bandKey_, y_[0][0]);
 
   selectionRing_ = makeRing(kSelectionRingSize, QPen(kKeyGrey, 1.5, Qt::DashLine));
   selectionRing_->setName(QStringLiteral("Selected"));
@@ -217,7 +233,7 @@ CurveChart::Shown CurveChart::makeShown(std::size_t slot) {
   QColor edge = colour;
   edge.setAlphaF(0.35);
   s.band->setPen(QPen(edge, 0.8));
-  s.band->setName(QStringLiteral("random layouts, 10-90 %"));
+  s.band->setName(QStringLiteral("random band"));
   chart_->addSeries(s.band);
   s.median = new QLineSeries;
   s.median->setPen(QPen(colour.lighter(115), 1.2, Qt::DotLine));
@@ -536,10 +552,12 @@ void CurveChart::refresh() {
     // in the band's hover text and the guide.
     showInLegend(chart_, shown.ring, !bestInLegend && !best.isEmpty());
     bestInLegend = bestInLegend || !best.isEmpty();
-    showInLegend(chart_, shown.band, !bandInLegend && !upper.isEmpty());
+    showInLegend(chart_, shown.band, false);  // bandKey_ stands for every actor's band
     bandInLegend = bandInLegend || !upper.isEmpty();
     showInLegend(chart_, shown.median, false);
   }
+  place(bandKey_, {}, y_[0][log_ ? 1 : 0]);
+  showInLegend(chart_, bandKey_, bandInLegend);
   for (const auto& [key, series] : selectorKeys_) {
     attachBoth(series, y_[0][log_ ? 1 : 0]);
     // A selector key only while it explains something, and not for PFA alone on the chart.

@@ -145,6 +145,7 @@ class CurveChart : public QWidget {
   QAbstractAxis* y_[2][2] = {{nullptr, nullptr}, {nullptr, nullptr}};
   QChartView* view_ = nullptr;
   QScatterSeries* selectionRing_ = nullptr;
+  QScatterSeries* bandKey_ = nullptr;  // the legend entry of every actor's band
   std::vector<std::pair<QString, QScatterSeries*>> selectorKeys_;  // legend: shape per selector
   std::vector<ActorCurve> curves_;
   std::vector<Shown> shown_;

@@ -65,6 +65,17 @@ double shapeFigureHeightMm(int shapes) {
 void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnalysis* analysis,
                    const SweepPoint* point, const fs::path& path, int width, int height,
                    bool scalarBar, vtkCamera* camera) {
+  renderHeadPng(
+      model, layout,
+      [&](HeadScene& scene) {
+        if (analysis && point) scene.setSelection(*analysis, *point);
+      },
+      path, width, height, scalarBar, camera);
+}
+
+void renderHeadPng(const HeadModel& model, const Layout& layout,
+                   const std::function<void(HeadScene&)>& configure, const fs::path& path,
+                   int width, int height, bool scalarBar, vtkCamera* camera) {
   // A scene of its own: the window on screen is never resized or disturbed.
   auto window = vtkSmartPointer<vtkRenderWindow>::New();
   window->SetOffScreenRendering(1);
@@ -75,7 +86,7 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
   window->AddRenderer(renderer);
   HeadScene scene(renderer);
   scene.setModel(model, layout);
-  if (analysis && point) scene.setSelection(*analysis, *point);
+  if (configure) configure(scene);
   scene.setScalarBarVisible(scalarBar);
   scene.setScalarBarFontSize(std::max(12, height / 45));
   if (camera) renderer->GetActiveCamera()->DeepCopy(camera);

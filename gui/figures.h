@@ -3,6 +3,7 @@
 // selection glyphs, as `markerlab-cli analyze --figures` writes them and as the GUI exports
 // the head. Needs a QApplication (the chart) and an X display (VTK's OpenGL, offscreen).
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@ class vtkCamera;
 
 namespace markerlab::gui {
 
+class HeadScene;
+
 // Renders the head offscreen at width x height, larger than any window if asked, with the
 // frequencies and the stable set of `point` (nullptr: the bare head) and writes a PNG through
 // a temporary file renamed into place. The camera is copied when given, else the front view.
@@ -21,6 +24,12 @@ namespace markerlab::gui {
 void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnalysis* analysis,
                    const SweepPoint* point, const std::filesystem::path& path, int width,
                    int height, bool scalarBar, vtkCamera* camera = nullptr);
+// The same with the scene set up by `configure` (a selection, highlighted markers, a camera
+// preset), called after the model is set and before the picture is taken.
+void renderHeadPng(const HeadModel& model, const Layout& layout,
+                   const std::function<void(HeadScene&)>& configure,
+                   const std::filesystem::path& path, int width, int height, bool scalarBar,
+                   vtkCamera* camera = nullptr);
 
 // What writeFigures writes into `folder`: per actor <actor>.curve.svg, .pdf, .png (every
 // selector, the random band, the compared layouts), <actor>.head.png (the best set) and, for

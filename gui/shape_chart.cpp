@@ -40,8 +40,14 @@ ShapeErrorChart::ShapeErrorChart(QWidget* parent) : QWidget(parent) {
   series_ = new QHorizontalBarSeries;
   chart_->addSeries(series_);
   shapesAxis_ = new QBarCategoryAxis;
+  QFont names = shapesAxis_->labelsFont();
+  names.setPointSizeF(std::max(6.0, names.pointSizeF() * 0.85));
+  shapesAxis_->setLabelsFont(names);
+  shapesAxis_->setTruncateLabels(false);  // a shape's name is what the row is for
   valueAxis_ = new QValueAxis;
-  valueAxis_->setTitleText(QStringLiteral("RMSE of the shape's weight against all markers"));
+  // The weight of a shape is 0..1 (a full expression is 1): its RMSE has no unit. Against the
+  // weights with every face marker, which is what "error" means everywhere in the tool.
+  valueAxis_->setTitleText(QStringLiteral("Weight RMSE vs. all markers"));
   valueAxis_->setLabelFormat(QStringLiteral("%g"));
   valueAxis_->setTickType(QValueAxis::TicksDynamic);
   valueAxis_->setTickAnchor(0.0);
@@ -129,8 +135,9 @@ void ShapeErrorChart::rebuild() {
     }
   }
   shapesAxis_->setCategories(categories);
-  shapesAxis_->setTitleText(sets_.empty() ? QStringLiteral("no per-expression error")
-                                          : QStringLiteral("Expression (blendshape)"));
+  // No title when there are names: they say what the rows are, and a title would take the
+  // width the names need (Qt elides a label that does not fit to "...").
+  shapesAxis_->setTitleText(sets_.empty() ? QStringLiteral("no per-expression error") : QString());
   const NiceRange r = niceRangeFromZero(largest);
   valueAxis_->setRange(0.0, r.max);
   valueAxis_->setTickInterval(r.step);

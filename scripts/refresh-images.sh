@@ -17,16 +17,21 @@ cmake --build "$build" --target markerlab_gui_tests
 images="$build/tests/gui/images"
 rm -rf "$images"
 # The tests that draw the pictures; a baseline mismatch is expected when refreshing baselines.
-filter='MainWindowTest.HeadViewShowsFrequencyColoursAtTheMarkersAndPicksThem:MainWindowTest.ExportsReadBack:MainWindowTest.HeadAndChartMatchTheirBaselines'
+filter='MainWindowTest.HeadViewShowsFrequencyColoursAtTheMarkersAndPicksThem:MainWindowTest.ExportsReadBack:Baselines.*'
 MARKERLAB_NO_DIALOGS=1 xvfb-run -a -s "-screen 0 1920x1200x24" \
   "$build/tests/gui/markerlab_gui_tests" --gtest_filter="$filter" || [[ $baselines == 1 ]]
 cp "$images/main_window.png" docs/images/main-window-demo.png
 cp "$images/head_export.png" docs/images/head-export-demo.png
-echo "updated docs/images/main-window-demo.png and docs/images/head-export-demo.png"
+cp "$images/baselines/chart_band.png" docs/images/chart-band-demo.png
+cp "$images/baselines/shape_bars.png" docs/images/shape-bars-demo.png
+echo "updated docs/images: main-window, head-export, chart-band and shape-bars"
 if [[ $baselines == 1 ]]; then
-  for name in head_front chart; do
-    cp "$images/baselines/$name.png" "tests/gui/baselines/$name.png"
+  for image in "$images"/baselines/*.png; do
+    name="$(basename "$image")"
+    # Difference images and the tolerance check's deliberately changed head are no baselines.
+    [[ "$name" == *.diff.png || "$name" == head_front_unselected.png ]] && continue
+    cp "$image" "tests/gui/baselines/$name"
   done
-  echo "updated tests/gui/baselines/head_front.png and chart.png"
+  echo "updated tests/gui/baselines"
 fi
 git status --short docs/images tests/gui/baselines

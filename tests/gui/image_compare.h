@@ -3,7 +3,10 @@
 // (a colour map, a camera, glyph sizes, a chart's layout) fails with figures a person can
 // judge, and the new image is written to the build folder beside a difference image so that
 // they can look at it and, if it is right, copy it over the baseline
-// (scripts/refresh-images.sh --baselines does that for all of them).
+// (scripts/refresh-images.sh --baselines does that for all of them). A missing baseline fails
+// too, with the new image written for review: a test never passes on a picture nobody saw.
+// The tolerances allow for Mesa llvmpipe and font rasterisation, which differ by a few grey
+// levels along edges between machines; a changed colour map, camera or layout moves far more.
 #include <QDir>
 #include <QImage>
 #include <QString>
@@ -79,3 +82,10 @@ inline QString compareWithBaseline(const QImage& image, const QString& name,
 }
 
 }  // namespace markerlab::test
+
+// One line per baseline test: EXPECT_MATCHES_BASELINE(image, "head_front").
+#define EXPECT_MATCHES_BASELINE(image, name)                                         \
+  do {                                                                               \
+    const QString markerlabBaselineFault = markerlab::test::compareWithBaseline(image, name); \
+    EXPECT_TRUE(markerlabBaselineFault.isEmpty()) << markerlabBaselineFault.toStdString();   \
+  } while (false)

@@ -258,7 +258,7 @@ TEST_F(CurveChartTest, EverySelectorTheBandAndTheComparedLayoutsAreDrawn) {
   EXPECT_TRUE(labelled);
   EXPECT_EQ(legendNames(c),
             (QStringList{"Ada", "Best set", "PFA", "compared layout", "consensus", "greedy",
-                         "random layouts, 10-90 %"}));
+                         "random band, 10-90 %"}));
 
   // Against k only PFA has a place.
   c.setXAxis(CurveChart::XAxis::K);

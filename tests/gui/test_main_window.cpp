@@ -405,37 +405,6 @@ TEST_F(MainWindowTest, TheAnimationSolvesWithTheRunsSolver) {
               compared, outside, largestDifference);
 }
 
-// Rendering drift is caught against committed pictures: the head of the demo's first actor
-// from the front with its best set, and the chart of all actors.
-TEST_F(MainWindowTest, HeadAndChartMatchTheirBaselines) {
-  AnalysisParameters p;
-  p.pfa.restarts = 20;
-  p.pfa.seed = 1;
-  QSignalSpy done(window_.get(), &MainWindow::analysisFinished);
-  window_->runAnalysis(p);
-  ASSERT_TRUE(waitFor(done, 120000));
-  const QString dir = tempDir("baselines");
-  const int index = 0;
-  const Actor& actor = window_->study()->study.actors[index];
-  auto r = window_->result(QString::fromStdString(actor.name));
-  ASSERT_TRUE(r);
-  renderHeadPng(window_->study()->heads[index], actor.layout, r.get(), &r->sweep[r->best],
-                (dir + "/head.png").toStdString(), 640, 480, true);
-  const QString head =
-      markerlab::test::compareWithBaseline(QImage(dir + "/head.png"), "head_front");
-  EXPECT_TRUE(head.isEmpty()) << head.toStdString();
-  // The tolerance tells a changed picture: the same head without its selection differs.
-  renderHeadPng(window_->study()->heads[index], actor.layout, r.get(), nullptr,
-                (dir + "/bare.png").toStdString(), 640, 480, true);
-  const QString bare = markerlab::test::compareWithBaseline(QImage(dir + "/bare.png"), "head_front",
-                                                            "head_front_unselected");
-  EXPECT_TRUE(bare.contains("differs from its baseline")) << bare.toStdString();
-  exportChartPng(window_->chart()->chart(), dir + "/chart.png", kFigureWidthMm, kFigureHeightMm,
-                 150);
-  const QString chart = markerlab::test::compareWithBaseline(QImage(dir + "/chart.png"), "chart");
-  EXPECT_TRUE(chart.isEmpty()) << chart.toStdString();
-}
-
 TEST(ImageCompare, MeasuresTheDifferenceOfEveryChannel) {
   QImage a(10, 10, QImage::Format_RGB32);
   a.fill(qRgb(100, 100, 100));
