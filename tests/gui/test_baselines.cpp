@@ -28,6 +28,7 @@
 #include "gui/shape_model.h"
 #include "gui/vtk_view.h"
 #include "image_compare.h"
+#include "small_selectors.h"
 #include "temp_folder.h"
 
 extern bool markerlabHaveDisplay;
@@ -55,14 +56,8 @@ const Pictured& pictured() {
       out->heads.push_back(makeHeadModel(a));
       out->pfa.push_back(analyzeActor(a, poster));
     }
-    AnalysisParameters all = poster;
-    all.pfa.restarts = 5;
-    all.pfa.kMax = 12;
-    all.greedy = true;
-    all.randomDraws = 20;
-    all.folds = 2;
-    all.screenFrames = 60;
-    all.randomFrames = 30;
+    AnalysisParameters all = markerlab::test::smallSelectorParameters(12, 20);
+    all.pfa.seed = 1;
     out->ada = analyzeActor(out->study.actors.front(), all);
     return out;
   }();

@@ -32,6 +32,7 @@
 #include "gui/chart_export.h"
 #include "gui/curve_chart.h"
 #include "gui/curve_model.h"
+#include "small_selectors.h"
 #include "temp_folder.h"
 
 using namespace markerlab;
@@ -489,15 +490,8 @@ TEST_F(CurveChartTest, ClickingAnyPointMakesThatSetCurrentWhereCurvesOverlap) {
 
 TEST_F(CurveChartTest, CurvesFromARealAnalysisWithEverySelector) {
   const Study study = makeDemoStudy();
-  AnalysisParameters p;
-  p.pfa.restarts = 5;
-  p.pfa.kMax = 6;
-  p.greedy = true;
-  p.randomDraws = 10;
-  p.folds = 2;
-  p.screenFrames = 60;
-  p.randomFrames = 30;
-  const ActorAnalysis a = analyzeActor(study.actors.front(), p);
+  const ActorAnalysis a =
+      analyzeActor(study.actors.front(), markerlab::test::smallSelectorParameters(6));
   const ActorCurve curve = curveFromAnalysis(a);
   ASSERT_NE(curve.selector(kPfa), nullptr);
   ASSERT_NE(curve.selector("greedy"), nullptr);

@@ -35,6 +35,7 @@
 #include "io/results_io.h"
 #include "io/study_io.h"
 #include "plain_weight_solve.h"
+#include "small_selectors.h"
 #include "temp_folder.h"
 
 extern bool markerlabHaveDisplay;
@@ -492,13 +493,7 @@ TEST_F(MainWindowTest, TheSelectionCsvKeepsANameWithACommaAndQuotesInOneCell) {
 // beside PFA's of its size, and a shape clicked on the bars points at its markers on the head
 // and at its strongest frame in the animation.
 TEST_F(MainWindowTest, AnySetOnTheChartBecomesCurrentAndItsShapesPointAtMarkersAndAFrame) {
-  AnalysisParameters p;
-  p.pfa.restarts = 5;
-  p.pfa.kMax = 8;
-  p.greedy = true;
-  p.randomDraws = 10;
-  p.screenFrames = 60;
-  p.randomFrames = 30;
+  const AnalysisParameters p = markerlab::test::smallSelectorParameters(8);
   QSignalSpy done(window_.get(), &MainWindow::analysisFinished);
   window_->runAnalysis(p);
   ASSERT_TRUE(waitFor(done, 120000));
