@@ -239,7 +239,8 @@ TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
   const fs::path out = dir_ / "figures";
   const CliRun r = run("demo --out " + out.string() + " --restarts 5 --quiet --figures");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("wrote 15 figures"), std::string::npos) << r.output;
+  // Per actor the curve (3 formats), the head and the per-expression bars (3); all actors' curves.
+  EXPECT_NE(r.output.find("wrote 24 figures"), std::string::npos) << r.output;
   for (const std::string actor : {"Ada", "Ben", "Cleo"}) {
     SCOPED_TRACE(actor);
     const std::string svg = slurp(out / (actor + ".curve.svg"));
@@ -250,6 +251,15 @@ TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
     // 85 x 65 mm at 300 dpi.
     EXPECT_EQ(pngSize(out / (actor + ".curve.png")), std::make_pair(1004, 768));
     EXPECT_EQ(pngSize(out / (actor + ".head.png")), std::make_pair(1600, 1200));
+    // Every selector and the random band on the curve, by the names the legend gives them.
+    for (const char* entry : {"PFA", "greedy", "random band, 10-90 %", "Best set"})
+      EXPECT_NE(svg.find(entry), std::string::npos) << entry;
+    // The best set's per-expression bars: the shapes by name, the axis saying what is measured.
+    const std::string shapes = slurp(out / (actor + ".shapes.svg"));
+    EXPECT_NE(shapes.find("jawOpen"), std::string::npos);
+    EXPECT_NE(shapes.find("Weight RMSE vs. all markers"), std::string::npos);
+    EXPECT_EQ(slurp(out / (actor + ".shapes.pdf")).rfind("%PDF-", 0), 0u);
+    EXPECT_EQ(pngSize(out / (actor + ".shapes.png")).first, 1004);  // one column, 300 dpi
   }
   const std::string all = slurp(out / "curves.svg");
   for (const char* actor : {"Ada", "Ben", "Cleo"}) EXPECT_NE(all.find(actor), std::string::npos);
