@@ -68,9 +68,11 @@ Options of analyze and demo:
   --best-threshold X  with --best-rule threshold: the largest acceptable error
   --knee-weight X     with knee: weight of the error against the marker count (default 1)
   --absolute-rows     cluster |eigenvector rows| (the sign-invariant PFA variant)
-  --figures           also write, per actor, the error chart (DIR/ACTOR.curve.svg, .pdf,
-                      .png: 85 x 65 mm, 300 dpi) and the head with the best set
-                      (DIR/ACTOR.head.png), and DIR/curves.svg/.pdf/.png with every actor.
+  --figures           also write, per actor, the error chart with every selector and the
+                      random band (DIR/ACTOR.curve.svg, .pdf, .png: 85 x 65 mm, 300 dpi),
+                      the head with PFA's best set (DIR/ACTOR.head.png), the best set's
+                      error per expression (DIR/ACTOR.shapes.svg, .pdf, .png), and
+                      DIR/curves.svg/.pdf/.png with every actor.
                       Needs an X display for the head (xvfb-run -a on a server)
   --force             overwrite an existing DIR/results.json (and figures)
   --quiet             no progress output
