@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "gui/curve_model.h"
 #include "gui/figures.h"
 #include "gui/main_window.h"
 #include "gui/vtk_view.h"
@@ -31,13 +32,17 @@ void saveText(const QString& path, const QByteArray& text) {
 void MainWindow::exportSelectionLayout(const QString& path) const {
   const Actor* actor = actorNamed(currentActor_);
   auto r = result(currentActor_);
-  const SweepPoint* p = currentPoint();
-  if (!actor || !r || !p)
+  // The current set, whichever selector chose it (a PFA point, a greedy one, a layout).
+  const std::optional<ResolvedSet> set =
+      r && currentSet_.valid()
+          ? resolveSet(*r, currentSet_.selector, currentSet_.count, currentSet_.k)
+          : std::nullopt;
+  if (!actor || !r || !set)
     throw std::runtime_error("no selection to export: run the analysis first");
   // The chosen face markers plus every head marker: ready for the next capture session.
   Layout out;
   std::vector<char> keep(actor->layout.markers.size(), 0);
-  for (int m : p->faceMarkers) keep[r->faceMarkerLayoutIndex[m]] = 1;
+  for (int m : set->faceMarkers) keep[r->faceMarkerLayoutIndex[m]] = 1;
   for (std::size_t m = 0; m < actor->layout.markers.size(); ++m)
     if (keep[m] || actor->layout.markers[m].role == MarkerRole::Head)
       out.markers.push_back(actor->layout.markers[m]);
@@ -51,7 +56,10 @@ void MainWindow::exportSelectionCsv(const QString& path) const {
   auto r = result(currentActor_);
   const SweepPoint* p = currentPoint();
   if (!actor || !r || !p)
-    throw std::runtime_error("no selection to export: run the analysis first");
+    throw std::runtime_error(
+        currentSet_.valid() ? "the selection CSV holds PFA's restart frequencies: choose a PFA "
+                              "point (the layout JSON exports any set)"
+                            : "no selection to export: run the analysis first");
   std::string csv = csvRow({"actor", "k", "marker", "mirror", "frequency", "selected"});
   const std::string actorName = currentActor_.toStdString();
   const std::string k = std::to_string(currentK_);

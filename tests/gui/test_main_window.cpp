@@ -523,6 +523,16 @@ TEST_F(MainWindowTest, AnySetOnTheChartBecomesCurrentAndItsShapesPointAtMarkersA
   window_->selectSet(set);
   EXPECT_EQ(window_->currentSet(), set);
   EXPECT_EQ(window_->chart()->selected(), set);
+  // The layout export takes the current set, whichever selector chose it.
+  const QString file = tempDir("export") + "/greedy.layout.json";
+  window_->exportSelectionLayout(file);
+  const Layout exported = readLayout(file.toStdString());
+  ASSERT_EQ(exported.faceMarkers().size(), greedy->faceMarkers.size());
+  for (int m : greedy->faceMarkers) {
+    bool found = false;
+    for (const LayoutMarker& lm : exported.markers) found = found || lm.name == r->faceMarkerNames[m];
+    EXPECT_TRUE(found) << r->faceMarkerNames[m];
+  }
 
   ShapeErrorChart* bars = window_->shapeChart();
   ASSERT_EQ(bars->setCount(), 2);
