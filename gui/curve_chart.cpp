@@ -112,10 +112,11 @@ CurveChart::CurveChart(QWidget* parent) : QWidget(parent) {
     }
   }
 
-  // The band's legend entry: a shaded square. An area series' own entry is elided by Qt
-  // Charts to "random b..." in a journal column however short its name.
+  // The band's legend entry: a shaded square, named short. Qt Charts gives every legend entry
+  // the same width and elides what does not fit ("random ban..." with three actors in a
+  // journal column); the hover text and the guide say it is the 10th to 90th percentile.
   bandKey_ = new QScatterSeries;
-  bandKey_->setName(QStringLiteral("random band, 10-90 %"));
+  bandKey_->setName(QStringLiteral("random"));
   bandKey_->setMarkerShape(QScatterSeries::MarkerShapeRectangle);
   bandKey_->setMarkerSize(11.0);
   bandKey_->setColor(QColor(0, 0, 0, 45));

@@ -252,7 +252,7 @@ TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
     EXPECT_EQ(pngSize(out / (actor + ".curve.png")), std::make_pair(1004, 768));
     EXPECT_EQ(pngSize(out / (actor + ".head.png")), std::make_pair(1600, 1200));
     // Every selector and the random band on the curve, by the names the legend gives them.
-    for (const char* entry : {"PFA", "greedy", "random band, 10-90 %", "Best set"})
+    for (const char* entry : {"PFA", "greedy", "random", "Best set"})
       EXPECT_NE(svg.find(entry), std::string::npos) << entry;
     // The best set's per-expression bars: the shapes by name, the axis saying what is measured.
     const std::string shapes = slurp(out / (actor + ".shapes.svg"));

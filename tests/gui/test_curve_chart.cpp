@@ -259,7 +259,7 @@ TEST_F(CurveChartTest, EverySelectorTheBandAndTheComparedLayoutsAreDrawn) {
   EXPECT_TRUE(labelled);
   EXPECT_EQ(legendNames(c),
             (QStringList{"Ada", "Best set", "PFA", "compared layout", "consensus", "greedy",
-                         "random band, 10-90 %"}));
+                         "random"}));
 
   // Against k only PFA has a place.
   c.setXAxis(CurveChart::XAxis::K);
