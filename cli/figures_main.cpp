@@ -26,9 +26,10 @@ const char* kUsage = R"(markerlab-figures )" MARKERLAB_VERSION R"( - the figures
 Usage:
   markerlab-figures RESULTS.json|DIR [--force] [--quiet]
 
-Writes beside results.json, per actor, the error chart (ACTOR.curve.svg, .pdf, .png: 85 x 65
-mm, 300 dpi) and the head with the best set (ACTOR.head.png), and curves.svg/.pdf/.png with
-every actor. Reads the study results.json names (its scans and layouts). Needs an X display
+Writes beside results.json, per actor, the error chart with every selector and the random
+band (ACTOR.curve.svg, .pdf, .png: 85 x 65 mm, 300 dpi), the head with PFA's best set
+(ACTOR.head.png), the best set's error per expression (ACTOR.shapes.svg, .pdf, .png; not for
+a plain capture), and curves.svg/.pdf/.png with every actor. Reads the study results.json names (its scans and layouts). Needs an X display
 (xvfb-run -a on a server). Keeps existing figures unless --force.
 markerlab-cli analyze/demo/merge --figures run this program.
 )";

@@ -6,6 +6,7 @@
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
 #include <QApplication>
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -16,6 +17,8 @@
 #include "curve_chart.h"
 #include "curve_model.h"
 #include "head_scene.h"
+#include "shape_chart.h"
+#include "shape_model.h"
 
 namespace markerlab::gui {
 
@@ -23,20 +26,50 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void writeChart(CurveChart& chart, const fs::path& stem, const QString& title,
-                std::vector<fs::path>& written) {
+void writeChart(QChart* chart, const fs::path& stem, const QString& title,
+                std::vector<fs::path>& written, double heightMm = kFigureHeightMm) {
   const QString base = QString::fromStdString(stem.string());
-  exportChartSvg(chart.chart(), base + ".svg", kFigureWidthMm, kFigureHeightMm, title);
-  exportChartPdf(chart.chart(), base + ".pdf", kFigureWidthMm, kFigureHeightMm, title);
-  exportChartPng(chart.chart(), base + ".png", kFigureWidthMm, kFigureHeightMm, kFigureDpi, title);
+  exportChartSvg(chart, base + ".svg", kFigureWidthMm, heightMm, title);
+  exportChartPdf(chart, base + ".pdf", kFigureWidthMm, heightMm, title);
+  exportChartPng(chart, base + ".png", kFigureWidthMm, heightMm, kFigureDpi, title);
   for (const char* ext : {".svg", ".pdf", ".png"}) written.push_back(stem.string() + ext);
+}
+
+// The best set's per-expression bars, PFA's of the same size beside a set of another
+// selector; false when the best set has no per-shape errors (a plain capture).
+bool writeShapeBars(const ActorAnalysis& a, const fs::path& stem, std::vector<fs::path>& written) {
+  const std::optional<SetKey> best = bestSetOf(a);
+  if (!best) return false;
+  const std::optional<ShapeBars> bars = barsOf(a, best->selector, best->count, best->k);
+  if (!bars) return false;
+  ShapeErrorChart chart;
+  chart.setBars(shapeNamesOf(a), *bars, pfaBarsBeside(a, best->selector, best->count));
+  writeChart(chart.chart(), stem, QString::fromStdString(a.name) + " — best set per expression",
+             written, shapeFigureHeightMm(static_cast<int>(bars->rmse.size())));
+  return true;
 }
 
 }  // namespace
 
+double shapeFigureHeightMm(int shapes) {
+  // Two bars and a 7 pt label per shape need about 3.5 mm; never shorter than the curve's.
+  return std::clamp(18.0 + 3.5 * shapes, kFigureHeightMm, 240.0);
+}
+
 void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnalysis* analysis,
                    const SweepPoint* point, const fs::path& path, int width, int height,
                    bool scalarBar, vtkCamera* camera) {
+  renderHeadPng(
+      model, layout,
+      [&](HeadScene& scene) {
+        if (analysis && point) scene.setSelection(*analysis, *point);
+      },
+      path, width, height, scalarBar, camera);
+}
+
+void renderHeadPng(const HeadModel& model, const Layout& layout,
+                   const std::function<void(HeadScene&)>& configure, const fs::path& path,
+                   int width, int height, bool scalarBar, vtkCamera* camera) {
   // A scene of its own: the window on screen is never resized or disturbed.
   auto window = vtkSmartPointer<vtkRenderWindow>::New();
   window->SetOffScreenRendering(1);
@@ -47,7 +80,7 @@ void renderHeadPng(const HeadModel& model, const Layout& layout, const ActorAnal
   window->AddRenderer(renderer);
   HeadScene scene(renderer);
   scene.setModel(model, layout);
-  if (analysis && point) scene.setSelection(*analysis, *point);
+  if (configure) configure(scene);
   scene.setScalarBarVisible(scalarBar);
   scene.setScalarBarFontSize(std::max(12, height / 45));
   if (camera) renderer->GetActiveCamera()->DeepCopy(camera);
@@ -99,15 +132,16 @@ std::vector<fs::path> writeFigures(const Study& study, const StudyAnalysis& anal
     CurveChart one;
     one.setCurve(curve);
     all.setCurve(curve);
-    writeChart(one, folder / (figureStem(a.name) + ".curve"), QString::fromStdString(a.name),
+    writeChart(one.chart(), folder / (figureStem(a.name) + ".curve"), QString::fromStdString(a.name),
                written);
+    writeShapeBars(a, folder / (figureStem(a.name) + ".shapes"), written);
     const HeadModel head = makeHeadModel(*actor);
     const SweepPoint* best = a.best >= 0 ? &a.sweep[a.best] : nullptr;
     const fs::path headPath = folder / (figureStem(a.name) + ".head.png");
     renderHeadPng(head, actor->layout, &a, best, headPath, 1600, 1200, true);
     written.push_back(headPath);
   }
-  writeChart(all, folder / "curves", QString(), written);
+  writeChart(all.chart(), folder / "curves", QString(), written);
   return written;
 }
 

@@ -127,13 +127,15 @@ HeadScene::~HeadScene() {
 }
 
 void HeadScene::removeActors() {
-  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get()})
+  for (vtkActor* a : {meshActor_.Get(), faceActor_.Get(), headActor_.Get(), ringActor_.Get(),
+                      highlightActor_.Get()})
     if (a) renderer_->RemoveActor(a);
 }
 
 void HeadScene::clearModel() {
   removeActors();
-  meshActor_ = faceActor_ = headActor_ = ringActor_ = nullptr;
+  meshActor_ = faceActor_ = headActor_ = ringActor_ = highlightActor_ = nullptr;
+  highlighted_.clear();
   mesh_ = nullptr;
   meshMapper_ = nullptr;
   hasModel_ = false;
@@ -284,6 +286,15 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
   renderer_->AddActor(headActor_);
   renderer_->AddActor(ringActor_);
   faceActor_->GetProperty()->SetColor(1.0, 1.0, 1.0);
+  // Markers pointed out from elsewhere (a shape's): orange, outside the set's black cage.
+  highlightGlyphs_ = vtkSmartPointer<vtkPolyData>::New();
+  highlightActor_ = glyphActor(highlightGlyphs_, markerRadius_ * 2.6, false, 10);
+  highlightActor_->GetProperty()->SetRepresentationToWireframe();
+  highlightActor_->GetProperty()->SetColor(0.95, 0.45, 0.0);
+  highlightActor_->GetProperty()->SetLineWidth(2.0);
+  highlightActor_->GetProperty()->LightingOff();
+  renderer_->AddActor(highlightActor_);
+  highlighted_.clear();
   rebuildMarkers();
   setScalarBarVisible(scalarBarWanted_);
   setCamera(CameraPreset::Front);
@@ -292,7 +303,11 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
 void HeadScene::rebuildMarkers() {
   auto facePoints = vtkSmartPointer<vtkPoints>::New(),
        headPoints = vtkSmartPointer<vtkPoints>::New(),
-       ringPoints = vtkSmartPointer<vtkPoints>::New();
+       ringPoints = vtkSmartPointer<vtkPoints>::New(),
+       highlightPoints = vtkSmartPointer<vtkPoints>::New();
+  for (int m : highlighted_)
+    if (m >= 0 && m < static_cast<int>(layout_.markers.size()) && model_.placed[m])
+      highlightPoints->InsertNextPoint(&markerPositions_(m, 0));
   auto frequency = vtkSmartPointer<vtkDoubleArray>::New();
   frequency->SetName("frequency");
   auto scale = vtkSmartPointer<vtkDoubleArray>::New();
@@ -316,7 +331,10 @@ void HeadScene::rebuildMarkers() {
   faceGlyphs_->GetPointData()->AddArray(scale);
   headGlyphs_->SetPoints(headPoints);
   ringGlyphs_->SetPoints(ringPoints);
-  for (vtkPolyData* d : {faceGlyphs_.Get(), headGlyphs_.Get(), ringGlyphs_.Get()}) d->Modified();
+  highlightGlyphs_->SetPoints(highlightPoints);
+  for (vtkPolyData* d :
+       {faceGlyphs_.Get(), headGlyphs_.Get(), ringGlyphs_.Get(), highlightGlyphs_.Get()})
+    d->Modified();
 }
 
 void HeadScene::setSelection(const std::vector<double>& frequency,
@@ -367,6 +385,11 @@ void HeadScene::clearMeshScalars() {
   if (meshMapper_) meshMapper_->ScalarVisibilityOff();
   if (meshActor_) meshActor_->GetProperty()->SetColor(0.93, 0.86, 0.80);
   meshBar_->SetVisibility(false);
+}
+
+void HeadScene::setHighlighted(const std::vector<int>& layoutMarkers) {
+  highlighted_ = layoutMarkers;
+  if (hasModel_) rebuildMarkers();
 }
 
 void HeadScene::setMeshPoints(const VertexMatrix& vertices) {

@@ -43,6 +43,10 @@ class HeadScene {
   // frequency bar, so that a head before the analysis cannot be read as a result.
   void clearSelection();
   bool hasSelection() const { return hasSelection_; }
+  // Layout markers to point out (the markers that see a shape most): a bright orange cage,
+  // larger than the set's, over whatever the selection shows. Empty: none.
+  void setHighlighted(const std::vector<int>& layoutMarkers);
+  const std::vector<int>& highlighted() const { return highlighted_; }
   // Morphed vertex positions (same count as the neutral); marker glyphs on vertices follow.
   void setMeshPoints(const VertexMatrix& vertices);
   // The user's wish; the bar shows only while there are frequencies to explain.
@@ -83,6 +87,7 @@ class HeadScene {
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> markerPositions_;
   std::vector<double> frequency_;
   std::vector<char> selected_;
+  std::vector<int> highlighted_;
   double markerRadius_ = 2.0;
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero(), front_{0, 0, 1}, up_{0, 1, 0}, left_{1, 0, 0};
   double extent_ = 200.0;
@@ -92,8 +97,8 @@ class HeadScene {
   vtkSmartPointer<vtkPolyDataMapper> meshMapper_;
   vtkSmartPointer<vtkLookupTable> meshColours_;
   vtkSmartPointer<vtkScalarBarActor> meshBar_;
-  vtkSmartPointer<vtkPolyData> faceGlyphs_, headGlyphs_, ringGlyphs_;
-  vtkSmartPointer<vtkActor> faceActor_, headActor_, ringActor_;
+  vtkSmartPointer<vtkPolyData> faceGlyphs_, headGlyphs_, ringGlyphs_, highlightGlyphs_;
+  vtkSmartPointer<vtkActor> faceActor_, headActor_, ringActor_, highlightActor_;
   vtkSmartPointer<vtkLookupTable> colours_;
   vtkSmartPointer<vtkScalarBarActor> scalarBar_;
 };

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "gui/analysis_job.h"
+#include "gui/curve_chart.h"
 
 class QAction;
 class QCheckBox;
@@ -33,6 +34,7 @@ class CurrentSelection;
 class CurveChart;
 class HeadScene;
 class RecentFiles;
+class ShapeErrorChart;
 class VtkView;
 
 class MainWindow : public QMainWindow {
@@ -60,6 +62,14 @@ class MainWindow : public QMainWindow {
   void selectActor(const QString& actor);  // at its best k
   void selectK(int k);                     // of the current actor
   void select(const QString& actor, int k);
+  // Any set on the chart (any selector's, a compared layout): the current selection's set, so
+  // that the title, the tree, the head, the animation, the chart's ring and the
+  // per-expression bars show it (set_display.cpp). PFA's sets go by their k (select()).
+  void selectSet(const ChartSet& set);
+  // The current selection's set as the chart names it; invalid: none.
+  ChartSet currentSet() const;
+  // A shape of the bars: its markers ringed on the head, the animation at its strongest frame.
+  void showShape(int shape);
 
   // Asked before unsaved results or a run are given up (open, quit): the question's title
   // and text; true to go on. The default is a message box; tests set their own.
@@ -79,6 +89,7 @@ class MainWindow : public QMainWindow {
   // The menu entries and buttons whose enabled state follows the job and what is loaded.
   QAction* action(const QString& objectName) const;
   CurveChart* chart() const { return chart_; }
+  ShapeErrorChart* shapeChart() const { return shapes_; }
   VtkView* headView() const { return headView_; }
   HeadScene* headScene() const { return headScene_.get(); }
   AnimationView* animation() const { return animation_; }
@@ -173,6 +184,7 @@ class MainWindow : public QMainWindow {
   const Actor* actorNamed(const QString& name) const;
   int actorIndex(const QString& name) const;
   const SweepPoint* currentPoint() const;
+  void refreshShapeBars();  // the current set's bars beside PFA's of its size (set_display.cpp)
 
   JobRunner* runner_;
   CurrentSelection* selection_;
@@ -199,6 +211,7 @@ class MainWindow : public QMainWindow {
   QLabel *kLabel_, *markerInfo_, *legend_, *statusText_;
   QCheckBox* scalarBarBox_;
   CurveChart* chart_;
+  ShapeErrorChart* shapes_;
   AnimationView* animation_;
   QPlainTextEdit* log_;
   QProgressBar* progress_;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -239,7 +240,8 @@ TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
   const fs::path out = dir_ / "figures";
   const CliRun r = run("demo --out " + out.string() + " --restarts 5 --quiet --figures");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("wrote 15 figures"), std::string::npos) << r.output;
+  // Per actor the curve (3 formats), the head and the per-expression bars (3); all actors' curves.
+  EXPECT_NE(r.output.find("wrote 24 figures"), std::string::npos) << r.output;
   for (const std::string actor : {"Ada", "Ben", "Cleo"}) {
     SCOPED_TRACE(actor);
     const std::string svg = slurp(out / (actor + ".curve.svg"));
@@ -250,6 +252,15 @@ TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
     // 85 x 65 mm at 300 dpi.
     EXPECT_EQ(pngSize(out / (actor + ".curve.png")), std::make_pair(1004, 768));
     EXPECT_EQ(pngSize(out / (actor + ".head.png")), std::make_pair(1600, 1200));
+    // Every selector and the random band on the curve, by the names the legend gives them.
+    for (const char* entry : {"PFA", "greedy", "random", "Best set"})
+      EXPECT_NE(svg.find(entry), std::string::npos) << entry;
+    // The best set's per-expression bars: the shapes by name, the axis saying what is measured.
+    const std::string shapes = slurp(out / (actor + ".shapes.svg"));
+    EXPECT_NE(shapes.find("jawOpen"), std::string::npos);
+    EXPECT_NE(shapes.find("Weight RMSE vs. all markers"), std::string::npos);
+    EXPECT_EQ(slurp(out / (actor + ".shapes.pdf")).rfind("%PDF-", 0), 0u);
+    EXPECT_EQ(pngSize(out / (actor + ".shapes.png")).first, 1004);  // one column, 300 dpi
   }
   const std::string all = slurp(out / "curves.svg");
   for (const char* actor : {"Ada", "Ben", "Cleo"}) EXPECT_NE(all.find(actor), std::string::npos);
@@ -262,6 +273,18 @@ TEST_F(Cli, FiguresAreWrittenPerActorNextToTheResults) {
   EXPECT_EQ(again.status, 1);
   EXPECT_NE(again.output.find("exists already"), std::string::npos) << again.output;
   EXPECT_EQ(fs::last_write_time(out / "Ada.head.png"), before);
+  // The per-expression bars are kept too: with every other figure gone, they alone refuse.
+  std::vector<fs::path> others;
+  for (const fs::directory_entry& e : fs::directory_iterator(out))
+    if (const std::string ext = e.path().extension().string();
+        (ext == ".svg" || ext == ".pdf" || ext == ".png") && e.path().filename() != "Ada.shapes.png")
+      others.push_back(e.path());
+  for (const fs::path& p : others) fs::remove(p);
+  const CliRun shapes = run("analyze " + (out / "study" / "demo.study.json").string() + " --out " +
+                            out.string() + " --restarts 5 --quiet --figures");
+  EXPECT_EQ(shapes.status, 1);
+  EXPECT_NE(shapes.output.find("Ada.shapes.png"), std::string::npos) << shapes.output;
+  EXPECT_NE(shapes.output.find("exists already"), std::string::npos) << shapes.output;
 }
 
 TEST_F(Cli, FiguresWithoutADisplayAreRefusedBeforeTheRun) {

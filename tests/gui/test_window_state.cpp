@@ -25,6 +25,7 @@
 #include "gui/animation_view.h"
 #include "gui/current_selection.h"
 #include "gui/curve_chart.h"
+#include "gui/curve_model.h"
 #include "gui/head_scene.h"
 #include "gui/main_window.h"
 #include "gui/run_dialog.h"
@@ -114,7 +115,9 @@ TEST_F(WindowStateTest, ClickingAnotherActorsPointMovesTitleTreeHeadChartAndAnim
   // Hover a marker of Ada's head, so that the line under the head speaks of Ada's set.
   pickFirstFaceMarker();
   ASSERT_TRUE(window_->markerInfo().contains("selected in")) << window_->markerInfo().toStdString();
-  emit window_->chart()->pointClicked("Cleo", k);
+  // What the chart reports of a click on a point of Cleo's PFA curve.
+  emit window_->chart()->setClicked(
+      {"Cleo", kPfa, static_cast<int>(cleo->sweep.front().faceMarkers.size()), k});
   EXPECT_EQ(window_->markerInfo(), kMarkerInfoHint) << "the hover line speaks of Ada's k";  // as a click on the chart reports it
   EXPECT_EQ(window_->windowTitle(), QString("demo study — Cleo, k = %1[*] — MarkerLab").arg(k));
   EXPECT_TRUE(window_->isWindowModified()) << "a run's results are not saved yet";
