@@ -103,9 +103,11 @@ Options of analyze and demo:
   --knee-weight X     with knee: weight of the error against the marker count (default 1)
   --absolute-rows     cluster |eigenvector rows| (the sign-invariant PFA variant)
   --sweep-to-k-max    sweep every k, not only up to the first complete set
-  --figures           also write, per actor, the error chart (DIR/ACTOR.curve.svg, .pdf,
-                      .png: 85 x 65 mm, 300 dpi) and the head with the best set
-                      (DIR/ACTOR.head.png), and DIR/curves.svg/.pdf/.png with every actor.
+  --figures           also write, per actor, the error chart with every selector and the
+                      random band (DIR/ACTOR.curve.svg, .pdf, .png: 85 x 65 mm, 300 dpi),
+                      the head with PFA's best set (DIR/ACTOR.head.png), the best set's
+                      error per expression (DIR/ACTOR.shapes.svg, .pdf, .png), and
+                      DIR/curves.svg/.pdf/.png with every actor.
                       Needs an X display for the head (xvfb-run -a on a server); drawn by
                       markerlab-figures (beside markerlab-cli), which alone loads Qt and VTK
   --force             overwrite an existing DIR/results.json (and figures)

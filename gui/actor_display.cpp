@@ -1,7 +1,8 @@
-// What the window shows of the current selection (study, actor, k): the title, the study
-// tree's row, the head with the selection, the k slider, the chart's ring, the animation and
-// the picked marker. showSelection() is the one place that draws them, on every change of
-// the CurrentSelection, so they cannot disagree.
+// What the window shows of the current selection (study, actor, and PFA's k or another
+// selector's set): the title, the study tree's row, the head with the selection, the k slider,
+// the chart's ring, the animation, the per-expression bars and the picked marker.
+// showSelection() is the one place that draws them, on every change of the CurrentSelection,
+// so they cannot disagree.
 #include <QFileInfo>
 #include <QLabel>
 #include <QSlider>
@@ -15,6 +16,7 @@
 #include "gui/glyph_legend.h"
 #include "gui/head_scene.h"
 #include "gui/main_window.h"
+#include "gui/shape_model.h"
 #include "gui/vtk_view.h"
 
 namespace markerlab::gui {
@@ -182,6 +184,7 @@ void MainWindow::showSelection(bool actorChanged) {
     kLabel_->setText("k: -");
     chart_->setSelected({}, -1);
     legend_->setText(glyphLegendHtml(GlyphLegend::BeforeAnalysis));
+    refreshShapeBars();
     headView_->requestRender();
     applyState();
     return;
@@ -191,12 +194,19 @@ void MainWindow::showSelection(bool actorChanged) {
   if (actorChanged || !headScene_->hasModel()) headScene_->setModel(head, a.layout);
   auto r = result(actor);
   const SweepPoint* p = currentPoint();
+  const ChartSet set = currentSet();
+  // A set of another selector (or a compared layout): its markers, not PFA's sweep point.
+  const std::optional<ResolvedSet> other =
+      r && !p && set.valid() ? resolveSet(*r, set.selector, set.count, set.k) : std::nullopt;
   kSlider_->blockSignals(true);
+  if (r && (p || other)) {
+    // The slider stays on PFA's sweep, so that PFA's sets are one move away from any set.
+    kSlider_->setEnabled(true);
+    kSlider_->setRange(0, static_cast<int>(r->sweep.size()) - 1);
+  }
   if (r && p) {
     int sweepIndex = 0;
     while (r->sweep[sweepIndex].k != k) ++sweepIndex;
-    kSlider_->setEnabled(true);
-    kSlider_->setRange(0, static_cast<int>(r->sweep.size()) - 1);
     kSlider_->setValue(sweepIndex);
     kLabel_->setText(QString("k = %1: %2 markers%3")
                          .arg(k)
@@ -204,6 +214,17 @@ void MainWindow::showSelection(bool actorChanged) {
                          .arg(sweepIndex == r->best ? " (best)" : ""));
     headScene_->setSelection(*r, *p);
     legend_->setText(glyphLegendHtml(GlyphLegend::Frequencies));
+  } else if (other) {
+    // A selector that is not PFA has no restarts: its set is chosen or not (frequency 1 or 0).
+    std::vector<double> frequency(headScene_->layout().markers.size(), 0.0);
+    std::vector<char> selected(frequency.size(), 0);
+    for (int m : other->faceMarkers) {
+      frequency[r->faceMarkerLayoutIndex[m]] = 1.0;
+      selected[r->faceMarkerLayoutIndex[m]] = 1;
+    }
+    headScene_->setSelection(frequency, selected);
+    kLabel_->setText(setLabel(set.selector, set.count, set.k));
+    legend_->setText(glyphLegendHtml(GlyphLegend::SelectedHead));
   } else {
     kSlider_->setEnabled(false);
     kLabel_->setText("k: -");
@@ -211,11 +232,15 @@ void MainWindow::showSelection(bool actorChanged) {
     legend_->setText(glyphLegendHtml(GlyphLegend::BeforeAnalysis));
   }
   kSlider_->blockSignals(false);
-  chart_->setSelected(actor, k);
+  chart_->setSelected(set);
   if (actorChanged || animation_->analysis() != r.get())
     animation_->setActor(&a, &head, r, solverOf(actor));
   animation_->setLineColour(curveColour(*chart_, actor));
-  if (p) animation_->setComparedSet(p->faceMarkers, k);
+  if (p)
+    animation_->setComparedSet(p->faceMarkers, k);
+  else if (other)
+    animation_->setComparedSet(other->faceMarkers, 0);
+  refreshShapeBars();
   headView_->requestRender();
   applyState();  // the selection exports follow what is shown
 }

@@ -15,7 +15,8 @@ std::vector<std::filesystem::path> figureFiles(const std::vector<std::string>& a
                                                const std::filesystem::path& folder) {
   std::vector<std::filesystem::path> out;
   for (const std::string& a : actors)
-    for (const char* suffix : {".curve.svg", ".curve.pdf", ".curve.png", ".head.png"})
+    for (const char* suffix : {".curve.svg", ".curve.pdf", ".curve.png", ".head.png",
+                               ".shapes.svg", ".shapes.pdf", ".shapes.png"})
       out.push_back(folder / (figureStem(a) + suffix));
   for (const char* name : {"curves.svg", "curves.pdf", "curves.png"}) out.push_back(folder / name);
   return out;

@@ -12,7 +12,11 @@ namespace markerlab::gui {
 std::string figureStem(const std::string& actor);
 
 // What writeFigures writes into `folder` for these actors: per actor <actor>.curve.svg, .pdf,
-// .png and <actor>.head.png (the best set), and curves.svg, .pdf, .png with every actor.
+// .png (every selector, the random band, the compared layouts), <actor>.head.png (the best
+// set), <actor>.shapes.svg, .pdf, .png (the best set's per-expression error), and curves.svg,
+// .pdf, .png with every actor. A plain capture has no blendshapes and gets no .shapes files,
+// but they are listed for every actor: the check before a run knows only the names, and so
+// never lets one be overwritten.
 std::vector<std::filesystem::path> figureFiles(const std::vector<std::string>& actors,
                                                const std::filesystem::path& folder);
 
