@@ -1,5 +1,7 @@
 #include "core/animation/take_weights.h"
 
+#include <numeric>
+
 namespace markerlab {
 
 Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& displacementsMm,
@@ -14,6 +16,18 @@ Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& 
     set.solveFrames(displacementsMm, frameValid, weights);
   if (notConverged) *notConverged += set.nonConverged();
   return weights;
+}
+
+std::vector<Eigen::MatrixXd> completeSetWeights(const WeightSolver& solver,
+                                                const std::vector<FrameMatrix>& displacementsMm,
+                                                const std::vector<std::vector<char>>& frameUsed) {
+  std::vector<Eigen::MatrixXd> out;
+  if (displacementsMm.empty()) return out;
+  std::vector<int> all(displacementsMm.front().cols() / 3);
+  std::iota(all.begin(), all.end(), 0);
+  for (std::size_t t = 0; t < displacementsMm.size(); ++t)
+    out.push_back(solveTakeWeights(solver, displacementsMm[t], frameUsed[t], all));
+  return out;
 }
 
 }  // namespace markerlab

@@ -18,4 +18,10 @@ Eigen::MatrixXd solveTakeWeights(const WeightSolver& solver, const FrameMatrix& 
                                  const FrameActiveSets* startFrom = nullptr,
                                  FrameActiveSets* endedOn = nullptr);
 
+// Every take's weights with all its face markers: the complete set's, which the other sets are
+// measured against (per take as solveTakeWeights gives them).
+std::vector<Eigen::MatrixXd> completeSetWeights(const WeightSolver& solver,
+                                                const std::vector<FrameMatrix>& displacementsMm,
+                                                const std::vector<std::vector<char>>& frameUsed);
+
 }  // namespace markerlab

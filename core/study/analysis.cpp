@@ -489,11 +489,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   std::vector<Eigen::MatrixXd> screenReference;
   if (weights && parameters.greedy && parameters.solver != SolverMode::Unconstrained) {
     screenSolver.emplace(out.basis->shapesMm, SolverMode::Unconstrained);
-    std::vector<int> all(faceCount);
-    std::iota(all.begin(), all.end(), 0);
-    for (std::size_t t = 0; t < out.displacementsMm.size(); ++t)
-      screenReference.push_back(
-          solveTakeWeights(*screenSolver, out.displacementsMm[t], out.frameUsed[t], all));
+    screenReference = completeSetWeights(*screenSolver, out.displacementsMm, out.frameUsed);
   }
   detail::SetJudge judge;
   if (weights) judge.shapes = evaluator->shapeCount();

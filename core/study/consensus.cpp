@@ -31,11 +31,7 @@ struct ActorJudge {
     // set's unconstrained weights.
     if (parameters.solver != SolverMode::Unconstrained) {
       screenSolver.emplace(a.basis->shapesMm, SolverMode::Unconstrained);
-      std::vector<int> all(a.faceMarkerNames.size());
-      std::iota(all.begin(), all.end(), 0);
-      for (std::size_t t = 0; t < a.displacementsMm.size(); ++t)
-        screenReference.push_back(
-            solveTakeWeights(*screenSolver, a.displacementsMm[t], a.frameUsed[t], all));
+      screenReference = completeSetWeights(*screenSolver, a.displacementsMm, a.frameUsed);
       screenEvaluator.emplace(*screenSolver, a.displacementsMm, a.frameUsed, screenReference);
     }
   }
@@ -170,12 +166,9 @@ std::optional<std::vector<int>> asUnits(const detail::SelectionUnits& units,
   }
   std::sort(set.begin(), set.end());
   set.erase(std::unique(set.begin(), set.end()), set.end());
-  if (units.faceMarkersOf(set) != [&] {
-        std::vector<int> sorted = faceMarkers;
-        std::sort(sorted.begin(), sorted.end());
-        return sorted;
-      }())
-    return std::nullopt;  // a pair split by the actor's own layout
+  std::vector<int> sorted = faceMarkers;
+  std::sort(sorted.begin(), sorted.end());
+  if (units.faceMarkersOf(set) != sorted) return std::nullopt;  // a pair split by its own layout
   return set;
 }
 
