@@ -53,6 +53,18 @@ DesignRequest parseDesignRequest(std::vector<std::string>& args, const std::stri
     o.screenFrames = static_cast<int>(parseInteger("--screen-frames", *v, 1, 100000000));
   if (auto v = takeSingleOption(args, "--head-markers"))
     o.candidates.headMarkers = static_cast<int>(parseInteger("--head-markers", *v, 4, 100));
+  if (auto v = takeSingleOption(args, "--selector")) {
+    if (*v == "best")
+      o.selector = DesignSelector::BestHeldOut;
+    else if (*v == "greedy")
+      o.selector = DesignSelector::Greedy;
+    else if (*v == "pfa")
+      o.selector = DesignSelector::Pfa;
+    else
+      usageError("--selector must be best, greedy or pfa, not '" + *v + "'");
+  }
+  if (auto v = takeSingleOption(args, "--pfa-restarts"))
+    o.pfaRestarts = static_cast<int>(parseInteger("--pfa-restarts", *v, 1, 1000000));
   r.study = onlyArgument(args, command, "STUDY.json");
   if (!actor) usageError(command + " needs --actor NAME");
   if (!markers) usageError(command + " needs --markers N");
@@ -161,6 +173,14 @@ int designCommand(std::vector<std::string> args) {
             << " frames, the choice's own), " << std::sqrt(design.mseHeldout) << " on "
             << context.heldOutSource << " (" << design.framesHeldOut
             << " frames the choice did not see), noise " << options.noiseMm << " mm\n";
+  for (const SelectorDesign& s : design.selectors)
+    std::cout << "  " << (s.selector == design.selector ? "* " : "  ") << std::setw(6)
+              << std::left << s.selector << std::right << " " << s.set.vertices.size()
+              << " face markers, weight RMSE " << std::sqrt(s.set.mse) << " in sample, "
+              << std::sqrt(s.set.mseHeldout) << " held out"
+              << (s.selector == "pfa" ? " (k = " + std::to_string(s.k) + ")" : "") << "\n";
+  std::cout << "  the layout is " << design.selector << "'s"
+            << (design.selectorAsked ? " (--selector)" : ": the lower held-out error") << "\n";
   if (design.randomDraws > 0)
     std::cout << "  random paired layouts of the same size: median weight RMSE "
               << std::sqrt(design.randomMedianMse) << ", 10th percentile "
@@ -186,9 +206,10 @@ int designBenchCommand(std::vector<std::string> args) {
             << " units, " << d.unitsAfterThinning << " after thinning), " << d.framesChosenOn
             << " frames, threads " << resolveThreadCount(request.options.threads)
             << "; loading took " << std::fixed << std::setprecision(3) << loading << " s\n"
-            << "design s   candidates s   choice s   held out s\n"
+            << "design s   candidates s   choice s   held out s   PFA s\n"
             << std::setw(8) << total << std::setw(15) << d.timings.candidates << std::setw(11)
-            << d.timings.choice << std::setw(13) << d.timings.heldOut << "\n";
+            << d.timings.choice << std::setw(13) << d.timings.heldOut << std::setw(8)
+            << d.timings.pfa << "\n";
   return 0;
 }
 

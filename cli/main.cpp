@@ -60,14 +60,17 @@ layout-from  Proposes a layout for a take: the --head markers (at least 3) remov
          (or -o); unpaired and left-out markers, with the reason, to stderr.
 design   Designs a layout before the capture: marker sites on the actor's neutral scan
          (moving, visible skin, in mirror pairs, --min-spacing apart), chosen by the greedy
-         search on a simulated capture (--weights FILE.weights.csv, else a built-in mix of
-         every shape alone and random sparse mixes, plus --noise). Writes OUT.layout.json
+         search and by PFA on a simulated capture (--weights FILE.weights.csv, else a built-in
+         mix of every shape alone and random sparse mixes, plus --noise); the layout is the
+         set with the lower held-out error unless --selector greedy|pfa. Writes OUT.layout.json
          (vertex and position per marker), OUT.table.md/.csv (name, side, position, nearest
          landmark) and OUT.report.json (the expected weight error, in sample and on weights
          the choice did not see). Options: --min-spacing MM (8), --min-motion MM (0.3),
          --noise MM (0.2), --held-out-weights FILE, --keep L.layout.json (extend a layout),
          --candidates-from L.layout.json (choose among a layout's markers), --head-markers N
-         (4), --seed S, --threads T, --solver MODE, --screen-frames N, --force, --quiet.
+         (4), --pfa-restarts N (1000), --seed S, --threads T, --solver MODE, --screen-frames
+         N, --figures (OUT.head.png/.svg/.pdf: the head with the markers numbered as in the
+         table, drawn by markerlab-figures), --force, --quiet.
          See docs/layout-design.md.
 bench    Times the full default analysis (of STUDY.json, else the demo study): seconds per
          actor and stage, k-means runs per second. --frames N plays every performance take

@@ -16,7 +16,7 @@ add_library(markerlab_core
   study/consensus.cpp
   design/surface.cpp design/face_frame.cpp design/candidates.cpp
   design/simulated_capture.cpp design/simulated_judge.cpp design/layout_choice.cpp
-  design/landmarks.cpp design/layout_design.cpp)
+  design/landmarks.cpp design/pfa_choice.cpp design/layout_design.cpp)
 target_include_directories(markerlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(markerlab_core PRIVATE ${MARKERLAB_WARNINGS})

@@ -117,6 +117,20 @@ std::string designReportJson(const LayoutDesign& d, const DesignReportContext& c
     shapes[c.shapeNames[s]] = d.shapeRmseHeldout[s];
   j["held_out"]["shape_rmse"] = shapes;
   j["unconstrained_closed_form_mse"] = d.closedFormMse;
+  j["selector"] = {{"name", d.selector},
+                   {"rule", d.selectorAsked ? "asked (--selector)" : "the lower held-out error"}};
+  Json selectors = Json::array();
+  for (const SelectorDesign& s : d.selectors) {
+    Json e = {{"name", s.selector},
+              {"face_markers", s.set.vertices.size()},
+              {"mse", s.set.mse},
+              {"rmse", std::sqrt(s.set.mse)},
+              {"mse_held_out", s.set.mseHeldout},
+              {"rmse_held_out", std::sqrt(s.set.mseHeldout)}};
+    if (s.selector == "pfa") e["k"] = s.k, e["principal_components"] = s.q;
+    selectors.push_back(e);
+  }
+  j["selectors"] = selectors;
   if (d.randomDraws > 0)
     j["random"] = {{"draws", d.randomDraws}, {"mse_median", d.randomMedianMse},
                    {"mse_p10", d.randomP10Mse}, {"percentile", d.randomPercentile}};

@@ -108,6 +108,7 @@ DesignChoice chooseSites(const SimulatedJudge& judge, const std::vector<std::vec
   if (markerCount(poolUnits, all) <= budget) {
     out.sites = sitesOf(poolUnits, all, keptSites);
     out.error = judge.judge(out.sites);
+    out.sequence = {out.sites};
     return out;
   }
 
@@ -152,6 +153,8 @@ DesignChoice chooseSites(const SimulatedJudge& judge, const std::vector<std::vec
       out.error = c;
     }
   }
+  for (int c = 1; c < count; ++c) out.sequence.push_back(sitesOf(poolUnits, path.chosen[c], keptSites));
+  out.sequence.push_back(out.sites);
   if (progress) progress->report("design: chosen", 1.0);
   return out;
 }

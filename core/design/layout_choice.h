@@ -27,6 +27,9 @@ struct DesignChoice {
   std::vector<int> sites;  // ascending site indices: the kept sites and the chosen units
   SetError error;          // over every frame of the capture it was chosen on
   int unitsAfterThinning = 0;
+  // Greedy's sequence: the kept sites and the set of each number of units up to the choice
+  // (ascending site indices, fewest first), the last one `sites`.
+  std::vector<std::vector<int>> sequence;
   long evaluations = 0, screenEvaluations = 0;
 };
 

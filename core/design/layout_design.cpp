@@ -5,10 +5,12 @@
 #include <cmath>
 #include <iomanip>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "core/design/layout_choice.h"
+#include "core/design/pfa_choice.h"
 #include "core/design/simulated_capture.h"
 #include "core/design/simulated_judge.h"
 #include "core/design/surface.h"
@@ -130,22 +132,106 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
       input.weights ? *input.weights
                     : builtinWeightMix(shapes, options.builtinCombinations, options.seed);
   out.framesChosenOn = static_cast<int>(weights.rows());
-  const SimulatedJudge judge(siteBasis(scans, siteVertices), weights, options.noiseMm,
-                             options.seed, options.solver);
+  const Eigen::MatrixXd basis = siteBasis(scans, siteVertices);
+  const SimulatedJudge judge(basis, weights, options.noiseMm, options.seed, options.solver);
   DesignChoiceOptions choiceOptions;
   choiceOptions.maxFaceMarkers = options.maxFaceMarkers;
   choiceOptions.screenFrames = options.screenFrames;
   choiceOptions.threads = options.threads;
-  const DesignChoice choice = chooseSites(judge, units, keptSites, choiceOptions, progress);
+  std::optional<Progress> greedyPart, pfaPart;
+  if (progress) {
+    greedyPart.emplace(progress, 0.0, options.pfa ? 0.6 : 0.95);
+    if (options.pfa) pfaPart.emplace(progress, 0.6, 0.35);
+  }
+  const DesignChoice choice =
+      chooseSites(judge, units, keptSites, choiceOptions, greedyPart ? &*greedyPart : nullptr);
   out.unitsAfterThinning = choice.unitsAfterThinning;
-  out.mse = choice.error.mse();
-  out.closedFormMse = judge.closedFormMse(choice.sites);
+  out.timings.choice = seconds(started);
+
+  const Eigen::MatrixXd heldOut =
+      input.heldOutWeights
+          ? *input.heldOutWeights
+          : builtinWeightMix(shapes, options.builtinCombinations,
+                             out.builtinChoice ? options.seed + 1 : options.seed);
+  out.framesHeldOut = static_cast<int>(heldOut.rows());
+  const auto verticesOf = [&](const std::vector<int>& sites) {
+    std::vector<int> vertices;
+    for (int s : sites) vertices.push_back(siteVertices[s]);
+    return vertices;
+  };
+  // The expected error on weights the choice did not see, with another noise draw.
+  const auto judged = [&](const std::vector<int>& sites, const SetError& inSample) {
+    DesignedSet set;
+    set.vertices = verticesOf(sites);
+    set.mse = inSample.mse();
+    const SimulatedJudge held(siteBasis(scans, set.vertices), heldOut, options.noiseMm,
+                              heldOutNoiseSeed(options.seed), options.solver);
+    const SetError e = held.judge(allSites(static_cast<int>(set.vertices.size())));
+    set.mseHeldout = e.mse();
+    set.shapeRmseHeldout = e.shapeRmse();
+    return set;
+  };
+  started = Clock::now();
+  SelectorDesign greedy;
+  greedy.selector = "greedy";
+  greedy.set = judged(choice.sites, choice.error);
+  greedy.seconds = out.timings.choice;
+  out.timings.heldOut = seconds(started);
+  out.selectors.push_back(greedy);
+  std::vector<std::vector<int>> selectorSites = {choice.sites};
+
+  if (options.pfa) {
+    started = Clock::now();
+    // PFA sees the capture every n-th frame, as greedy's search does (its PCA is of thousands
+    // of coordinates), with the noise the judge's capture has there: the face sites come
+    // first in the judge's capture, and each frame's noise is drawn in column order.
+    const int faceColumns = 3 * out.candidateSites;
+    const FrameMatrix capture = simulateDisplacements(basis.topRows(faceColumns), weights,
+                                                      options.noiseMm, options.seed);
+    const int stride = strideForFrames(judge.frameUsed(), options.screenFrames);
+    Eigen::MatrixXd sampled((capture.rows() + stride - 1) / stride, faceColumns);
+    for (Eigen::Index f = 0; f < sampled.rows(); ++f) sampled.row(f) = capture.row(f * stride);
+    PfaDesignOptions pfaOptions;
+    pfaOptions.maxFaceMarkers = options.maxFaceMarkers;
+    pfaOptions.restarts = options.pfaRestarts;
+    pfaOptions.seed = options.seed;
+    pfaOptions.threads = options.threads;
+    const PfaDesignChoice pfa = choosePfaSites(judge, sampled, units, keptSites, pfaOptions,
+                                               pfaPart ? &*pfaPart : nullptr);
+    SelectorDesign s;
+    s.selector = "pfa";
+    s.set = judged(pfa.sites, pfa.error);
+    s.k = pfa.k;
+    s.q = pfa.q;
+    s.seconds = seconds(started);
+    out.timings.pfa = s.seconds;
+    out.selectors.push_back(s);
+    selectorSites.push_back(pfa.sites);
+  }
+  std::size_t picked = 0;
+  out.selectorAsked = options.selector != DesignSelector::BestHeldOut;
+  for (std::size_t i = 0; i < out.selectors.size(); ++i) {
+    const std::string& name = out.selectors[i].selector;
+    if (options.selector == DesignSelector::BestHeldOut
+            ? out.selectors[i].set.mseHeldout < out.selectors[picked].set.mseHeldout
+            : name == (options.selector == DesignSelector::Pfa ? "pfa" : "greedy"))
+      picked = i;
+  }
+  if (options.selector == DesignSelector::Pfa && out.selectors[picked].selector != "pfa")
+    throw InputError("design: --selector pfa, but PFA did not run");
+  const std::vector<int>& chosenSites = selectorSites[picked];
+  out.selector = out.selectors[picked].selector;
+  out.mse = out.selectors[picked].set.mse;
+  out.mseHeldout = out.selectors[picked].set.mseHeldout;
+  out.shapeRmseHeldout = out.selectors[picked].set.shapeRmseHeldout;
+  out.closedFormMse = judge.closedFormMse(chosenSites);
 
   // The chance band: random paired layouts of the same size from the same candidates.
+  started = Clock::now();
   if (options.randomDraws > 0) {
     std::vector<int> sizes;
     for (const auto& u : units) sizes.push_back(static_cast<int>(u.size()));
-    const int free = static_cast<int>(choice.sites.size()) - static_cast<int>(keptSites.size());
+    const int free = static_cast<int>(chosenSites.size()) - static_cast<int>(keptSites.size());
     const std::vector<std::vector<int>> draws =
         randomUnitLayouts(sizes, free, options.randomDraws, options.seed);
     const FrameSelection frames = everyNthFrame(
@@ -157,7 +243,7 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
       std::sort(sites.begin(), sites.end());
       errors[d] = judge.judge(sites, &frames).mse();
     });
-    const double designed = judge.judge(choice.sites, &frames).mse();
+    const double designed = judge.judge(chosenSites, &frames).mse();
     out.randomDraws = static_cast<int>(errors.size());
     out.randomMedianMse = quantile(errors, 0.5);
     out.randomP10Mse = quantile(errors, 0.1);
@@ -165,25 +251,7 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
     for (double e : errors) below += e < designed;
     out.randomPercentile = errors.empty() ? 0.0 : 100.0 * below / static_cast<double>(errors.size());
   }
-  out.timings.choice = seconds(started);
-  started = Clock::now();
-  // The expected error on weights the choice did not see, with another noise draw.
-  std::vector<int> chosenVertices;
-  for (int s : choice.sites) chosenVertices.push_back(siteVertices[s]);
-  const Eigen::MatrixXd heldOut =
-      input.heldOutWeights
-          ? *input.heldOutWeights
-          : builtinWeightMix(shapes, options.builtinCombinations,
-                             out.builtinChoice ? options.seed + 1 : options.seed);
-  out.framesHeldOut = static_cast<int>(heldOut.rows());
-  {
-    const SimulatedJudge held(siteBasis(scans, chosenVertices), heldOut, options.noiseMm,
-                              options.seed ^ kHeldOutNoise, options.solver);
-    const SetError e = held.judge(allSites(static_cast<int>(chosenVertices.size())));
-    out.mseHeldout = e.mse();
-    out.shapeRmseHeldout = e.shapeRmse();
-  }
-  out.timings.heldOut = seconds(started);
+  out.timings.choice += seconds(started);
 
   // The markers: head first, then the face top to bottom, pairs named by number.
   const FaceFrame& frame = out.candidates.frame;
@@ -200,6 +268,7 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
   std::set<std::string> names;
   for (const LayoutMarker* m : keptHead) names.insert(m->name);
   for (const LayoutMarker* m : keptFace) names.insert(m->name);
+  std::vector<DesignedMarker> head;
   if (keptHead.empty()) {
     int n = 0;
     for (int v : out.candidates.headVertices) {
@@ -209,7 +278,7 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
       m.role = MarkerRole::Head;
       m.vertex = v;
       place(m);
-      out.markers.push_back(m);
+      head.push_back(m);
     }
   } else {
     for (const LayoutMarker* k : keptHead) {
@@ -220,62 +289,85 @@ LayoutDesign designLayout(const DesignInput& input, const DesignOptions& options
       if (k->vertex && *k->vertex < scans.vertexCount()) m.vertex = k->vertex;
       m.kept = true;
       place(m);
-      out.markers.push_back(m);
+      head.push_back(m);
     }
   }
-  // Face markers: units in order from the top of the face down.
-  std::vector<std::vector<int>> chosenUnits;  // indices into siteVertices
-  for (const auto& u : units)
-    if (std::binary_search(choice.sites.begin(), choice.sites.end(), u.front())) chosenUnits.push_back(u);
-  const auto height = [&](const std::vector<int>& u) {
-    return frame.local(scans.neutral.row(siteVertices[u.front()]).transpose()).y();
-  };
-  std::stable_sort(chosenUnits.begin(), chosenUnits.end(),
-                   [&](const auto& a, const auto& b) { return height(a) > height(b); });
-  std::vector<DesignedMarker> face;
-  for (const LayoutMarker* k : keptFace) {
-    DesignedMarker m;
-    m.name = k->name;
-    m.mirror = k->mirror;
-    m.vertex = k->vertex;
-    m.kept = true;
-    place(m);
-    face.push_back(m);
-  }
-  int unitNumber = 0;
-  for (const auto& u : chosenUnits) {
-    std::string base;
-    do base = numbered("M", ++unitNumber);
-    while (names.count(base) || names.count(base + "_L") || names.count(base + "_R"));
-    std::vector<DesignedMarker> members;
-    for (int s : u) {
+  const auto height = [&](const Eigen::Vector3d& p) { return frame.local(p).y(); };
+  // Face markers of a set of sites: units in order from the top of the face down.
+  const auto markersOf = [&](const std::vector<int>& sites) {
+    std::vector<DesignedMarker> markers = head;
+    std::vector<std::vector<int>> chosenUnits;  // indices into siteVertices
+    for (const auto& u : units)
+      if (std::binary_search(sites.begin(), sites.end(), u.front())) chosenUnits.push_back(u);
+    const auto unitHeight = [&](const std::vector<int>& u) {
+      return height(scans.neutral.row(siteVertices[u.front()]).transpose());
+    };
+    std::stable_sort(chosenUnits.begin(), chosenUnits.end(),
+                     [&](const auto& a, const auto& b) { return unitHeight(a) > unitHeight(b); });
+    std::vector<DesignedMarker> face;
+    for (const LayoutMarker* k : keptFace) {
       DesignedMarker m;
-      m.vertex = siteVertices[s];
+      m.name = k->name;
+      m.mirror = k->mirror;
+      m.vertex = k->vertex;
+      m.kept = true;
       place(m);
-      members.push_back(m);
+      face.push_back(m);
     }
-    if (members.size() == 2) {
-      if (members[0].side != "L") std::swap(members[0], members[1]);  // left first
-      members[0].name = base + "_L";
-      members[1].name = base + "_R";
-      members[0].mirror = members[1].name;
-      members[1].mirror = members[0].name;
-      members[0].side = "L";
-      members[1].side = "R";
-    } else {
-      members[0].name = base;
-      members[0].side = "";
+    int unitNumber = 0;
+    for (const auto& u : chosenUnits) {
+      std::string base;
+      do base = numbered("M", ++unitNumber);
+      while (names.count(base) || names.count(base + "_L") || names.count(base + "_R"));
+      std::vector<DesignedMarker> members;
+      for (int s : u) {
+        DesignedMarker m;
+        m.vertex = siteVertices[s];
+        place(m);
+        members.push_back(m);
+      }
+      if (members.size() == 2) {
+        if (members[0].side != "L") std::swap(members[0], members[1]);  // left first
+        members[0].name = base + "_L";
+        members[1].name = base + "_R";
+        members[0].mirror = members[1].name;
+        members[1].mirror = members[0].name;
+        members[0].side = "L";
+        members[1].side = "R";
+      } else {
+        members[0].name = base;
+        members[0].side = "";
+      }
+      for (auto& m : members) face.push_back(m);
     }
-    for (auto& m : members) face.push_back(m);
+    std::stable_sort(face.begin(), face.end(), [&](const auto& a, const auto& b) {
+      return height(a.positionMm) > height(b.positionMm);
+    });
+    for (auto& m : face) markers.push_back(m);
+    int number = 0;
+    for (auto& m : markers) m.number = ++number;
+    return markers;
+  };
+  for (std::size_t i = 0; i < out.selectors.size(); ++i)
+    out.selectors[i].set.markers = markersOf(selectorSites[i]);
+  out.markers = out.selectors[picked].set.markers;
+
+  if (options.everyCount) {
+    for (std::size_t c = 0; c < choice.sequence.size(); ++c) {
+      if (progress) progress->throwIfCancelled();
+      const std::vector<int>& sites = choice.sequence[c];
+      if (progress)
+        progress->report("design: judging every count", 0.95 + 0.05 * c / choice.sequence.size());
+      DesignedSet set = c + 1 == choice.sequence.size() ? out.selectors.front().set
+                                                        : judged(sites, judge.judge(sites));
+      set.markers = markersOf(sites);
+      out.greedySequence.push_back(std::move(set));
+    }
   }
-  std::stable_sort(face.begin(), face.end(), [&](const auto& a, const auto& b) {
-    return frame.local(a.positionMm).y() > frame.local(b.positionMm).y();
-  });
-  for (auto& m : face) out.markers.push_back(m);
-  int number = 0;
-  for (auto& m : out.markers) m.number = ++number;
   return out;
 }
+
+std::uint64_t heldOutNoiseSeed(std::uint64_t seed) { return seed ^ kHeldOutNoise; }
 
 Layout toLayout(const LayoutDesign& design) {
   Layout layout;

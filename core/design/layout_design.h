@@ -1,8 +1,8 @@
 #pragma once
 // A layout designed before the capture (markerlab-cli design): candidate sites on the actor's
 // neutral scan, a simulated capture of a performance at them, the choice of at most N face
-// markers by the greedy search, head markers on rigid sites, and the expected weight error
-// in sample and on weights the choice did not see. docs/layout-design.md.
+// markers by the greedy search and by PFA, head markers on rigid sites, and the expected weight
+// error in sample and on weights the choice did not see. docs/layout-design.md.
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -18,6 +18,10 @@
 
 namespace markerlab {
 
+// Which selector's set becomes the layout: the one with the lower held-out error, or the one
+// asked for (--selector). Both run and are reported either way.
+enum class DesignSelector { BestHeldOut, Greedy, Pfa };
+
 struct DesignOptions {
   CandidateOptions candidates;
   int maxFaceMarkers = 36;
@@ -28,6 +32,12 @@ struct DesignOptions {
   int builtinCombinations = 400;  // random sparse mixes of the built-in performance
   int randomDraws = 100;  // random paired layouts of the design's size from the same candidates
   int threads = 0;
+  DesignSelector selector = DesignSelector::BestHeldOut;
+  bool pfa = true;        // run PFA beside greedy
+  int pfaRestarts = 1000;  // the poster's k-means runs per k
+  // Greedy's set of every count up to the budget with its errors (the desktop tool's slider);
+  // one held-out simulation per count.
+  bool everyCount = false;
 };
 
 struct DesignInput {
@@ -61,6 +71,23 @@ struct DesignedMarker {
   int number = 0;        // 1.. on the picture and in the table
 };
 
+// One selector's set of face sites and what it is expected to give.
+struct DesignedSet {
+  std::vector<int> vertices;  // the face sites, in the order the errors simulated them
+  double mse = 0.0;           // in sample: on the capture the choice was made on
+  double mseHeldout = 0.0;    // on the held-out weights, another noise draw
+  std::vector<double> shapeRmseHeldout;  // per shape, scans' order
+  // The layout's markers with this set (LayoutDesign::markers' order and names).
+  std::vector<DesignedMarker> markers;
+};
+
+struct SelectorDesign {
+  std::string selector;  // "greedy", "pfa"
+  DesignedSet set;
+  int k = 0, q = 0;      // PFA: the k of its stable set, the principal components kept
+  double seconds = 0.0;  // wall clock, for `bench`
+};
+
 struct LayoutDesign {
   std::vector<DesignedMarker> markers;  // head markers first, then face markers top to bottom
   CandidateSites candidates;            // empty faceVertices with candidatesFrom
@@ -72,6 +99,14 @@ struct LayoutDesign {
   double mseHeldout = 0.0;              // on the held-out weights, another noise draw
   std::vector<double> shapeRmseHeldout;  // per shape, scans' order
   double closedFormMse = 0.0;           // the unconstrained solve's expected MSE of the set
+  // Every selector that ran (greedy first), and the one the markers are: its set's errors are
+  // mse and mseHeldout above.
+  std::vector<SelectorDesign> selectors;
+  std::string selector;
+  bool selectorAsked = false;  // --selector, rather than the lower held-out error
+  // With DesignOptions::everyCount: greedy's set of each count (fewest first, the last greedy's
+  // choice), each judged as the choice is.
+  std::vector<DesignedSet> greedySequence;
   // The chance band (as analyze's): random unit layouts of the candidates with the design's
   // number of face markers (kept ones included), on the capture the choice was made on, every
   // n-th frame as the search saw it; the percentile is the share of them below the design.
@@ -80,7 +115,7 @@ struct LayoutDesign {
   // Wall-clock seconds per stage, for `bench` (never written to a file: output must not
   // depend on timing).
   struct Timings {
-    double candidates = 0.0, choice = 0.0, heldOut = 0.0;
+    double candidates = 0.0, choice = 0.0, heldOut = 0.0, pfa = 0.0;
   } timings;
   std::vector<int> faceVertices() const;
 };
@@ -99,5 +134,9 @@ Layout toLayout(const LayoutDesign& design);
 double simulatedMse(const Scans& scans, const std::vector<int>& vertices,
                     const Eigen::MatrixXd& weights, double noiseMm, std::uint64_t seed,
                     SolverMode solver);
+
+// The noise seed of the held-out simulation of a design made with `seed`: another draw than
+// the choice's.
+std::uint64_t heldOutNoiseSeed(std::uint64_t seed);
 
 }  // namespace markerlab

@@ -1,6 +1,7 @@
 #include "core/selection/pca.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 
 #include "core/util/error.h"
@@ -20,10 +21,31 @@ int componentsForVariance(const Eigen::VectorXd& eigenvalues, double variance) {
   return static_cast<int>(eigenvalues.size());
 }
 
-PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
+namespace {
+
+void checkPcaInput(const Eigen::MatrixXd& samples, double variance) {
   if (samples.rows() < 2) throw InputError("PCA needs at least 2 complete frames");
   if (!(variance > 0.0 && variance <= 1.0))
     throw InputError("variance must be in (0, 1], got " + std::to_string(variance));
+}
+
+// Largest |entry| positive: the same sign whatever the decomposition chose.
+Eigen::VectorXd signNormalised(Eigen::VectorXd v) {
+  Eigen::Index largest = 0;
+  v.cwiseAbs().maxCoeff(&largest);
+  if (v[largest] < 0) v = -v;
+  return v;
+}
+
+double explained(const Eigen::VectorXd& eigenvalues, int q) {
+  const double total = eigenvalues.cwiseMax(0.0).sum();
+  return total > 0 ? eigenvalues.head(q).cwiseMax(0.0).sum() / total : 1.0;
+}
+
+}  // namespace
+
+PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
+  checkPcaInput(samples, variance);
   const Eigen::MatrixXd centred = samples.rowwise() - samples.colwise().mean();
   const Eigen::MatrixXd covariance =
       (centred.transpose() * centred) / static_cast<double>(samples.rows() - 1);
@@ -34,15 +56,25 @@ PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
   out.eigenvalues = eigen.eigenvalues().reverse();
   out.q = componentsForVariance(out.eigenvalues, variance);
   out.components.resize(n, out.q);
-  for (int j = 0; j < out.q; ++j) {
-    Eigen::VectorXd v = eigen.eigenvectors().col(n - 1 - j);
-    Eigen::Index largest = 0;
-    v.cwiseAbs().maxCoeff(&largest);
-    if (v[largest] < 0) v = -v;
-    out.components.col(j) = v;
-  }
-  const double total = out.eigenvalues.cwiseMax(0.0).sum();
-  out.explainedVariance = total > 0 ? out.eigenvalues.head(out.q).cwiseMax(0.0).sum() / total : 1.0;
+  for (int j = 0; j < out.q; ++j)
+    out.components.col(j) = signNormalised(eigen.eigenvectors().col(n - 1 - j));
+  out.explainedVariance = explained(out.eigenvalues, out.q);
+  return out;
+}
+
+PcaResult principalComponentsOfFewFrames(const Eigen::MatrixXd& samples, double variance) {
+  checkPcaInput(samples, variance);
+  const Eigen::MatrixXd centred = samples.rowwise() - samples.colwise().mean();
+  // centred = U S V^T: the covariance is V S^2 V^T / (frames - 1).
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
+  const Eigen::VectorXd s = svd.singularValues();  // descending
+  PcaResult out;
+  out.eigenvalues = Eigen::VectorXd::Zero(samples.cols());
+  out.eigenvalues.head(s.size()) = s.array().square() / static_cast<double>(samples.rows() - 1);
+  out.q = std::min(componentsForVariance(out.eigenvalues, variance), static_cast<int>(s.size()));
+  out.components.resize(samples.cols(), out.q);
+  for (int j = 0; j < out.q; ++j) out.components.col(j) = signNormalised(svd.matrixV().col(j));
+  out.explainedVariance = explained(out.eigenvalues, out.q);
   return out;
 }
 

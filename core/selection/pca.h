@@ -17,6 +17,12 @@ struct PcaResult {
 // the same whatever the eigen solver's internal choices.
 PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance);
 
+// The same from the singular value decomposition of the centred samples, never forming the
+// features x features covariance: for more features than frames (a designed layout's thousand
+// candidate sites on a few hundred simulated frames), where the covariance's eigen
+// decomposition would cost features^3. The eigenvalues past the frames' rank are 0.
+PcaResult principalComponentsOfFewFrames(const Eigen::MatrixXd& samples, double variance);
+
 // The q of a spectrum (descending): exposed for tests.
 int componentsForVariance(const Eigen::VectorXd& eigenvaluesDescending, double variance);
 

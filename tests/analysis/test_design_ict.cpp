@@ -38,6 +38,7 @@ const IctDesign& ictDesign(const std::filesystem::path& data) {
     d.performance = readWeightsForShapes(actors / "A" / "performance.weights.csv", a.scans->shapeNames);
     d.calibration = readWeightsForShapes(actors / "A" / "calibration.weights.csv", a.scans->shapeNames);
     d.options.maxFaceMarkers = 36;
+    d.options.everyCount = true;
     DesignInput input;
     input.scans = &*a.scans;
     input.actorLayout = &a.layout;
@@ -149,13 +150,20 @@ static void reportedErrorsMatchAResimulationWithAnotherNoiseSeed(const IctDesign
   EXPECT_NEAR(d.designed.mse / inSample, 1.0, 0.10);
 }
 
+// The built-in mix, few markers, few restarts: seconds, not the full size.
+static DesignOptions smallDesign(int markers) {
+  DesignOptions small;
+  small.maxFaceMarkers = markers;
+  small.builtinCombinations = 100;
+  small.screenFrames = 60;
+  small.pfaRestarts = 100;
+  return small;
+}
+
 TEST(DesignIct, SameSeedSameDesignForAnyThreadCount) {
   MARKERLAB_REQUIRE_DATA(data);
   const Actor& a = virtualStudy(data).actors.front();
-  DesignOptions small;  // the built-in mix, few markers: seconds, not the full size
-  small.maxFaceMarkers = 10;
-  small.builtinCombinations = 100;
-  small.screenFrames = 60;
+  DesignOptions small = smallDesign(10);
   DesignInput input;
   input.scans = &*a.scans;
   input.actorLayout = &a.layout;
@@ -166,7 +174,31 @@ TEST(DesignIct, SameSeedSameDesignForAnyThreadCount) {
   EXPECT_EQ(one.faceVertices(), two.faceVertices());
   EXPECT_EQ(one.mse, two.mse);
   EXPECT_EQ(one.mseHeldout, two.mseHeldout);
+  ASSERT_EQ(one.selectors.size(), 2u);
+  EXPECT_EQ(one.selectors[1].set.vertices, two.selectors[1].set.vertices);  // PFA's
   EXPECT_EQ(designedLayoutJson(one), designedLayoutJson(two));
+}
+
+TEST(DesignIct, SelectorAskedForMakesTheLayoutWhateverItsError) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const Actor& a = virtualStudy(data).actors.front();
+  DesignOptions small = smallDesign(12);
+  small.randomDraws = 0;
+  small.selector = DesignSelector::Pfa;
+  DesignInput input;
+  input.scans = &*a.scans;
+  input.actorLayout = &a.layout;
+  const LayoutDesign d = designLayout(input, small);
+  EXPECT_EQ(d.selector, "pfa");
+  EXPECT_TRUE(d.selectorAsked);
+  ASSERT_EQ(d.selectors.size(), 2u);
+  EXPECT_EQ(d.mseHeldout, d.selectors[1].set.mseHeldout);
+  std::vector<int> face = d.faceVertices(), pfa = d.selectors[1].set.vertices;
+  std::sort(face.begin(), face.end());
+  std::sort(pfa.begin(), pfa.end());
+  EXPECT_EQ(face, pfa);
+  const std::string report = designReportJson(d, {});
+  EXPECT_NE(report.find("\"asked (--selector)\""), std::string::npos);
 }
 
 TEST(DesignIct, KeepExtendsALayoutByTheBestMarkersAroundIt) {
@@ -178,10 +210,7 @@ TEST(DesignIct, KeepExtendsALayoutByTheBestMarkersAroundIt) {
         m.name.starts_with("MouthCorner") || m.name.starts_with("BrowMid") ||
         m.name.starts_with("JawMid"))
       keep.markers.push_back(m);
-  DesignOptions small;
-  small.maxFaceMarkers = 16;
-  small.builtinCombinations = 100;
-  small.screenFrames = 60;
+  DesignOptions small = smallDesign(16);
   small.randomDraws = 0;
   DesignInput input;
   input.scans = &*a.scans;
@@ -209,6 +238,85 @@ TEST(DesignIct, KeepExtendsALayoutByTheBestMarkersAroundIt) {
   EXPECT_NO_THROW(toLayout(extended).validate());
 }
 
+static const SelectorDesign& selectorOf(const LayoutDesign& d, const std::string& name) {
+  for (const SelectorDesign& s : d.selectors)
+    if (s.selector == name) return s;
+  throw std::runtime_error("no selector " + name);
+}
+
+static void pfasSetKeepsPairsAndSpacingAndItsErrorsAreItsSitesOwn(const IctDesign& d) {
+  SCOPED_TRACE("PfasSetKeepsPairsAndSpacingAndItsErrorsAreItsSitesOwn");
+  const Scans& scans = *d.study.actors.front().scans;
+  ASSERT_EQ(d.designed.selectors.size(), 2u);
+  const SelectorDesign& pfa = selectorOf(d.designed, "pfa");
+  const std::vector<int>& v = pfa.set.vertices;
+  ASSERT_GE(v.size(), 20u);
+  ASSERT_LE(v.size(), 36u);
+  EXPECT_GT(pfa.k, 0);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    EXPECT_EQ(d.designed.candidates.exclusion[v[i]], SiteExclusion::None) << v[i];
+    for (std::size_t j = i + 1; j < v.size(); ++j)
+      EXPECT_GE((scans.neutral.row(v[i]) - scans.neutral.row(v[j])).norm(),
+                d.options.candidates.minSpacingMm);
+  }
+  // Pairs together: every off-midline site's mirror image (x -> -x, the data's plane) is
+  // another site of the set, within 1 mm.
+  for (int a : v) {
+    const Eigen::RowVector3d p = scans.neutral.row(a);
+    if (std::abs(p.x()) < 1.0) continue;
+    double nearest = 1e9;
+    for (int b : v) nearest = std::min(nearest, (scans.neutral.row(b) - Eigen::RowVector3d(-p.x(), p.y(), p.z())).norm());
+    EXPECT_LT(nearest, 1.0) << "vertex " << a << " has no partner in PFA's set";
+  }
+  // The reported held-out error is a simulation of these sites on the calibration truth with
+  // the held-out noise; the in-sample one agrees with a re-simulation with another seed.
+  const double heldOut = simulatedMse(scans, v, d.calibration, 0.2,
+                                      heldOutNoiseSeed(d.options.seed), SolverMode::Bounded);
+  EXPECT_DOUBLE_EQ(pfa.set.mseHeldout, heldOut);
+  const double inSample = simulatedMse(scans, v, d.performance, 0.2, 777, SolverMode::Bounded);
+  EXPECT_NEAR(pfa.set.mse / inSample, 1.0, 0.10);
+  // Its markers are the layout's form of the same sites.
+  std::vector<int> face;
+  for (const DesignedMarker& m : pfa.set.markers)
+    if (m.role == MarkerRole::Face) face.push_back(*m.vertex);
+  std::vector<int> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  std::sort(face.begin(), face.end());
+  EXPECT_EQ(face, sorted);
+  // The default keeps the lower held-out error, and says which.
+  const SelectorDesign& greedy = selectorOf(d.designed, "greedy");
+  std::cout << "PFA: " << v.size() << " markers (k = " << pfa.k << ", q = " << pfa.q
+            << "), weight RMSE " << std::sqrt(pfa.set.mse) << " in sample, "
+            << std::sqrt(pfa.set.mseHeldout) << " held out; greedy "
+            << greedy.set.vertices.size() << ": " << std::sqrt(greedy.set.mse) << ", "
+            << std::sqrt(greedy.set.mseHeldout) << "\n";
+  const SelectorDesign& better =
+      pfa.set.mseHeldout < greedy.set.mseHeldout ? pfa : greedy;
+  EXPECT_EQ(d.designed.selector, better.selector);
+  EXPECT_FALSE(d.designed.selectorAsked);
+  EXPECT_EQ(d.designed.mseHeldout, better.set.mseHeldout);
+}
+
+static void greedysSequenceHoldsEveryCountEachJudgedAsTheChoice(const IctDesign& d) {
+  SCOPED_TRACE("GreedysSequenceHoldsEveryCountEachJudgedAsTheChoice");
+  const Scans& scans = *d.study.actors.front().scans;
+  const std::vector<DesignedSet>& sequence = d.designed.greedySequence;
+  ASSERT_GE(sequence.size(), 10u);
+  const SelectorDesign& greedy = selectorOf(d.designed, "greedy");
+  EXPECT_EQ(sequence.back().vertices, greedy.set.vertices);
+  EXPECT_EQ(sequence.back().mseHeldout, greedy.set.mseHeldout);
+  for (std::size_t c = 1; c < sequence.size(); ++c)
+    EXPECT_GT(sequence[c].vertices.size(), sequence[c - 1].vertices.size()) << c;
+  for (std::size_t c : {std::size_t{2}, sequence.size() / 2}) {
+    EXPECT_DOUBLE_EQ(sequence[c].mseHeldout,
+                     simulatedMse(scans, sequence[c].vertices, d.calibration, 0.2,
+                                  heldOutNoiseSeed(d.options.seed), SolverMode::Bounded));
+    int face = 0;
+    for (const DesignedMarker& m : sequence[c].markers) face += m.role == MarkerRole::Face;
+    EXPECT_EQ(face, static_cast<int>(sequence[c].vertices.size()));
+  }
+}
+
 static void theDesignBeatsRandomPairedLayoutsOfItsSize(const IctDesign& d) {
   SCOPED_TRACE("TheDesignBeatsRandomPairedLayoutsOfItsSize");
   EXPECT_EQ(d.designed.randomDraws, 100);
@@ -225,4 +333,6 @@ TEST(DesignIct, ActorAsLayoutOnTheIctScans) {
   designedLayoutRecoversUnseenWeightsNoWorseThanTheBestHandPlacedSubset(ictDesign(data));
   reportedErrorsMatchAResimulationWithAnotherNoiseSeed(ictDesign(data));
   theDesignBeatsRandomPairedLayoutsOfItsSize(ictDesign(data));
+  pfasSetKeepsPairsAndSpacingAndItsErrorsAreItsSitesOwn(ictDesign(data));
+  greedysSequenceHoldsEveryCountEachJudgedAsTheChoice(ictDesign(data));
 }

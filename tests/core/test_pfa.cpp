@@ -37,6 +37,24 @@ TEST(Pca, FindsTheVarianceOfIndependentFeatures) {
   EXPECT_GT(pca.components(0, 0), 0.0);  // sign-normalised
 }
 
+TEST(Pca, FewFramesAgreeWithTheCovarianceEigenvectors) {
+  // 12 frames of 30 features (rank 11 after centring) with a spectrum that falls off: the
+  // SVD path must give the covariance's eigenvalues and sign-normalised eigenvectors.
+  Random random(7);
+  Eigen::MatrixXd samples(12, 30);
+  for (int f = 0; f < samples.rows(); ++f)
+    for (int c = 0; c < samples.cols(); ++c) samples(f, c) = random.normal() * 10.0 / (1 + c);
+  const PcaResult full = principalComponents(samples, 0.98);
+  const PcaResult few = principalComponentsOfFewFrames(samples, 0.98);
+  ASSERT_EQ(few.eigenvalues.size(), 30);
+  for (int i = 0; i < 30; ++i) EXPECT_NEAR(few.eigenvalues[i], full.eigenvalues[i], 1e-9) << i;
+  for (int i = 11; i < 30; ++i) EXPECT_LT(few.eigenvalues[i], 1e-20);  // rank 11
+  EXPECT_EQ(few.q, full.q);
+  EXPECT_GT(few.q, 2);
+  EXPECT_NEAR(few.explainedVariance, full.explainedVariance, 1e-12);
+  EXPECT_LT((few.components - full.components).cwiseAbs().maxCoeff(), 1e-8);
+}
+
 TEST(KMeans, SeparatesWellSeparatedClusters) {
   // Three tight blobs far apart. Started with one seed in each, Lloyd finds them; from random
   // starts it may settle in a local optimum (two seeds in one blob), which is why the poster
