@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "arguments.h"
+#include "figures_process.h"
 #include "core/design/layout_design.h"
 #include "core/util/error.h"
 #include "core/util/parallel.h"
@@ -134,11 +135,12 @@ int designCommand(std::vector<std::string> args) {
   const bool figures = takeFlag(args, "--figures");
   const DesignRequest request = parseDesignRequest(args, "design");
   if (!out) usageError("design needs -o OUT.layout.json");
-  if (figures) usageError("--figures: the head picture of a design is not available yet");
+  if (figures) requireFigures();
   const DesignOutputPaths paths = designOutputPaths(*out);
   // Refuse before the work, not after it.
   for (const fs::path& p : {paths.layout, paths.tableCsv, paths.tableMarkdown, paths.report})
     refuseToOverwrite(p, force);
+  if (figures && !force) refuseExistingDesignFigures(paths.picture);
 
   if (!quiet) std::cerr << "loading " << request.study.string() << "\n";
   LoadedDesign loaded;
@@ -188,6 +190,7 @@ int designCommand(std::vector<std::string> args) {
               << design.randomDraws << " do better\n";
   std::cout << "wrote " << paths.layout.string() << ", " << paths.tableMarkdown.string() << ", "
             << paths.tableCsv.string() << " and " << paths.report.string() << "\n";
+  if (figures) return drawDesignFigures(paths.layout, request.study, context.actor, quiet);
   return 0;
 }
 

@@ -3,16 +3,22 @@
 // command-line program that links Qt and VTK: markerlab-cli runs it for --figures, so that
 // its own runs (analyze, merge on a cluster node) never map the GUI libraries.
 // Exit status: 0 ok, 1 bad input, 2 internal error.
+#include <QApplication>
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "core/util/error.h"
 #include "demo/demo_study.h"
+#include "gui/design_figure.h"
 #include "gui/figure_files.h"
 #include "gui/figures.h"
+#include "io/design_io.h"
 #include "io/file_error.h"
+#include "io/layout_io.h"
 #include "io/results_io.h"
 #include "io/study_io.h"
 
@@ -25,6 +31,7 @@ const char* kUsage = R"(markerlab-figures )" MARKERLAB_VERSION R"( - the figures
 
 Usage:
   markerlab-figures RESULTS.json|DIR [--force] [--quiet]
+  markerlab-figures --design OUT.layout.json --study STUDY.json --actor NAME [--force] [--quiet]
 
 Writes beside results.json, per actor, the error chart with every selector and the random
 band (ACTOR.curve.svg, .pdf, .png: 85 x 65 mm, 300 dpi), the head with PFA's best set
@@ -32,13 +39,59 @@ band (ACTOR.curve.svg, .pdf, .png: 85 x 65 mm, 300 dpi), the head with PFA's bes
 a plain capture), and curves.svg/.pdf/.png with every actor. Reads the study results.json names (its scans and layouts). Needs an X display
 (xvfb-run -a on a server). Keeps existing figures unless --force.
 markerlab-cli analyze/demo/merge --figures run this program.
+
+With --design: the head of a designed layout (markerlab-cli design --figures) on the actor's
+neutral scan, every marker numbered as the rows of its table: OUT.head.png (1600 x 1200,
+300 dpi), .svg and .pdf beside the layout.
 )";
+
+// The picture of a designed layout: the actor's scans from the study, the layout as written.
+int drawDesignFigure(const fs::path& layoutPath, const fs::path& studyPath,
+                     const std::string& actorName, bool force, bool quiet) {
+  if (const std::string why = gui::figuresUnavailableReason(); !why.empty())
+    throw InputError("--figures: " + why);
+  const fs::path png = designOutputPaths(layoutPath).picture;
+  const std::vector<fs::path> files = gui::designFigureFiles(png);
+  if (!force)
+    for (const fs::path& p : files)
+      if (fs::exists(p)) throw FileError(p, "", "exists already; choose another name or pass --force");
+  const Layout layout = readLayout(layoutPath);
+  if (!quiet) std::cerr << "reading the study " << studyPath.string() << "\n";
+  const Study study = readStudy(studyPath, nullptr, 0, {actorName});
+  const Actor* actor = nullptr;
+  for (const Actor& a : study.actors)
+    if (a.name == actorName) actor = &a;
+  if (!actor) throw FileError(studyPath, "actors", "no actor '" + actorName + "'");
+  if (!actor->scans) throw FileError(studyPath, "actor '" + actorName + "'", "has no scans");
+  for (const LayoutMarker& m : layout.markers)
+    if (m.vertex && *m.vertex >= actor->scans->vertexCount())
+      throw FileError(layoutPath, "marker '" + m.name + "'",
+                      "sits on vertex " + std::to_string(*m.vertex) + ", but the neutral scan has " +
+                          std::to_string(actor->scans->vertexCount()));
+  int argc = 1;
+  char name[] = "markerlab-figures";
+  char* argv[] = {name, nullptr};
+  if (!std::getenv("QT_QPA_PLATFORM")) setenv("QT_QPA_PLATFORM", "offscreen", 1);
+  QApplication app(argc, argv);
+  try {
+    gui::writeDesignFigures(*actor->scans, layout, png);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("--figures: ") + e.what());
+  }
+  std::cout << "wrote " << png.string() << " (and .svg, .pdf)\n";
+  return 0;
+}
 
 int drawFigures(std::vector<std::string> args) {
   bool force = false, quiet = false;
   std::vector<std::string> paths;
-  for (const std::string& a : args) {
-    if (a == "--force")
+  std::optional<std::string> design, designStudy, designActor;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--design" || a == "--study" || a == "--actor") {
+      if (i + 1 >= args.size()) throw InputError(a + " needs a value (see markerlab-figures --help)");
+      (a == "--design" ? design : a == "--study" ? designStudy : designActor) = args[++i];
+    } else if (a == "--force")
       force = true;
     else if (a == "--quiet")
       quiet = true;
@@ -46,6 +99,11 @@ int drawFigures(std::vector<std::string> args) {
       throw InputError("unknown option '" + a + "' (see markerlab-figures --help)");
     else
       paths.push_back(a);
+  }
+  if (design) {
+    if (!designStudy || !designActor || !paths.empty())
+      throw InputError("--design needs --study STUDY.json and --actor NAME and nothing else");
+    return drawDesignFigure(*design, *designStudy, *designActor, force, quiet);
   }
   if (paths.size() != 1) throw InputError("expected one RESULTS.json (see markerlab-figures --help)");
   std::error_code ec;

@@ -56,9 +56,24 @@ void refuseExistingFigures(const std::vector<std::string>& actors, const fs::pat
 #endif
 }
 
-int drawFigures(const fs::path& results, bool quiet) {
+void refuseExistingDesignFigures(const fs::path& png) {
+#ifdef MARKERLAB_HAVE_FIGURES
+  for (const fs::path& p : gui::designFigureFiles(png))
+    if (fs::exists(p)) throw FileError(p, "", "exists already; choose another name or pass --force");
+#else
+  (void)png;
+#endif
+}
+
+namespace {
+
+// markerlab-figures with `arguments` (replacing figures: the caller has checked), with this
+// program's stdout and stderr; its exit status.
+int runFiguresProgram(const std::vector<std::string>& arguments, bool quiet) {
   const std::string program = figuresProgram().string();
-  std::vector<std::string> words = {program, results.string(), "--force"};
+  std::vector<std::string> words = {program};
+  words.insert(words.end(), arguments.begin(), arguments.end());
+  words.push_back("--force");
   if (quiet) words.push_back("--quiet");
   std::vector<char*> argv;
   for (std::string& w : words) argv.push_back(w.data());
@@ -76,6 +91,18 @@ int drawFigures(const fs::path& results, bool quiet) {
   std::cerr << "markerlab-cli: " << program << " was killed by signal " << WTERMSIG(status)
             << "; the results are written, the figures are not\n";
   return 2;
+}
+
+}  // namespace
+
+int drawFigures(const fs::path& results, bool quiet) {
+  return runFiguresProgram({results.string()}, quiet);
+}
+
+int drawDesignFigures(const fs::path& layout, const fs::path& study, const std::string& actor,
+                      bool quiet) {
+  return runFiguresProgram({"--design", layout.string(), "--study", study.string(), "--actor", actor},
+                           quiet);
 }
 
 }  // namespace markerlab::cli

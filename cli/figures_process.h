@@ -23,4 +23,12 @@ void refuseExistingFigures(const std::vector<std::string>& actors,
 // this program's stdout and stderr, and returns its exit status.
 int drawFigures(const std::filesystem::path& results, bool quiet);
 
+// The same for a designed layout's picture (`png`, OUT.head.png, and its .svg and .pdf).
+void refuseExistingDesignFigures(const std::filesystem::path& png);
+
+// Runs markerlab-figures --design on the layout just written, the actor's scans read from the
+// study; returns its exit status.
+int drawDesignFigures(const std::filesystem::path& layout, const std::filesystem::path& study,
+                      const std::string& actor, bool quiet);
+
 }  // namespace markerlab::cli

@@ -22,6 +22,11 @@ std::vector<std::filesystem::path> figureFiles(const std::vector<std::string>& a
   return out;
 }
 
+std::vector<std::filesystem::path> designFigureFiles(const std::filesystem::path& png) {
+  std::filesystem::path svg = png, pdf = png;
+  return {png, svg.replace_extension(".svg"), pdf.replace_extension(".pdf")};
+}
+
 std::string figuresUnavailableReason() {
   const char* display = std::getenv("DISPLAY");
   if (!display || !*display)

@@ -20,6 +20,9 @@ std::string figureStem(const std::string& actor);
 std::vector<std::filesystem::path> figureFiles(const std::vector<std::string>& actors,
                                                const std::filesystem::path& folder);
 
+// The picture of a designed layout: `png` (OUT.head.png) and the .svg and .pdf beside it.
+std::vector<std::filesystem::path> designFigureFiles(const std::filesystem::path& png);
+
 // Why figures cannot be rendered here ("" if they can): VTK needs an X display.
 std::string figuresUnavailableReason();
 

@@ -26,6 +26,9 @@ namespace markerlab::gui {
 void MainWindow::buildMenus() {
   buildFileMenu();
   buildAnalysisMenu();
+  QMenu* tools = menuBar()->addMenu("&Tools");
+  tools->addAction("&Design layout…", this, [this] { openDesignPanel(); })
+      ->setObjectName("designLayout");
   buildViewMenu();
   buildHelpMenu();
 }
@@ -68,6 +71,7 @@ void MainWindow::applyState() {
       {"exportHeadPng", loaded_ && !currentActor().isEmpty()},
       {"exportSelectionLayout", currentSet().valid()},  // any selector's set
       {"exportSelectionCsv", point},
+      {"designLayout", loaded_ != nullptr},
   };
   for (const auto& [name, on] : enabled)
     if (QAction* a = action(name)) a->setEnabled(on);

@@ -32,6 +32,7 @@ inline constexpr const char* kMarkerInfoHint =
 class AnimationView;
 class CurrentSelection;
 class CurveChart;
+class DesignPanel;
 class HeadScene;
 class RecentFiles;
 class ShapeErrorChart;
@@ -70,6 +71,9 @@ class MainWindow : public QMainWindow {
   ChartSet currentSet() const;
   // A shape of the bars: its markers ringed on the head, the animation at its strongest frame.
   void showShape(int shape);
+  // Tools > Design layout…: the design panel for the current actor (else the first with
+  // scans), or nullptr with a message when no actor has scans (design_action.cpp).
+  DesignPanel* openDesignPanel();
 
   // Asked before unsaved results or a run are given up (open, quit): the question's title
   // and text; true to go on. The default is a message box; tests set their own.

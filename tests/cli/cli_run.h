@@ -4,7 +4,12 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
 
 namespace markerlab::test {
 
@@ -26,6 +31,30 @@ inline CliRun runCli(const std::string& arguments, const std::string& prefix = "
   const int raw = pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+// A file's bytes.
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// Width and height from a PNG's IHDR chunk (bytes 16..23, big-endian).
+inline std::pair<int, int> pngSize(const std::filesystem::path& p) {
+  const std::string b = slurp(p);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return {-1, -1};
+  auto be = [&](int at) {
+    return (static_cast<unsigned char>(b[at]) << 24) |
+           (static_cast<unsigned char>(b[at + 1]) << 16) |
+           (static_cast<unsigned char>(b[at + 2]) << 8) | static_cast<unsigned char>(b[at + 3]);
+  };
+  return {be(16), be(20)};
+}
+
+// --figures draws with OpenGL: an X display (xvfb-run) is needed.
+inline bool haveDisplay() {
+  const char* d = std::getenv("DISPLAY");
+  return d && *d;
 }
 
 }  // namespace markerlab::test

@@ -184,27 +184,9 @@ TEST_F(Cli, DemoWritesStudyAndResultsAndKeepsThemUnlessForced) {
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-// Width and height from a PNG's IHDR chunk (bytes 16..23, big-endian).
-std::pair<int, int> pngSize(const fs::path& p) {
-  const std::string b = slurp(p);
-  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return {-1, -1};
-  auto be = [&](int at) {
-    return (static_cast<unsigned char>(b[at]) << 24) |
-           (static_cast<unsigned char>(b[at + 1]) << 16) |
-           (static_cast<unsigned char>(b[at + 2]) << 8) | static_cast<unsigned char>(b[at + 3]);
-  };
-  return {be(16), be(20)};
-}
-
-bool haveDisplay() {
-  const char* d = std::getenv("DISPLAY");
-  return d && *d;
-}
+using markerlab::test::haveDisplay;
+using markerlab::test::pngSize;
+using markerlab::test::slurp;
 
 }  // namespace
 

@@ -52,6 +52,35 @@ TEST_F(DesignCommand, WritesAPlacedLayoutTablesAndReportAndRefusesToOverwrite) {
   EXPECT_NE(again.output.find(out.string() + ": exists already"), std::string::npos) << again.output;
 }
 
+// --figures: markerlab-figures draws OUT.head.png/.svg/.pdf after the layout is written; the
+// numbers on the picture are checked in the GUI tests (DesignGui.FigureNumbers...).
+TEST_F(DesignCommand, FiguresDrawTheNumberedHeadBesideTheLayout) {
+  MARKERLAB_REQUIRE_DATA(data);
+  if (!MARKERLAB_CLI_HAS_GUI) GTEST_SKIP() << "markerlab-cli built without the GUI: no --figures";
+  if (!markerlab::test::haveDisplay()) GTEST_SKIP() << "no X display: run the tests under xvfb-run";
+  const auto out = dir_ / "A.layout.json";
+  const std::string args = "design " + study(data) +
+                           " --actor A --markers 8 --screen-frames 40 --pfa-restarts 20 -o " +
+                           out.string() + " --quiet --figures";
+  const auto r = runCli(args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("A.head.png (and .svg, .pdf)"), std::string::npos) << r.output;
+  EXPECT_EQ(markerlab::test::pngSize(dir_ / "A.head.png"), std::make_pair(1600, 1200));
+  EXPECT_NE(markerlab::test::slurp(dir_ / "A.head.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(markerlab::test::slurp(dir_ / "A.head.pdf").rfind("%PDF-", 0), 0u);
+  // The layout comes first: the figure refuses to replace itself as the layout does.
+  std::filesystem::remove(out);
+  std::filesystem::remove(dir_ / "A.table.md");
+  std::filesystem::remove(dir_ / "A.table.csv");
+  std::filesystem::remove(dir_ / "A.report.json");
+  const auto again = runCli(args);
+  EXPECT_EQ(again.status, 1);
+  EXPECT_NE(again.output.find((dir_ / "A.head.png").string() + ": exists already"),
+            std::string::npos)
+      << again.output;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "refused before the work";
+}
+
 TEST_F(DesignCommand, UnknownActorNamesTheStudyAndItsActors) {
   MARKERLAB_REQUIRE_DATA(data);
   const auto r = runCli("design " + study(data) + " --actor Z --markers 8 -o " +

@@ -1,0 +1,267 @@
+#include "design_panel.h"
+
+#include <QDir>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
+#include <QSlider>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/util/error.h"
+#include "gui/analysis_job.h"
+#include "gui/design_scene.h"
+#include "gui/vtk_view.h"
+#include "io/atomic_file.h"
+#include "io/design_io.h"
+
+namespace markerlab::gui {
+
+namespace {
+
+QString rmse(double mse) {
+  return QString::number(std::sqrt(mse), 'g', 3);
+}
+
+}  // namespace
+
+DesignPanel::DesignPanel(std::shared_ptr<const LoadedStudy> study, int actor, QWidget* parent)
+    : QDialog(parent), study_(std::move(study)), actor_(actor) {
+  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
+  if (!a.scans) throw InputError("actor '" + a.name + "' has no scans to design a layout on");
+  setWindowTitle(QString("Design a layout — actor %1").arg(QString::fromStdString(a.name)));
+  options_.everyCount = true;
+
+  auto* layout = new QVBoxLayout(this);
+  auto* top = new QHBoxLayout;
+  top->addWidget(new QLabel("Face markers at most:"));
+  markers_ = new QSpinBox;
+  markers_->setObjectName("designMarkers");
+  markers_->setRange(2, 200);
+  markers_->setValue(options_.maxFaceMarkers);
+  top->addWidget(markers_);
+  run_ = new QPushButton("Design");
+  run_->setObjectName("designRun");
+  cancel_ = new QPushButton("Cancel");
+  cancel_->setObjectName("designCancel");
+  save_ = new QPushButton("Save layout…");
+  save_->setObjectName("designSave");
+  top->addWidget(run_);
+  top->addWidget(cancel_);
+  top->addStretch(1);
+  top->addWidget(save_);
+  layout->addLayout(top);
+  progressBar_ = new QProgressBar;
+  progressBar_->setRange(0, 1000);
+  status_ = new QLabel(QString("On the scans of %1: the built-in mix of every shape, noise %2 mm.")
+                           .arg(QString::fromStdString(a.name))
+                           .arg(options_.noiseMm));
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  layout->addWidget(progressBar_);
+  view_ = new VtkView;
+  view_->setMinimumSize(480, 400);
+  layout->addWidget(view_, 1);
+  slider_ = new QSlider(Qt::Horizontal);
+  slider_->setObjectName("designCount");
+  slider_->setEnabled(false);
+  layout->addWidget(slider_);
+  error_ = new QLabel(
+      "Press Design: the grey points are the candidate sites, the coloured ones "
+      "the chosen sites.");
+  error_->setObjectName("designError");
+  error_->setWordWrap(true);
+  layout->addWidget(error_);
+  selectors_ = new QLabel;
+  selectors_->setWordWrap(true);
+  layout->addWidget(selectors_);
+  scene_ = std::make_unique<DesignScene>(view_->renderer());
+  scene_->show(*a.scans, Layout{}, true);
+
+  connect(run_, &QPushButton::clicked, this, &DesignPanel::startDesign);
+  connect(cancel_, &QPushButton::clicked, this, &DesignPanel::cancelDesign);
+  connect(save_, &QPushButton::clicked, this, &DesignPanel::askAndSave);
+  connect(slider_, &QSlider::valueChanged, this, [this](int step) { showStep(step, false); });
+  applyState();
+  resize(720, 760);
+}
+
+DesignPanel::~DesignPanel() {
+  if (progress_) progress_->cancel();
+  if (thread_.joinable()) thread_.join();
+}
+
+void DesignPanel::setOptions(const DesignOptions& options) {
+  options_ = options;
+  options_.everyCount = true;  // the slider needs every count
+  markers_->setValue(options.maxFaceMarkers);
+}
+
+DesignOptions DesignPanel::options() const {
+  DesignOptions o = options_;
+  o.maxFaceMarkers = markers_->value();
+  return o;
+}
+
+void DesignPanel::startDesign() {
+  if (running()) return;
+  const DesignOptions options = this->options();
+  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
+  progress_ = std::make_unique<Progress>([this](const ProgressStep& step) {
+    // On the design's thread: only the fraction and the stage cross, as a queued call.
+    const QString stage = QString::fromStdString(step.stage);
+    const double fraction = step.fraction;
+    QMetaObject::invokeMethod(
+        this,
+        [this, stage, fraction] {
+          progressBar_->setValue(static_cast<int>(std::lround(1000 * fraction)));
+          progressBar_->setFormat(stage + "  %p%");
+        },
+        Qt::QueuedConnection);
+  });
+  progressBar_->setValue(0);
+  const Progress* progress = progress_.get();
+  DesignInput input;
+  input.scans = &*a.scans;
+  input.actorLayout = &a.layout;
+  thread_ = std::thread([this, input, options, progress] {
+    std::optional<LayoutDesign> result;
+    QString message;
+    try {
+      result = designLayout(input, options, progress);
+    } catch (const Cancelled&) {
+      message = "cancelled";
+    } catch (const std::exception& e) {
+      message = QString::fromStdString(e.what());
+    }
+    QMetaObject::invokeMethod(
+        this, [this, r = std::move(result), message]() mutable { finish(std::move(r), message); },
+        Qt::QueuedConnection);
+  });
+  applyState();
+}
+
+void DesignPanel::cancelDesign() {
+  if (progress_) progress_->cancel();
+}
+
+void DesignPanel::finish(std::optional<LayoutDesign> result, const QString& message) {
+  if (thread_.joinable()) thread_.join();  // it has handed over its result: it ends now
+  progress_.reset();
+  const bool completed = result.has_value();
+  if (completed) {
+    design_ = std::move(result);
+    scene_->setCandidates(design_->candidates.faceVertices);
+    const int steps = static_cast<int>(design_->greedySequence.size());
+    {
+      const QSignalBlocker block(slider_);
+      slider_->setRange(0, std::max(0, steps - 1));
+      slider_->setValue(steps - 1);
+    }
+    QString others;
+    for (const SelectorDesign& s : design_->selectors)
+      others += QString("%1%2: %3 face markers, weight RMSE %4 in sample, %5 held out%6\n")
+                    .arg(s.selector == design_->selector ? "▸ " : "  ")
+                    .arg(QString::fromStdString(s.selector))
+                    .arg(s.set.vertices.size())
+                    .arg(rmse(s.set.mse))
+                    .arg(rmse(s.set.mseHeldout))
+                    .arg(s.selector == "pfa" ? QString(" (k = %1)").arg(s.k) : QString());
+    selectors_->setText(others.trimmed() + "\nThe slider follows greedy's sequence.");
+    status_->setText(QString("%1 candidate sites (%2 pairs and midline sites), %3 frames "
+                             "chosen on, %4 held out.")
+                         .arg(design_->candidateSites)
+                         .arg(design_->candidateUnits)
+                         .arg(design_->framesChosenOn)
+                         .arg(design_->framesHeldOut));
+    showStep(steps - 1, true);
+  } else {
+    status_->setText("The design did not finish (" + message + "); what was shown stays.");
+  }
+  applyState();
+  emit designFinished(completed, message);
+}
+
+const DesignedSet* DesignPanel::currentSet() const {
+  if (!design_ || design_->greedySequence.empty()) return nullptr;
+  const int step =
+      std::clamp(slider_->value(), 0, static_cast<int>(design_->greedySequence.size()) - 1);
+  return &design_->greedySequence[static_cast<std::size_t>(step)];
+}
+
+int DesignPanel::faceMarkerCount() const {
+  const DesignedSet* set = currentSet();
+  return set ? static_cast<int>(set->vertices.size()) : 0;
+}
+
+QString DesignPanel::errorText() const {
+  return error_->text();
+}
+
+void DesignPanel::showStep(int, bool resetCamera) {
+  const DesignedSet* set = currentSet();
+  if (!set) return;
+  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
+  scene_->show(*a.scans, currentLayout(), resetCamera);
+  error_->setText(QString("%1 face markers: expected weight RMSE %2 in sample, %3 held out")
+                      .arg(set->vertices.size())
+                      .arg(rmse(set->mse))
+                      .arg(rmse(set->mseHeldout)));
+  view_->requestRender();
+}
+
+Layout DesignPanel::currentLayout() const {
+  const DesignedSet* set = currentSet();
+  if (!set) return Layout{};
+  LayoutDesign step = *design_;
+  step.markers = set->markers;
+  return toLayout(step);
+}
+
+void DesignPanel::saveLayout(const QString& path) const {
+  const DesignedSet* set = currentSet();
+  if (!set) throw std::runtime_error(path.toStdString() + ": no design to save yet");
+  LayoutDesign step = *design_;
+  step.markers = set->markers;
+  writeFileAtomically(path.toStdString(), designedLayoutJson(step));
+}
+
+QString DesignPanel::suggestedFileName() const {
+  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
+  return QString("%1.design%2.layout.json")
+      .arg(QString::fromStdString(a.name))
+      .arg(faceMarkerCount(), 2, 10, QChar('0'));
+}
+
+void DesignPanel::askAndSave() {
+  const QString folder = QSettings().value("export/folder").toString();
+  const QString name =
+      folder.isEmpty() ? suggestedFileName() : QDir(folder).filePath(suggestedFileName());
+  const QString path = QFileDialog::getSaveFileName(this, "Save the designed layout", name,
+                                                    "MarkerLab layout (*.layout.json *.json)");
+  if (path.isEmpty()) return;
+  try {
+    saveLayout(path);
+    status_->setText("Saved " + path);
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, "Save the designed layout", QString::fromStdString(e.what()));
+  }
+}
+
+void DesignPanel::applyState() {
+  const bool busy = running();
+  run_->setEnabled(!busy);
+  markers_->setEnabled(!busy);
+  cancel_->setEnabled(busy);
+  progressBar_->setVisible(busy);
+  slider_->setEnabled(!busy && design_ && design_->greedySequence.size() > 1);
+  save_->setEnabled(!busy && currentSet() != nullptr);
+}
+
+}  // namespace markerlab::gui
