@@ -41,7 +41,8 @@ a plain capture), and curves.svg/.pdf/.png with every actor. Reads the study res
 markerlab-cli analyze/demo/merge --figures run this program.
 
 With --design: the head of a designed layout (markerlab-cli design --figures) on the actor's
-neutral scan, every marker numbered as the rows of its table: OUT.head.png (1600 x 1200,
+neutral scan, every marker numbered as the rows of its table: OUT.head.png (2400 x 1000:
+the right side, the front and the left side,
 300 dpi), .svg and .pdf beside the layout.
 )";
 

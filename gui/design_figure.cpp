@@ -30,6 +30,8 @@
 #include "figure_files.h"
 #include "head_scene.h"
 
+#include <QColor>
+
 namespace markerlab::gui {
 
 namespace fs = std::filesystem;
@@ -72,7 +74,7 @@ struct Rendered {
   std::unique_ptr<DesignScene> scene;
   QImage image;
   Rendered(const Scans& scans, const Layout& layout, const std::vector<int>& candidates, int width,
-           int height) {
+           int height, CameraPreset preset = CameraPreset::Front) {
     window->SetOffScreenRendering(1);
     window->SetSize(width, height);
     renderer->SetBackground(1, 1, 1);
@@ -80,6 +82,7 @@ struct Rendered {
     scene = std::make_unique<DesignScene>(renderer);
     scene->show(scans, layout, true);
     scene->setCandidates(candidates);
+    scene->head().setCamera(preset);
     renderer->ResetCameraClippingRange();
     // A marker hidden behind the head (a head marker at the back, a site beyond the
     // silhouette) gets no number: with the glyphs hidden, the skin the depth buffer holds at
@@ -122,9 +125,29 @@ struct Rendered {
   throw std::runtime_error(path.string() + ": " + why.toStdString());
 }
 
-void paintFigure(QPainter& painter, const Rendered& r) {
-  painter.drawImage(QRectF(0, 0, r.image.width(), r.image.height()), r.image);
-  paintMarkerNumbers(painter, *r.scene, r.visible, r.image.height(), r.image.height() / 48.0);
+// The actor's right side, the front and the left side, as a technician facing the actor sees
+// them: a site beyond the front view's silhouette (the temples, head markers at the back) is
+// numbered in a side view.
+struct Figure {
+  std::vector<std::unique_ptr<Rendered>> views;
+  Figure(const Scans& scans, const Layout& layout) {
+    for (CameraPreset preset : {CameraPreset::Right, CameraPreset::Front, CameraPreset::Left})
+      views.push_back(std::make_unique<Rendered>(
+          scans, layout, std::vector<int>{}, kDesignFigureWidth / 3, kDesignFigureHeight, preset));
+  }
+};
+
+void paintFigure(QPainter& painter, const Figure& figure) {
+  double x = 0;
+  for (const auto& view : figure.views) {
+    const QImage& image = view->image;
+    painter.save();
+    painter.translate(x, 0);
+    painter.drawImage(QRectF(0, 0, image.width(), image.height()), image);
+    paintMarkerNumbers(painter, *view->scene, view->visible, image.height(), image.height() / 48.0);
+    painter.restore();
+    x += image.width();
+  }
 }
 
 }  // namespace
@@ -163,15 +186,16 @@ QImage renderDesignImage(const Scans& scans, const Layout& layout,
 std::vector<fs::path> writeDesignFigures(const Scans& scans, const Layout& layout,
                                          const fs::path& png) {
   const int width = kDesignFigureWidth, height = kDesignFigureHeight;
-  const Rendered r(scans, layout, {}, width, height);
+  const Figure r(scans, layout);
   const double widthMm = width / kDpi * 25.4, heightMm = height / kDpi * 25.4;
   const std::vector<fs::path> files = designFigureFiles(png);
   const fs::path &svgPath = files[1], &pdfPath = files[2];
   {
-    QImage image = r.image.convertToFormat(QImage::Format_RGB32);
+    QImage image(width, height, QImage::Format_RGB32);
+    image.fill(Qt::white);
     {
       QPainter painter(&image);
-      paintMarkerNumbers(painter, *r.scene, r.visible, height, height / 48.0);
+      paintFigure(painter, r);
     }
     image.setDotsPerMeterX(static_cast<int>(std::lround(kDpi / 0.0254)));
     image.setDotsPerMeterY(static_cast<int>(std::lround(kDpi / 0.0254)));

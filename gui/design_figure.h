@@ -1,6 +1,7 @@
 #pragma once
 // The picture of a designed layout (markerlab-cli design --figures, drawn by
-// markerlab-figures): the neutral scan from the front, the chosen sites coloured, head markers
+// markerlab-figures): the neutral scan from the right, the front and the left, the chosen
+// sites coloured, head markers
 // grey, every marker numbered as the printable table's rows are (the layout's order, 1..).
 // PNG, and SVG and PDF with the numbers as text over the rendered head.
 #include <QImage>
@@ -15,10 +16,11 @@ namespace markerlab::gui {
 
 class DesignScene;
 
-inline constexpr int kDesignFigureWidth = 1600, kDesignFigureHeight = 1200;
+// Three views side by side (the actor's right, the front, the left), each a third as wide.
+inline constexpr int kDesignFigureWidth = 2400, kDesignFigureHeight = 1000;
 
-// Renders offscreen (an X display is needed, figures.h); `candidates`: vertices drawn as grey
-// points (empty: none); `numbers`: the markers' numbers drawn over their sites.
+// The front view alone, rendered offscreen (an X display is needed, figures.h); `candidates`:
+// vertices drawn as grey points (empty: none); `numbers`: the markers' numbers at their sites.
 QImage renderDesignImage(const Scans& scans, const Layout& layout,
                          const std::vector<int>& candidates, int width, int height, bool numbers);
 
@@ -28,9 +30,10 @@ QImage renderDesignImage(const Scans& scans, const Layout& layout,
 void paintMarkerNumbers(QPainter& painter, const DesignScene& scene,
                         const std::vector<char>& visible, int height, double fontPixels);
 
-// Writes designFigureFiles(png): the PNG (kDesignFigureWidth x kDesignFigureHeight, 300 dpi)
-// and the .svg and .pdf, each through a temporary file renamed into place; returns the files.
-// Throws std::runtime_error naming a file that cannot be written.
+// Writes designFigureFiles(png): the three views, every marker numbered where it is seen, as
+// PNG (kDesignFigureWidth x kDesignFigureHeight, 300 dpi) and .svg and .pdf, each through a
+// temporary file renamed into place; returns the files. Throws std::runtime_error naming a file
+// that cannot be written.
 std::vector<std::filesystem::path> writeDesignFigures(const Scans& scans, const Layout& layout,
                                                       const std::filesystem::path& png);
 

@@ -65,7 +65,7 @@ TEST_F(DesignCommand, FiguresDrawTheNumberedHeadBesideTheLayout) {
   const auto r = runCli(args);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("A.head.png (and .svg, .pdf)"), std::string::npos) << r.output;
-  EXPECT_EQ(markerlab::test::pngSize(dir_ / "A.head.png"), std::make_pair(1600, 1200));
+  EXPECT_EQ(markerlab::test::pngSize(dir_ / "A.head.png"), std::make_pair(2400, 1000));
   EXPECT_NE(markerlab::test::slurp(dir_ / "A.head.svg").find("<svg"), std::string::npos);
   EXPECT_EQ(markerlab::test::slurp(dir_ / "A.head.pdf").rfind("%PDF-", 0), 0u);
   // The layout comes first: the figure refuses to replace itself as the layout does.
