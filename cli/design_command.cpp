@@ -213,6 +213,10 @@ int designBenchCommand(std::vector<std::string> args) {
             << std::setw(8) << total << std::setw(15) << d.timings.candidates << std::setw(11)
             << d.timings.choice << std::setw(13) << d.timings.heldOut << std::setw(8)
             << d.timings.pfa << "\n";
+  for (const SelectorDesign& s : d.selectors)
+    if (s.selector == "pfa")
+      std::cout << "PFA: k = " << s.k << ", " << s.q << " principal components, "
+                << request.options.pfaRestarts << " restarts per k\n";
   return 0;
 }
 
