@@ -29,8 +29,9 @@ class DesignCommand : public markerlab::test::TempFolderTest {
 TEST_F(DesignCommand, WritesAPlacedLayoutTablesAndReportAndRefusesToOverwrite) {
   MARKERLAB_REQUIRE_DATA(data);
   const auto out = dir_ / "A.layout.json";
-  const std::string args = "design " + study(data) + " --actor A --markers 8 --screen-frames 40 -o " +
-                           out.string() + " --quiet";
+  const std::string args = "design " + study(data) +
+                           " --actor A --markers 8 --screen-frames 40 -o " + out.string() +
+                           " --quiet";
   const auto r = runCli(args);
   ASSERT_EQ(r.status, 0) << r.output;
   const markerlab::Layout layout = markerlab::readLayout(out);
@@ -49,7 +50,8 @@ TEST_F(DesignCommand, WritesAPlacedLayoutTablesAndReportAndRefusesToOverwrite) {
 
   const auto again = runCli(args);
   EXPECT_EQ(again.status, 1);
-  EXPECT_NE(again.output.find(out.string() + ": exists already"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find(out.string() + ": exists already"), std::string::npos)
+      << again.output;
 }
 
 // --figures: markerlab-figures draws OUT.head.png/.svg/.pdf after the layout is written; the
@@ -120,6 +122,27 @@ TEST_F(DesignCommand, AnActorWithoutScansIsRefused) {
                         (dir_ / "F.layout.json").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find(sing), std::string::npos) << r.output;
+}
+
+// Refused before any work: no design files appear.
+TEST_F(DesignCommand, FiguresWithoutADisplayAndAnUnknownSelectorAreRefusedFirst) {
+  MARKERLAB_REQUIRE_DATA(data);
+  const auto out = dir_ / "A.layout.json";
+  const std::string args = "design " + study(data) + " --actor A --markers 8 -o " + out.string();
+  if (MARKERLAB_CLI_HAS_GUI) {
+    const auto r = runCli(args + " --figures", "env -u DISPLAY");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("--figures: the head figure is rendered with OpenGL and needs an X "
+                            "display"),
+              std::string::npos)
+        << r.output;
+  }
+  const auto bad = runCli(args + " --selector kmeans");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--selector must be best, greedy or pfa, not 'kmeans'"),
+            std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(DesignHelp, TheUsageListsDesign) {
