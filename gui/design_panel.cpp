@@ -2,6 +2,7 @@
 
 #include <QDir>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMessageBox>
@@ -57,11 +58,31 @@ DesignPanel::DesignPanel(std::shared_ptr<const LoadedStudy> study, int actor, QW
   top->addStretch(1);
   top->addWidget(save_);
   layout->addLayout(top);
+  auto* inputs = new QHBoxLayout;
+  weightsButton_ = new QPushButton("Performance weights…");
+  weightsButton_->setObjectName("designWeights");
+  weightsButton_->setToolTip(
+      "A *.weights.csv the choice is made on (as design --weights)");
+  heldOutButton_ = new QPushButton("Held-out weights…");
+  heldOutButton_->setObjectName("designHeldOutWeights");
+  heldOutButton_->setToolTip(
+      "A *.weights.csv the chosen layout is judged on and the choice never sees (as design "
+      "--held-out-weights)");
+  inputs->addWidget(weightsButton_);
+  inputs->addWidget(heldOutButton_);
+  builtinButton_ = new QPushButton("Built-in mix");
+  builtinButton_->setObjectName("designBuiltinMix");
+  builtinButton_->setToolTip("Design and judge on the built-in mix of every shape again");
+  inputs->addWidget(builtinButton_);
+  inputs->addStretch(1);
+  layout->addLayout(inputs);
+  inputs_ = new QLabel;
+  inputs_->setObjectName("designInputs");
+  inputs_->setWordWrap(true);
+  layout->addWidget(inputs_);
   progressBar_ = new QProgressBar;
   progressBar_->setRange(0, 1000);
-  status_ = new QLabel(QString("On the scans of %1: the built-in mix of every shape, noise %2 mm.")
-                           .arg(QString::fromStdString(a.name))
-                           .arg(options_.noiseMm));
+  status_ = new QLabel;
   status_->setWordWrap(true);
   layout->addWidget(status_);
   layout->addWidget(progressBar_);
@@ -87,6 +108,13 @@ DesignPanel::DesignPanel(std::shared_ptr<const LoadedStudy> study, int actor, QW
   connect(run_, &QPushButton::clicked, this, &DesignPanel::startDesign);
   connect(cancel_, &QPushButton::clicked, this, &DesignPanel::cancelDesign);
   connect(save_, &QPushButton::clicked, this, &DesignPanel::askAndSave);
+  connect(weightsButton_, &QPushButton::clicked, this, [this] { askForWeights(false); });
+  connect(heldOutButton_, &QPushButton::clicked, this, [this] { askForWeights(true); });
+  connect(builtinButton_, &QPushButton::clicked, this, [this] {
+    setPerformanceWeights(QString());
+    setHeldOutWeights(QString());
+  });
+  inputs_->setText(weightsSummary());
   connect(slider_, &QSlider::valueChanged, this, [this](int step) { showStep(step, false); });
   applyState();
   resize(720, 760);
@@ -130,6 +158,8 @@ void DesignPanel::startDesign() {
   DesignInput input;
   input.scans = &*a.scans;
   input.actorLayout = &a.layout;
+  input.weights = weights_;
+  input.heldOutWeights = heldOutWeights_;
   thread_ = std::thread([this, input, options, progress] {
     std::optional<LayoutDesign> result;
     QString message;
@@ -239,6 +269,62 @@ QString DesignPanel::suggestedFileName() const {
       .arg(faceMarkerCount(), 2, 10, QChar('0'));
 }
 
+void DesignPanel::setPerformanceWeights(const QString& path) {
+  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
+  if (path.isEmpty()) {
+    weights_.reset();
+    weightsFile_.clear();
+  } else {
+    weights_ = readWeightsForShapes(path.toStdString(), a.scans->shapeNames);
+    weightsFile_ = path;
+  }
+  inputs_->setText(weightsSummary());
+  applyState();
+}
+
+void DesignPanel::setHeldOutWeights(const QString& path) {
+  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
+  if (path.isEmpty()) {
+    heldOutWeights_.reset();
+    heldOutFile_.clear();
+  } else {
+    heldOutWeights_ = readWeightsForShapes(path.toStdString(), a.scans->shapeNames);
+    heldOutFile_ = path;
+  }
+  inputs_->setText(weightsSummary());
+  applyState();
+}
+
+QString DesignPanel::weightsSummary() const {
+  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
+  const auto source = [](const std::optional<Eigen::MatrixXd>& w, const QString& file) {
+    return w ? QString("%1 (%2 frames)").arg(QFileInfo(file).fileName()).arg(w->rows())
+             : QString("the built-in mix of every shape");
+  };
+  const QString heldOut = heldOutWeights_ ? source(heldOutWeights_, heldOutFile_)
+                          : weights_      ? QString("the built-in mix of every shape")
+                                          : QString("the built-in mix, another draw");
+  return QString("On the scans of %1, noise %2 mm. Chosen on: %3. Judged held out on: %4.")
+      .arg(QString::fromStdString(a.name))
+      .arg(options_.noiseMm)
+      .arg(source(weights_, weightsFile_))
+      .arg(heldOut);
+}
+
+void DesignPanel::askForWeights(bool heldOut) {
+  const QString folder = QSettings().value("design/weightsFolder").toString();
+  const QString path = QFileDialog::getOpenFileName(
+      this, heldOut ? "Weights to judge the layout on, held out" : "Performance to design on",
+      folder, "Blendshape weights (*.weights.csv *.csv)");
+  if (path.isEmpty()) return;  // cancelled: what was set stays
+  try {
+    heldOut ? setHeldOutWeights(path) : setPerformanceWeights(path);
+    QSettings().setValue("design/weightsFolder", QFileInfo(path).path());
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, "Blendshape weights", QString::fromStdString(e.what()));
+  }
+}
+
 void DesignPanel::askAndSave() {
   const QString folder = QSettings().value("export/folder").toString();
   const QString name =
@@ -258,6 +344,9 @@ void DesignPanel::applyState() {
   const bool busy = running();
   run_->setEnabled(!busy);
   markers_->setEnabled(!busy);
+  weightsButton_->setEnabled(!busy);
+  heldOutButton_->setEnabled(!busy);
+  builtinButton_->setEnabled(!busy && (weights_ || heldOutWeights_));
   cancel_->setEnabled(busy);
   progressBar_->setVisible(busy);
   slider_->setEnabled(!busy && design_ && design_->greedySequence.size() > 1);

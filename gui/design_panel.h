@@ -40,6 +40,14 @@ class DesignPanel : public QDialog {
   void setOptions(const DesignOptions& options);
   DesignOptions options() const;
 
+  // The performance the choice is made on, and the weights it is judged on held out, as the
+  // CLI's --weights and --held-out-weights (a `*.weights.csv` with a column per scan shape).
+  // An empty path goes back to the built-in mix. Throws FileError naming the file and the
+  // fault; what was set before stays.
+  void setPerformanceWeights(const QString& path);
+  void setHeldOutWeights(const QString& path);
+  QString weightsSummary() const;  // the line that says what the design runs on
+
   void startDesign();   // no-op while a run is going
   void cancelDesign();  // the run stops at its next check; what was shown stays
   bool running() const { return thread_.joinable(); }
@@ -68,19 +76,23 @@ class DesignPanel : public QDialog {
   void finish(std::optional<LayoutDesign> result, const QString& message);
   void showStep(int step, bool resetCamera);
   void askAndSave();
+  void askForWeights(bool heldOut);
   void applyState();
 
   std::shared_ptr<const LoadedStudy> study_;
   int actor_;
   DesignOptions options_;
   std::optional<LayoutDesign> design_;
+  std::optional<Eigen::MatrixXd> weights_, heldOutWeights_;  // nullopt: the built-in mix
+  QString weightsFile_, heldOutFile_;
   std::thread thread_;
   std::unique_ptr<Progress> progress_;  // of the running design; cancel() from the GUI thread
 
   QSpinBox* markers_;
-  QPushButton *run_, *cancel_, *save_;
+  QPushButton *run_, *cancel_, *save_, *weightsButton_, *heldOutButton_,
+      *builtinButton_;
   QProgressBar* progressBar_;
-  QLabel *status_, *error_, *selectors_;
+  QLabel *inputs_, *status_, *error_, *selectors_;
   QSlider* slider_;
   VtkView* view_;
   std::unique_ptr<DesignScene> scene_;

@@ -14,6 +14,7 @@
 #include <QTest>
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include "core/design/layout_design.h"
 #include "demo/demo_study.h"
@@ -25,6 +26,8 @@
 #include "gui/main_window.h"
 #include "image_compare.h"
 #include "io/layout_io.h"
+#include "io/file_error.h"
+#include "io/weights_csv.h"
 #include "temp_folder.h"
 
 extern bool markerlabHaveDisplay;
@@ -169,6 +172,66 @@ TEST_F(DesignGui, SaveWritesTheStepsLayoutThatReadsBack) {
   EXPECT_GE(coreHead, 4);
   EXPECT_EQ(head, coreHead);
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+}
+
+// A performance from a file, as design --weights: the panel designs on it (the core's design
+// on the same matrix), names it, and a file whose columns are not the scans' shapes is refused
+// with its name while the weights set before stay.
+TEST_F(DesignGui, PerformanceWeightsFromAFileAreWhatTheDesignRunsOn) {
+  const Actor& a = demoStudy()->study.actors.front();
+  WeightTable table;
+  table.shapeNames = a.scans->shapeNames;
+  const int frames = 80;
+  table.values = Eigen::MatrixXd::Zero(frames, static_cast<Eigen::Index>(table.shapeNames.size()));
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> shape(0, static_cast<int>(table.shapeNames.size()) - 1);
+  std::uniform_real_distribution<double> strength(0.2, 1.0);
+  for (int f = 0; f < frames; ++f) {
+    table.frames.push_back(f);
+    for (int i = 0; i < 3; ++i) table.values(f, shape(random)) = strength(random);
+  }
+  const std::filesystem::path file = dir_ / "performance.weights.csv";
+  writeWeightsCsv(file, table);
+
+  auto panel = std::make_unique<DesignPanel>(demoStudy(), 0);
+  panel->setOptions(smallDesign());
+  EXPECT_TRUE(panel->weightsSummary().contains("Chosen on: the built-in mix"))
+      << panel->weightsSummary().toStdString();
+  panel->setPerformanceWeights(QString::fromStdString(file.string()));
+  EXPECT_TRUE(panel->weightsSummary().contains("Chosen on: performance.weights.csv (80 frames)"))
+      << panel->weightsSummary().toStdString();
+
+  WeightTable wrong = table;
+  wrong.shapeNames.back() = "notAShapeOfTheScans";
+  const std::filesystem::path bad = dir_ / "wrong.weights.csv";
+  writeWeightsCsv(bad, wrong);
+  try {
+    panel->setHeldOutWeights(QString::fromStdString(bad.string()));
+    ADD_FAILURE() << "a weights file with a shape the scans lack was taken";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("wrong.weights.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("notAShapeOfTheScans"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(panel->weightsSummary().contains("Chosen on: performance.weights.csv"));
+
+  QSignalSpy finished(panel.get(), &DesignPanel::designFinished);
+  panel->startDesign();
+  ASSERT_TRUE(finished.wait(120000));
+  ASSERT_TRUE(finished.front().front().toBool()) << finished.front()[1].toString().toStdString();
+
+  DesignInput input;
+  input.scans = &*a.scans;
+  input.actorLayout = &a.layout;
+  input.weights = table.values;
+  const LayoutDesign core = designLayout(input, smallDesign());
+  ASSERT_NE(panel->design(), nullptr);
+  ASSERT_EQ(panel->design()->greedySequence.size(), core.greedySequence.size());
+  const DesignedSet& last = core.greedySequence.back();
+  EXPECT_EQ(sorted(panel->currentSet()->vertices), sorted(last.vertices));
+  EXPECT_EQ(panel->currentSet()->mse, last.mse);
+  EXPECT_EQ(panel->currentSet()->mseHeldout, last.mseHeldout);
+  // Not the built-in mix's design: the file made a difference.
+  EXPECT_NE(panel->currentSet()->mse, coreDesign().greedySequence.back().mse);
 }
 
 TEST_F(DesignGui, CancelledRunLeavesWhatWasShown) {
