@@ -270,26 +270,22 @@ QString DesignPanel::suggestedFileName() const {
 }
 
 void DesignPanel::setPerformanceWeights(const QString& path) {
-  const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
-  if (path.isEmpty()) {
-    weights_.reset();
-    weightsFile_.clear();
-  } else {
-    weights_ = readWeightsForShapes(path.toStdString(), a.scans->shapeNames);
-    weightsFile_ = path;
-  }
-  inputs_->setText(weightsSummary());
-  applyState();
+  setWeights(path, weights_, weightsFile_);
 }
 
 void DesignPanel::setHeldOutWeights(const QString& path) {
+  setWeights(path, heldOutWeights_, heldOutFile_);
+}
+
+void DesignPanel::setWeights(const QString& path, std::optional<Eigen::MatrixXd>& weights,
+                             QString& file) {
   const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
   if (path.isEmpty()) {
-    heldOutWeights_.reset();
-    heldOutFile_.clear();
+    weights.reset();
+    file.clear();
   } else {
-    heldOutWeights_ = readWeightsForShapes(path.toStdString(), a.scans->shapeNames);
-    heldOutFile_ = path;
+    weights = readWeightsForShapes(path.toStdString(), a.scans->shapeNames);
+    file = path;
   }
   inputs_->setText(weightsSummary());
   applyState();

@@ -77,6 +77,7 @@ class DesignPanel : public QDialog {
   void showStep(int step, bool resetCamera);
   void askAndSave();
   void askForWeights(bool heldOut);
+  void setWeights(const QString& path, std::optional<Eigen::MatrixXd>& weights, QString& file);
   void applyState();
 
   std::shared_ptr<const LoadedStudy> study_;
