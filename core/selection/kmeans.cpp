@@ -114,11 +114,9 @@ void preparePoints(const PointMatrix& points, int np, int block, KMeansWorkspace
   }
   ws.preparedPoints = points;
   ws.preparedBlock = block;
-  // The float copies, for the AVX-512 path (whose blocks of 32 points are whole vectors of
-  // 16 floats), where every norm is within float's range.
+  // The float copies, where every norm is within float's range.
   const double largest = n > 0 ? ws.pointNorms.maxCoeff() : 0.0;
-  ws.floatPoints =
-      block == 32 && detail::floatKernelsBuilt() && std::isfinite(largest) && largest <= 1e30;
+  ws.floatPoints = std::isfinite(largest) && largest <= 1e30;
   if (ws.floatPoints) {
     const double scale = detail::floatMarginScale(dims);
     ws.pointsTf.assign(ws.pointsT.begin(), ws.pointsT.end());
@@ -171,11 +169,11 @@ void findMovedCentroids(const Eigen::MatrixXd& centroids, KMeansWorkspace& ws) {
   }
 }
 
-// The AVX-512 path: each point's nearest centroid into ws.best from the float distances where
-// their bound decides it, from the double distances elsewhere (detail/kmeans_float_bound.h).
+// Each point's nearest centroid into ws.best from the float distances where their bound
+// decides it, from the double distances elsewhere (detail/kmeans_float_bound.h).
 // ws.distanceToOwn is made only when a cluster is left empty (the re-seed reads it).
 void assignByFloatDistances(const PointMatrix& points, const Eigen::MatrixXd& centroids,
-                            detail::FloatDistanceKernel floatDistances, int np,
+                            const detail::FloatKernels& floatKernels, int np,
                             KMeansWorkspace& ws) {
   const int n = static_cast<int>(points.rows());
   const int dims = static_cast<int>(points.cols());
@@ -184,13 +182,14 @@ void assignByFloatDistances(const PointMatrix& points, const Eigen::MatrixXd& ce
     for (int p = 0; p < dims; ++p)
       ws.centroidsf[c + static_cast<std::size_t>(p) * k] = static_cast<float>(centroids(c, p));
     ws.centroidNormsf[c] = static_cast<float>(ws.centroidNorms[c]);
-    floatDistances(ws.pointsTf.data(), np, dims, ws.normsf.data(), ws.centroidsf.data(), k,
+    floatKernels.distances(ws.pointsTf.data(), np, dims, ws.normsf.data(), ws.centroidsf.data(), k,
                    ws.centroidNormsf.data(), c, ws.distancesf.data());
   }
   const float marginOfCentroids =
       static_cast<float>(detail::floatMarginScale(dims) * ws.centroidNorms.maxCoeff() + 1e-30);
-  const int unsure = detail::floatArgmin(ws.distancesf.data(), np, n, k, ws.marginOfPoint.data(),
-                                         marginOfCentroids, ws.best.data(), ws.unsure.data());
+  const int unsure =
+      floatKernels.argmin(ws.distancesf.data(), np, n, k, ws.marginOfPoint.data(),
+                          marginOfCentroids, ws.best.data(), ws.unsure.data());
   for (int u = 0; u < unsure; ++u) {  // decided by the double distances, as the scan does
     const int i = ws.unsure[u];
     double smallest = std::numeric_limits<double>::infinity();
@@ -289,14 +288,13 @@ void kMeansFastFrom(const PointMatrix& points, const int* initialRows, int k,
   r.converged = false;
   preparePoints(points, np, kernels.block, ws);
   prepareRun(k, dims, np, ws);
-  const detail::FloatDistanceKernel floatDistances =
-      ws.floatPoints ? detail::floatDistanceKernelFor(dims) : nullptr;
+  const detail::FloatKernels floatKernels = detail::floatKernelsFor(simdPath(), dims);
   bool meansCurrent = false;  // whether the centroids are meansOf(assignment), bit for bit
   for (r.iterations = 1; r.iterations <= options.maxIterations; ++r.iterations) {
     ws.centroidNorms = r.centroids.rowwise().squaredNorm();  // as the reference computes them
     findMovedCentroids(r.centroids, ws);
-    if (floatDistances)
-      assignByFloatDistances(points, r.centroids, floatDistances, np, ws);
+    if (ws.floatPoints)
+      assignByFloatDistances(points, r.centroids, floatKernels, np, ws);
     else
       assignByDoubleDistances(kernels, r.centroids, r.assignment, np, ws);
     if (!takeNewAssignment(ws, r.assignment)) {

@@ -3,7 +3,7 @@
 // time. Every path does the same IEEE operations in the same order per lane (the wider ones
 // only have more lanes, and no FMA is used anywhere), so the results are bit for bit the same
 // on any of them: the choice is a matter of speed only. (One kernel computes something else
-// and proves it the same: k-means on AVX-512 takes a point's nearest centroid from float
+// and proves it the same: k-means takes a point's nearest centroid from float
 // distances only where an error bound shows the double distances pick the same one.)
 #include <string>
 #include <vector>

@@ -1,26 +1,30 @@
 #pragma once
-// Internal to core/selection: the float distances of the AVX-512 path of kMeansFastFrom, and
-// the bound on their error that decides where they pick the same nearest centroid as the
-// double distances (kmeans_float_bound.cpp).
+// Internal to core/selection: the float distances of kMeansFastFrom (every SIMD path), and the
+// bound on their error that decides where they pick the same nearest centroid as the double
+// distances (kmeans_float_bound.cpp).
 #include "core/selection/kmeans.h"
+#include "core/util/simd.h"
 
 namespace markerlab::detail {
-
-// Whether this build has the float kernels (x86-64 with GCC or Clang).
-bool floatKernelsBuilt();
 
 // Float distances of every point to centroid c into distances[c * np + i]: (pointsT, np, dims,
 // pointNorms, centroids, stride, centroidNorms, c, distances), laid out as the double kernels'.
 using FloatDistanceKernel = void (*)(const float*, int, int, const float*, const float*, int,
                                      const float*, int, float*);
-// The kernel for `dims` (AVX-512 only; null where not built).
-FloatDistanceKernel floatDistanceKernelFor(int dims);
-
 // The nearest centroid of every point by the float distances into best, and the points whose
 // second nearest is not farther by more than their margin (marginOfPoint + marginOfCentroids)
-// into unsure; returns how many. AVX-512 only.
-int floatArgmin(const float* distances, int np, int n, int k, const float* marginOfPoint,
-                float marginOfCentroids, int* best, int* unsure);
+// into unsure; returns how many: (distances, np, n, k, marginOfPoint, marginOfCentroids, best,
+// unsure).
+using FloatArgminKernel = int (*)(const float*, int, int, int, const float*, float, int*, int*);
+
+struct FloatKernels {
+  FloatDistanceKernel distances;
+  FloatArgminKernel argmin;
+};
+
+// The float kernels of `path` for points of `dims` dimensions (np a multiple of the path's
+// block, kMeansKernelsFor(path, dims).block).
+FloatKernels floatKernelsFor(SimdPath path, int dims);
 
 // The margin of a point or of the centroids is floatMarginScale(dims) times its squared norm.
 double floatMarginScale(int dims);

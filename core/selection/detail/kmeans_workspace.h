@@ -20,7 +20,7 @@ struct KMeansWorkspace {
   // padded to (the path's).
   PointMatrix preparedPoints;
   int preparedBlock = 0;
-  // The float path of AVX-512 (detail/kmeans_float_bound.h): the points, norms, centroids and
+  // The float path (detail/kmeans_float_bound.h): the points, norms, centroids and
   // distances in float, each point's part of its margin, the points the float distances
   // cannot decide.
   bool floatPoints = false;
