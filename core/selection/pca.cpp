@@ -20,13 +20,57 @@ int componentsForVariance(const Eigen::VectorXd& eigenvalues, double variance) {
   return static_cast<int>(eigenvalues.size());
 }
 
-PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
-  if (samples.rows() < 2) throw InputError("PCA needs at least 2 complete frames");
+namespace {
+
+void checkPcaInput(Eigen::Index frames, double variance) {
+  if (frames < 2) throw InputError("PCA needs at least 2 complete frames");
   if (!(variance > 0.0 && variance <= 1.0))
     throw InputError("variance must be in (0, 1], got " + std::to_string(variance));
+}
+
+PcaResult fromCovariance(const Eigen::MatrixXd& covariance, double variance);
+
+}  // namespace
+
+Eigen::Index pcaBlockFrames(Eigen::Index features) {
+  return std::max<Eigen::Index>(4096,
+                                (Eigen::Index{1} << 23) / std::max<Eigen::Index>(1, features));
+}
+
+PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
+  checkPcaInput(samples.rows(), variance);
   const Eigen::MatrixXd centred = samples.rowwise() - samples.colwise().mean();
-  const Eigen::MatrixXd covariance =
-      (centred.transpose() * centred) / static_cast<double>(samples.rows() - 1);
+  return fromCovariance((centred.transpose() * centred) / static_cast<double>(samples.rows() - 1),
+                        variance);
+}
+
+PcaResult principalComponents(
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
+    double variance, Eigen::Index blockFrames) {
+  checkPcaInput(samples.rows(), variance);
+  const Eigen::Index frames = samples.rows(), features = samples.cols();
+  const Eigen::Index block = blockFrames > 0 ? blockFrames : pcaBlockFrames(features);
+  if (frames <= block) return principalComponents(Eigen::MatrixXd(samples), variance);
+  // Each block copied column-major, as the one-block case is, for the sums and the product.
+  Eigen::MatrixXd part;
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(features);
+  for (Eigen::Index r = 0; r < frames; r += block) {
+    part = samples.middleRows(r, std::min(block, frames - r));
+    sum += part.colwise().sum();
+  }
+  const Eigen::RowVectorXd mean = sum / static_cast<double>(frames);
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(features, features);
+  for (Eigen::Index r = 0; r < frames; r += block) {
+    part = samples.middleRows(r, std::min(block, frames - r));
+    part.rowwise() -= mean;
+    covariance.noalias() += part.transpose() * part;
+  }
+  return fromCovariance(covariance / static_cast<double>(frames - 1), variance);
+}
+
+namespace {
+
+PcaResult fromCovariance(const Eigen::MatrixXd& covariance, double variance) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(covariance);
   if (eigen.info() != Eigen::Success) throw Error("PCA: eigen decomposition failed");
   const int n = static_cast<int>(covariance.rows());
@@ -45,5 +89,7 @@ PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
   out.explainedVariance = total > 0 ? out.eigenvalues.head(out.q).cwiseMax(0.0).sum() / total : 1.0;
   return out;
 }
+
+}  // namespace
 
 }  // namespace markerlab

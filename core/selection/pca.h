@@ -16,6 +16,17 @@ struct PcaResult {
 // covariance's eigenvectors are sign-normalised (largest |entry| positive) so the result is
 // the same whatever the eigen solver's internal choices.
 PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance);
+// The same from frames stored row by row (the analysis's frame matrices). Up to
+// pcaBlockFrames(features) frames, the same numbers as from a column-major copy; beyond, the
+// covariance is summed over blocks of that many centred frames, so that PCA holds one block
+// (64 MiB) besides the samples instead of two frames x features copies (1.6 GB each for a
+// 1M-frame take of 66 face markers). blockFrames > 0 sets the block (tests).
+PcaResult principalComponents(
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
+    double variance, Eigen::Index blockFrames = 0);
+
+// Frames per block of the covariance: 2^23 values (64 MiB), at least 4096 frames.
+Eigen::Index pcaBlockFrames(Eigen::Index features);
 
 // The q of a spectrum (descending): exposed for tests.
 int componentsForVariance(const Eigen::VectorXd& eigenvaluesDescending, double variance);

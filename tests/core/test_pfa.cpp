@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <set>
 
@@ -35,6 +36,35 @@ TEST(Pca, FindsTheVarianceOfIndependentFeatures) {
   EXPECT_NEAR(std::abs(pca.components(0, 0)), 1.0, 1e-3);
   EXPECT_NEAR(std::abs(pca.components(1, 1)), 1.0, 1e-3);
   EXPECT_GT(pca.components(0, 0), 0.0);  // sign-normalised
+}
+
+TEST(Pca, CovarianceSummedInBlocksOfFramesFindsTheSameComponents) {
+  // Frames stored row by row, as the analysis holds them, in blocks of 1000 of 20000 frames:
+  // the variances of independent features (10^2, 3^2, 1 along rotated axes), and the same
+  // spectrum and components as the column-major one-product route to 1e-9.
+  Random random(3);
+  const int frames = 20000;
+  Eigen::Matrix3d rotation;
+  rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> samples(frames, 3);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Vector3d axes(10 * random.normal(), 3 * random.normal(), random.normal());
+    samples.row(f) = (rotation * axes + Eigen::Vector3d(5, 0, -2)).transpose();
+  }
+  const PcaResult blocked = principalComponents(samples, 0.98, 1000);
+  EXPECT_NEAR(blocked.eigenvalues[0], 100.0, 3.0);
+  EXPECT_NEAR(blocked.eigenvalues[1], 9.0, 0.3);
+  EXPECT_NEAR(blocked.eigenvalues[2], 1.0, 0.05);
+  ASSERT_EQ(blocked.q, 2);
+  EXPECT_NEAR(std::abs(blocked.components.col(0).dot(rotation.col(0))), 1.0, 1e-3);
+  const PcaResult whole = principalComponents(Eigen::MatrixXd(samples), 0.98);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(blocked.eigenvalues[i], whole.eigenvalues[i], 1e-9 * whole.eigenvalues[0]);
+  EXPECT_LT((blocked.components - whole.components).cwiseAbs().maxCoeff(), 1e-9);
+  // A single block is the one-product route, bit for bit.
+  const PcaResult oneBlock = principalComponents(samples, 0.98, frames);
+  EXPECT_TRUE(oneBlock.components == whole.components);
+  EXPECT_TRUE(oneBlock.eigenvalues == whole.eigenvalues);
 }
 
 TEST(KMeans, SeparatesWellSeparatedClusters) {
