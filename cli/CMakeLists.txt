@@ -1,6 +1,6 @@
 # markerlab-cli links no Qt and no VTK: a headless run (a cluster node) maps none of them.
 add_executable(markerlab-cli main.cpp arguments.cpp commands.cpp merge_command.cpp
-  take_commands.cpp figures_process.cpp design_command.cpp)
+  take_commands.cpp figures_process.cpp design_command.cpp scale_bench.cpp)
 target_link_libraries(markerlab-cli PRIVATE markerlab_io markerlab_demo)
 target_compile_options(markerlab-cli PRIVATE ${MARKERLAB_WARNINGS})
 target_compile_definitions(markerlab-cli PRIVATE MARKERLAB_VERSION="${PROJECT_VERSION}")

@@ -17,6 +17,7 @@
 
 #include "arguments.h"
 #include "figures_process.h"
+#include "scale_bench.h"
 #include "core/study/analysis.h"
 #include "demo/demo_study.h"
 #include "core/util/error.h"
@@ -484,20 +485,6 @@ int infoCommand(const std::vector<std::string>& args) {
 
 namespace {
 
-// The take played forward, backward, forward... until it has `frames` frames: a longer
-// performance with the same motion and no jump at the seams (for how cost grows with frames).
-void extendTake(Take& take, int frames) {
-  const int original = take.frameCount();
-  if (original < 1) return;
-  FrameMatrix extended(frames, take.positionsMm.cols());
-  for (int f = 0; f < frames; ++f) {
-    const int period = original > 1 ? 2 * (original - 1) : 1;
-    const int phase = f % period;
-    extended.row(f) = take.positionsMm.row(phase < original ? phase : period - phase);
-  }
-  take.positionsMm = std::move(extended);
-}
-
 // The most memory the process has held so far (Linux reports ru_maxrss in KiB).
 double peakResidentMiB() {
   rusage usage{};
@@ -563,8 +550,19 @@ int benchCommand(std::vector<std::string> args) {
   std::optional<int> frames;
   if (auto v = takeOption(args, "--frames"))
     frames = static_cast<int>(parseInteger("--frames", *v, 1, 100000000));
+  const bool scale = takeFlag(args, "--scale");
+  const auto scaleCells = takeOption(args, "--scale-cells");
   AnalysisParameters parameters = parseParameters(args);
   if (args.size() > 1) usageError("unexpected argument '" + args[1] + "'");
+  if (scale || scaleCells) {
+    if (frames) usageError("bench --scale sets the frames per cell (--scale-cells), not --frames");
+    const std::optional<std::string> path =
+        args.empty() ? std::nullopt : std::optional<std::string>(args[0]);
+    return scaleBench(
+        [&] { return path ? readStudy(*path, nullptr, parameters.pfa.threads) : makeDemoStudy(); },
+        path ? *path : std::string("the built-in demo study"), parameters,
+        scaleCells ? parseScaleCells(*scaleCells) : defaultScaleCells());
+  }
   using Clock = std::chrono::steady_clock;
   const auto loadStarted = Clock::now();
   Study study =

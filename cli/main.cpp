@@ -34,6 +34,7 @@ Usage:
   markerlab-cli layout-from TAKE [--head NAME]... [-o LAYOUT.json] [--force]
   markerlab-cli design STUDY.json --actor NAME --markers N -o OUT.layout.json [options]
   markerlab-cli bench [STUDY.json] [--frames N] [options]
+  markerlab-cli bench --scale [STUDY.json] [--scale-cells M:F:R,...] [options]
   markerlab-cli bench --design STUDY.json --actor NAME --markers N [design's options]
   markerlab-cli --help | --version
 
@@ -72,7 +73,12 @@ design   Designs a layout before the capture: marker sites on the actor's neutra
 bench    Times the full default analysis (of STUDY.json, else the demo study): seconds per
          actor and stage, k-means runs per second. --frames N plays every performance take
          forward and back until it has N frames (how cost grows with frames). With
-         --design: the seconds of one design of the actor, per stage.
+         --design: the seconds of one design of the actor, per stage. With --scale: how the
+         poster's analysis (PFA and its sets' evaluation) of the first actor grows with face
+         markers (66 / 150 / 500, added as blends of its pairs), frames (10k / 100k / 1M) and
+         restarts (100 / 1000 / 10000), k up to 20 unless --k-max, each cell in its own
+         process with its peak memory; --scale-cells M:F:R,... runs those cells instead (0
+         keeps the actor's own).
 
 Options of analyze and demo:
   --actor NAME        analyse only this actor of the study (repeatable; in the study's order)

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -311,6 +312,33 @@ TEST_F(Cli, BenchExtendsEveryPerformanceTakeToTheFramesAsked) {
   for (const char* actor : {"Ada", "Ben", "Cleo"})
     EXPECT_NE(r.output.find(std::string("\n") + actor + " "), std::string::npos) << r.output;
   EXPECT_EQ(run("bench --frames 0").status, 1);
+}
+
+// bench --scale: one row per cell, each with the face markers, frames and restarts it was
+// asked for (the demo's first actor has 62 face markers: 80 are its own plus 9 blended pairs),
+// its stages and a peak memory of its own process; a malformed cell is refused.
+TEST_F(Cli, BenchScaleRunsEveryCellAtItsSize) {
+  const CliRun r = run("bench --scale --scale-cells 80:300:3,0:0:2 --k-max 3 --threads 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("machine: cpu "), std::string::npos) << r.output;
+  std::vector<std::vector<double>> rows;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream fields(line);
+    std::vector<double> row;
+    for (double x; fields >> x;) row.push_back(x);
+    if (row.size() == 14) rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 2u) << r.output;
+  EXPECT_EQ(rows[0][0], 80);
+  EXPECT_EQ(rows[0][1], 300);  // the demo actor's one performance take
+  EXPECT_EQ(rows[0][2], 3);
+  EXPECT_EQ(rows[0][6], 2);  // k = 2, 3
+  EXPECT_EQ(rows[1][0], 62);
+  EXPECT_EQ(rows[1][2], 2);
+  for (const auto& row : rows) EXPECT_GT(row[13], 1.0);  // peak MiB of the cell's process
+  EXPECT_EQ(run("bench --scale-cells 80:300").status, 1);
+  EXPECT_EQ(run("bench --scale --frames 300").status, 1);
 }
 
 TEST_F(Cli, EvaluateGivesTheNumbersAnalyzeGaveItsSets) {
