@@ -173,8 +173,7 @@ void findMovedCentroids(const Eigen::MatrixXd& centroids, KMeansWorkspace& ws) {
 // decides it, from the double distances elsewhere (detail/kmeans_float_bound.h).
 // ws.distanceToOwn is made only when a cluster is left empty (the re-seed reads it).
 void assignByFloatDistances(const PointMatrix& points, const Eigen::MatrixXd& centroids,
-                            const detail::FloatKernels& floatKernels, int np,
-                            KMeansWorkspace& ws) {
+                            const detail::FloatKernels& floatKernels, int np, KMeansWorkspace& ws) {
   const int n = static_cast<int>(points.rows());
   const int dims = static_cast<int>(points.cols());
   const int k = static_cast<int>(centroids.rows());
@@ -183,13 +182,12 @@ void assignByFloatDistances(const PointMatrix& points, const Eigen::MatrixXd& ce
       ws.centroidsf[c + static_cast<std::size_t>(p) * k] = static_cast<float>(centroids(c, p));
     ws.centroidNormsf[c] = static_cast<float>(ws.centroidNorms[c]);
     floatKernels.distances(ws.pointsTf.data(), np, dims, ws.normsf.data(), ws.centroidsf.data(), k,
-                   ws.centroidNormsf.data(), c, ws.distancesf.data());
+                           ws.centroidNormsf.data(), c, ws.distancesf.data());
   }
   const float marginOfCentroids =
       static_cast<float>(detail::floatMarginScale(dims) * ws.centroidNorms.maxCoeff() + 1e-30);
-  const int unsure =
-      floatKernels.argmin(ws.distancesf.data(), np, n, k, ws.marginOfPoint.data(),
-                          marginOfCentroids, ws.best.data(), ws.unsure.data());
+  const int unsure = floatKernels.argmin(ws.distancesf.data(), np, n, k, ws.marginOfPoint.data(),
+                                         marginOfCentroids, ws.best.data(), ws.unsure.data());
   for (int u = 0; u < unsure; ++u) {  // decided by the double distances, as the scan does
     const int i = ws.unsure[u];
     double smallest = std::numeric_limits<double>::infinity();
@@ -203,8 +201,12 @@ void assignByFloatDistances(const PointMatrix& points, const Eigen::MatrixXd& ce
   }
   // A cluster left without points is re-seeded from the points' double distances to their
   // own centroids (the double argmin's `first`): made only then.
+  // Through local pointers: a store through char may alias the vectors' own pointers, which
+  // the loop would otherwise load again for every point (a fifth of this function's time).
   ws.present.assign(k, 0);
-  for (int i = 0; i < n; ++i) ws.present[ws.best[i]] = 1;
+  char* present = ws.present.data();
+  const int* best = ws.best.data();
+  for (int i = 0; i < n; ++i) present[best[i]] = 1;
   if (std::find(ws.present.begin(), ws.present.end(), 0) != ws.present.end())
     for (int i = 0; i < n; ++i)
       ws.distanceToOwn[i] = detail::doubleDistance(points, i, ws.pointNorms[i], centroids,
