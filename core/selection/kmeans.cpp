@@ -202,7 +202,7 @@ void assignByFloatDistances(const PointMatrix& points, const Eigen::MatrixXd& ce
   // A cluster left without points is re-seeded from the points' double distances to their
   // own centroids (the double argmin's `first`): made only then.
   // Through local pointers: a store through char may alias the vectors' own pointers, which
-  // the loop would otherwise load again for every point (a fifth of this function's time).
+  // the loop would otherwise load again for every point.
   ws.present.assign(k, 0);
   char* present = ws.present.data();
   const int* best = ws.best.data();
