@@ -302,6 +302,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   const Study study = readStudy(studyPath, &progress, parameters.pfa.threads, actors);
   // The bytes just read, so that merge can tell parts of this study from parts of an edited one.
   const std::string studySha256 = fileSha256(studyPath);
+  const std::string filesSha256 = studyFilesSha256(studyPath);
   if (figures && !force) {
     std::vector<std::string> names;
     for (const Actor& a : study.actors) names.push_back(a.name);
@@ -309,7 +310,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   }
   const StudyAnalysis analysis = analyzeStudy(study, parameters, &progress);
   printer.finish();
-  writeResults(out, analysis, kTool, force, studyPath.string(), studySha256);
+  writeResults(out, analysis, kTool, force, studyPath.string(), studySha256, filesSha256);
   printSummary(analysis);
   printConsensus(analysis);
   std::cout << "wrote " << (out / "results.json").string() << " and "

@@ -42,9 +42,10 @@ analyze  Runs the analysis of a study: stabilisation, basis, weights, the PFA sw
          evaluation. Writes DIR/results.json and DIR/curve.csv (and figures with --figures).
 merge    Joins the results.json of parts of one study (analyze --actor, one actor per task of
          a cluster job) into OUT_DIR/results.json and curve.csv, the actors in the study's
-         order: what one analyze of the whole study writes. Refuses parts whose study,
-         parameters or tool version differ, or that hold the same actor, and a merge that
-         misses actors of the study unless --allow-missing.
+         order: what one analyze of the whole study writes. Refuses parts whose study (or
+         the takes, layouts and scans it names), parameters or tool version differ, or that
+         hold the same actor, and a merge that misses actors of the study unless
+         --allow-missing.
 demo     Writes the built-in demo study (three synthetic actors) under DIR/study and analyses
          it into DIR. Needs no files.
 evaluate Scores layouts as analyze scores its sets: per actor the weight MSE against the

@@ -147,7 +147,8 @@ Json consensusJson(const StudyAnalysis& analysis) {
 }  // namespace
 
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
-                          const std::string& study, const std::string& studySha256) {
+                          const std::string& study, const std::string& studySha256,
+                          const std::string& studyFilesSha256) {
   const AnalysisParameters& p = analysis.parameters;
   Json j;
   j["format"] = "markerlab-results";
@@ -155,6 +156,7 @@ std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool
   j["tool"] = tool;
   if (!study.empty()) j["study"] = study;
   if (!studySha256.empty()) j["study_sha256"] = studySha256;
+  if (!studyFilesSha256.empty()) j["study_files_sha256"] = studyFilesSha256;
   Json& par = j["parameters"];
   par["restarts"] = p.pfa.restarts;
   par["variance"] = p.variance;
@@ -330,9 +332,11 @@ void writeResultsFiles(const fs::path& folder, const std::string& resultsJson,
 }
 
 void writeResults(const fs::path& folder, const StudyAnalysis& analysis, const std::string& tool,
-                  bool overwrite, const std::string& study, const std::string& studySha256) {
+                  bool overwrite, const std::string& study, const std::string& studySha256,
+                  const std::string& studyFilesSha256) {
   // Everything is serialised before anything is written, so a fault leaves no partial pair.
-  const std::string json = resultsToJson(analysis, tool, studyNameIn(folder, study), studySha256);
+  const std::string json =
+      resultsToJson(analysis, tool, studyNameIn(folder, study), studySha256, studyFilesSha256);
   writeResultsFiles(folder, json, curveToCsv(analysis), overwrite);
 }
 
@@ -679,6 +683,8 @@ ResultsFile readResults(const fs::path& path) {
   }
   if (j.contains("study_sha256"))
     out.studySha256 = json_util::stringField(j, "study_sha256", path, "");
+  if (j.contains("study_files_sha256"))
+    out.studyFilesSha256 = json_util::stringField(j, "study_files_sha256", path, "");
   out.analysis.parameters = readParameters(j, path);
   const Json& actors = json_util::field(j, "actors", path, "");
   if (!actors.is_array()) throw FileError(path, "actors", "expected an array");

@@ -12,9 +12,12 @@ inline const std::string kBuiltinDemoStudy = "builtin:demo";
 
 // `study`: the study file the results were computed from, as it is to be written (empty: none);
 // `studySha256`: the hash of its bytes as they were read (io/sha256; empty: none), written as
-// `study_sha256` so that `merge` can tell parts of the same study from parts of an edited one.
+// `study_sha256` so that `merge` can tell parts of the same study from parts of an edited one;
+// `studyFilesSha256`: the hash of the files it names (studyFilesSha256; empty: none), written
+// as `study_files_sha256`, so that parts run on changed takes, layouts or scans are told apart.
 std::string resultsToJson(const StudyAnalysis& analysis, const std::string& tool,
-                          const std::string& study = "", const std::string& studySha256 = "");
+                          const std::string& study = "", const std::string& studySha256 = "",
+                          const std::string& studyFilesSha256 = "");
 // curve.csv: every number with the digits that read back to its bits (scripts compare runs).
 std::string curveToCsv(const StudyAnalysis& analysis);
 // The same table for a spreadsheet: numbers with at most 6 significant digits (csvNumber).
@@ -25,7 +28,7 @@ std::string curveToCsvToRead(const StudyAnalysis& analysis);
 // kBuiltinDemoStudy) is recorded relative to the folder, so the results can be opened again.
 void writeResults(const std::filesystem::path& folder, const StudyAnalysis& analysis,
                   const std::string& tool, bool overwrite, const std::string& study = "",
-                  const std::string& studySha256 = "");
+                  const std::string& studySha256 = "", const std::string& studyFilesSha256 = "");
 
 // `study` (a path, or kBuiltinDemoStudy) as results.json in `folder` names it: relative to the
 // folder where it can be, so that a folder holding both can be moved or shared as a whole.
@@ -44,6 +47,7 @@ struct ResultsFile {
   std::string tool;
   std::string study;  // resolved against the file's folder; kBuiltinDemoStudy; empty if none
   std::string studySha256;  // of the study file's bytes when analysed; empty if not recorded
+  std::string studyFilesSha256;  // of the files the study names; empty if not recorded
   StudyAnalysis analysis;
 };
 ResultsFile readResults(const std::filesystem::path& path);

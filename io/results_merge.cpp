@@ -20,8 +20,9 @@ namespace {
 // The fields of a results.json that a merge knows how to join: all but `actors` must be the
 // same in every part. A study-level field added later (computed over the actors of one run)
 // would be wrong for the merged actors, so it is refused rather than copied.
-const std::set<std::string> kStudyLevelFields = {"format", "version",      "tool",      "study",
-                                                 "study_sha256", "parameters", "actors"};
+const std::set<std::string> kStudyLevelFields = {"format",     "version",      "tool",
+                                                 "study",      "study_sha256", "study_files_sha256",
+                                                 "parameters", "actors"};
 
 struct Part {
   fs::path file;
@@ -59,6 +60,7 @@ Part readPart(const fs::path& given) {
 // The part must be of the first part's study, tool and parameters.
 void requireSameRun(const Part& p, const Part& first) {
   const std::string other = " in " + first.file.string();
+  auto shown = [](const std::string& hash) { return hash.empty() ? "absent" : "'" + hash + "'"; };
   if (p.results.tool != first.results.tool)
     throw FileError(p.file, "tool",
                     "is '" + p.results.tool + "' but '" + first.results.tool + "'" + other +
@@ -68,7 +70,6 @@ void requireSameRun(const Part& p, const Part& first) {
                     "is " + p.study.string() + " but " + first.study.string() + other +
                         ": the parts must be of the same study");
   if (p.results.studySha256 != first.results.studySha256) {
-    auto shown = [](const std::string& hash) { return hash.empty() ? "absent" : "'" + hash + "'"; };
     const bool oneAbsent = p.results.studySha256.empty() || first.results.studySha256.empty();
     throw FileError(p.file, "study_sha256",
                     "is " + shown(p.results.studySha256) + " but " +
@@ -76,6 +77,12 @@ void requireSameRun(const Part& p, const Part& first) {
                         (oneAbsent ? ": merge parts that markerlab-cli analyze wrote (it records "
                                      "the study's hash)"
                                    : ": the study file changed between the runs"));
+  }
+  if (p.results.studyFilesSha256 != first.results.studyFilesSha256) {
+    throw FileError(p.file, "study_files_sha256",
+                    "is " + shown(p.results.studyFilesSha256) + " but " +
+                        shown(first.results.studyFilesSha256) + other +
+                        ": a take, layout or scan the study names changed between the runs");
   }
   const Json& mine = p.json["parameters"];
   const Json& theirs = first.json["parameters"];

@@ -14,4 +14,11 @@ std::string sha256Hex(std::string_view bytes);
 // The hash of a study file; throws FileError naming the file when it cannot be read.
 std::string fileSha256(const std::filesystem::path& path);
 
+// The hash of what a study's analysis reads besides the study file: SHA-256 of one line
+// "NAME<TAB>HASH<LF>" per file the study names (studyNamedFiles: the name as the study
+// writes it, the hash of the file's bytes), in the study's order. Two runs on changed takes,
+// layouts or scans differ in it even where the study file is the same. Throws FileError
+// naming a file that cannot be read.
+std::string studyFilesSha256(const std::filesystem::path& studyPath);
+
 }  // namespace markerlab

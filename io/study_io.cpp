@@ -33,6 +33,34 @@ fs::path resolve(const fs::path& studyPath, const std::string& relative) {
   return p.is_absolute() ? p : studyPath.parent_path() / p;
 }
 
+enum class NamedFile { Take, Neutral, Shape, Weights };
+
+// The takes, scans and truth tables an actor's entry names, as readActor reads them, in its
+// order (and only those: truth of a take the actor does not analyse is not read); a lenient
+// walk: whatever the entry gets wrong is left for readActor to report. visit(kind, relative).
+template <typename Visit>
+void forEachReadAhead(const Json& a, Visit visit) {
+  if (!a.is_object()) return;
+  std::vector<std::string> takeNames;
+  if (a.contains("takes") && a["takes"].is_array())
+    for (const Json& t : a["takes"]) {
+      visit(NamedFile::Take, t);
+      if (t.is_string()) takeNames.push_back(t.get<std::string>());
+    }
+  if (a.contains("basis") && a["basis"].is_object() && a["basis"].contains("take"))
+    visit(NamedFile::Take, a["basis"]["take"]);
+  if (a.contains("scans") && a["scans"].is_object()) {
+    const Json& scans = a["scans"];
+    if (scans.contains("neutral")) visit(NamedFile::Neutral, scans["neutral"]);
+    if (scans.contains("shapes") && scans["shapes"].is_object())
+      for (const Json& shape : scans["shapes"]) visit(NamedFile::Shape, shape);
+  }
+  if (a.contains("truth") && a["truth"].is_object())
+    for (auto it = a["truth"].begin(); it != a["truth"].end(); ++it)
+      if (std::find(takeNames.begin(), takeNames.end(), it.key()) != takeNames.end())
+        visit(NamedFile::Weights, it.value());
+}
+
 // The takes, scans and truth tables a study names, read ahead of the study itself: each
 // distinct file once (actors often share their scans), on several threads. readActor then
 // walks the study exactly as it would without the cache and takes each file's result from
@@ -134,28 +162,13 @@ class FileCache {
     files_[it->second].neutral |= neutral;
   }
 
-  // The files readActor reads, in its order (and only those: truth of a take the actor does
-  // not analyse is not read).
   void collect(const Json& a, const fs::path& studyPath) {
-    if (!a.is_object()) return;
-    std::vector<std::string> takeNames;
-    if (a.contains("takes") && a["takes"].is_array())
-      for (const Json& t : a["takes"]) {
-        add(Kind::Take, studyPath, t);
-        if (t.is_string()) takeNames.push_back(t.get<std::string>());
-      }
-    if (a.contains("basis") && a["basis"].is_object() && a["basis"].contains("take"))
-      add(Kind::Take, studyPath, a["basis"]["take"]);
-    if (a.contains("scans") && a["scans"].is_object()) {
-      const Json& scans = a["scans"];
-      if (scans.contains("neutral")) add(Kind::Scan, studyPath, scans["neutral"], true);
-      if (scans.contains("shapes") && scans["shapes"].is_object())
-        for (const Json& shape : scans["shapes"]) add(Kind::Scan, studyPath, shape);
-    }
-    if (a.contains("truth") && a["truth"].is_object())
-      for (auto it = a["truth"].begin(); it != a["truth"].end(); ++it)
-        if (std::find(takeNames.begin(), takeNames.end(), it.key()) != takeNames.end())
-          add(Kind::Weights, studyPath, it.value());
+    forEachReadAhead(a, [&](NamedFile kind, const Json& relative) {
+      add(kind == NamedFile::Take      ? Kind::Take
+          : kind == NamedFile::Weights ? Kind::Weights
+                                       : Kind::Scan,
+          studyPath, relative, kind == NamedFile::Neutral);
+    });
   }
 
   std::vector<File> files_;  // in study order
@@ -309,6 +322,24 @@ std::string actorName(const Json& actors, std::size_t i, const fs::path& path) {
 
 }  // namespace
 
+std::vector<std::pair<std::string, fs::path>> studyNamedFiles(const fs::path& path) {
+  const Json j = readStudyJson(path);
+  std::vector<std::pair<std::string, fs::path>> files;
+  std::set<std::string> seen;
+  auto visit = [&](const Json& relative) {
+    if (!relative.is_string()) return;
+    const std::string name = relative.get<std::string>();
+    const fs::path resolved = resolve(path, name);
+    if (seen.insert(resolved.lexically_normal().string()).second)
+      files.emplace_back(name, resolved);
+  };
+  for (const Json& a : j["actors"]) {
+    if (a.is_object() && a.contains("layout")) visit(a["layout"]);
+    forEachReadAhead(a, [&](NamedFile, const Json& relative) { visit(relative); });
+  }
+  return files;
+}
+
 std::vector<std::string> readStudyActorNames(const fs::path& path) {
   const Json j = readStudyJson(path);
   std::vector<std::string> names;
@@ -331,8 +362,9 @@ Study readStudy(const fs::path& path, const Progress* progress, int threads,
     for (std::size_t i = 0; i < actors.size(); ++i) names.push_back(actorName(actors, i, path));
     for (const std::string& name : only)
       if (std::find(names.begin(), names.end(), name) == names.end())
-        throw FileError(path, "actors",
-                        "has no actor '" + name + "' (its actors: " + text_util::joinNames(names) + ")");
+        throw FileError(
+            path, "actors",
+            "has no actor '" + name + "' (its actors: " + text_util::joinNames(names) + ")");
     for (std::size_t i = 0; i < names.size(); ++i)
       if (std::find(only.begin(), only.end(), names[i]) != only.end()) wanted.push_back(i);
   }

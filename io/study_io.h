@@ -3,6 +3,7 @@
 // path relative to the study file.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/util/progress.h"
@@ -27,6 +28,12 @@ Study readStudy(const std::filesystem::path& path, const Progress* progress = nu
 // The names of the study's actors in its order, from the study file alone (no layout, take
 // or scan is read): what `merge` orders its parts by.
 std::vector<std::string> readStudyActorNames(const std::filesystem::path& path);
+
+// The files the study names (layouts, takes, basis takes, scans, the truth of analysed takes),
+// each once, in the study's order: the name as the study writes it and the path it resolves
+// to. Read from the study file alone; a missing file is listed (hashing it says so).
+std::vector<std::pair<std::string, std::filesystem::path>> studyNamedFiles(
+    const std::filesystem::path& path);
 
 // Writes a study that lives in memory (the built-in demo) as files under `folder`:
 // folder/<study name>.study.json, and per actor <actor>/layout.json, <actor>/scans/*.obj,

@@ -94,6 +94,7 @@ TEST_F(Cluster, MergeOfPerActorRunsIsTheWholeStudyRun) {
     EXPECT_TRUE(contains(curve, selector)) << selector;
   // The study's bytes as they were read, in every part.
   EXPECT_EQ(whole["study_sha256"], markerlab::fileSha256(study_));
+  EXPECT_EQ(whole["study_files_sha256"], markerlab::studyFilesSha256(study_));
   EXPECT_EQ(whole["study"], "../study/demo.study.json");
   // Fields merge does not know (another version's) pass through whole.
   Json extended = results("part-ada");
@@ -117,6 +118,9 @@ TEST_F(Cluster, MergeRefusesPartsOfAnotherRunNamingThePartAndTheField) {
   Json edited = results("ben");
   edited["study_sha256"] = std::string(64, '0');
   writeJson("edited-study", edited);
+  Json editedFiles = results("ben");  // as a run on a changed take would record it
+  editedFiles["study_files_sha256"] = std::string(64, '1');
+  writeJson("edited-files", editedFiles);
   Json unhashed = results("ben");  // as a tool that records no hash (the desktop tool) saves
   unhashed.erase("study_sha256");
   writeJson("unhashed", unhashed);
@@ -131,6 +135,9 @@ TEST_F(Cluster, MergeRefusesPartsOfAnotherRunNamingThePartAndTheField) {
        "tool: is 'markerlab 0.0.9' but 'markerlab 0.1.0' in " + at("ada") + "/results.json"},
       {at("ada") + " " + at("edited-study"), "study_sha256: is '0000"},
       {at("ada") + " " + at("unhashed"), "study_sha256: is absent but '"},
+      {at("ada") + " " + at("edited-files"),
+       "study_files_sha256: is '1111111111111111111111111111111111111111111111111111111111111111' "
+       "but '"},
       {at("ada") + " " + at("study-level"), "consensus: a study-level field"},
       {at("ada") + " " + at("ben"), "the parts hold 2 of the 3 actors of " + study_.string() +
                                         "; missing: Cleo (analyse them, or pass --allow-missing"},

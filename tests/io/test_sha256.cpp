@@ -10,6 +10,7 @@
 #include "temp_folder.h"
 
 using namespace markerlab;
+namespace fs = std::filesystem;
 
 TEST(Sha256, StandardVectors) {
   EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
@@ -44,5 +45,32 @@ TEST_F(Sha256File, OfTheFileBytesAndAMissingFileNamed) {
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("gone.study.json: no such file"), std::string::npos)
         << e.what();
+  }
+}
+
+// The hash of the files a study names: one line "NAME<TAB>HASH<LF>" per file, layout, takes,
+// then scans, each file once (the neutral named again as a shape), so that a changed take
+// changes it while a file the study does not name does not.
+TEST_F(Sha256File, OfTheFilesAStudyNamesEachOnceInItsOrder) {
+  const fs::path study = write("s.study.json", R"({"format": "markerlab-study", "version": 1,
+    "actors": [{"name": "A", "layout": "a.layout.json", "takes": ["t.csv"],
+                "scans": {"neutral": "n.obj", "shapes": {"smile": "n.obj"}}}]})");
+  write("a.layout.json", "layout");
+  write("t.csv", "take");
+  write("n.obj", "scan");
+  const std::string expected =
+      sha256Hex("a.layout.json\t" + sha256Hex("layout") + "\nt.csv\t" + sha256Hex("take") +
+                "\nn.obj\t" + sha256Hex("scan") + "\n");
+  EXPECT_EQ(studyFilesSha256(study), expected);
+  write("other.csv", "not named");
+  EXPECT_EQ(studyFilesSha256(study), expected);
+  write("t.csv", "take, edited");
+  EXPECT_NE(studyFilesSha256(study), expected);
+  fs::remove(dir_ / "n.obj");
+  try {
+    studyFilesSha256(study);
+    FAIL() << "no error for a missing scan";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("n.obj: no such file"), std::string::npos) << e.what();
   }
 }
