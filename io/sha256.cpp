@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 
+#include "study_io.h"
 #include "text_util.h"
 
 namespace markerlab {
@@ -74,6 +75,13 @@ std::string sha256Hex(std::string_view bytes) {
 
 std::string fileSha256(const std::filesystem::path& path) {
   return sha256Hex(text_util::readTextFile(path, "study"));
+}
+
+std::string studyFilesSha256(const std::filesystem::path& studyPath) {
+  std::string lines;
+  for (const auto& [name, path] : studyNamedFiles(studyPath))
+    lines += name + "\t" + sha256Hex(text_util::readTextFile(path, "named")) + "\n";
+  return sha256Hex(lines);
 }
 
 }  // namespace markerlab
