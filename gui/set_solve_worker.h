@@ -4,17 +4,13 @@
 // so a fast sweep solves the set in work and then the last one asked for, never a queue, and
 // never more than one at a time. The owner joins it on destruction.
 #include <Eigen/Core>
-#include <atomic>
-#include <condition_variable>
 #include <functional>
 #include <memory>
-#include <mutex>
-#include <optional>
-#include <thread>
 #include <vector>
 
 #include "core/animation/weight_solver.h"
 #include "core/study/analysis.h"
+#include "gui/latest_job_thread.h"
 
 namespace markerlab::gui {
 
@@ -44,18 +40,12 @@ class SetSolveWorker {
   void submit(SetSolveRequest request);
 
   // For tests: solves begun so far, and the most that ever ran at once.
-  int solvesStarted() const { return started_.load(); }
-  int mostAtOnce() const { return mostAtOnce_.load(); }
+  int solvesStarted() const { return thread_.started(); }
+  int mostAtOnce() const { return thread_.mostAtOnce(); }
 
  private:
-  void run();
   std::function<void(SetSolveResult)> deliver_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::optional<SetSolveRequest> pending_;  // guarded by mutex_
-  bool stopping_ = false;                   // guarded by mutex_
-  std::atomic<int> started_{0}, running_{0}, mostAtOnce_{0};
-  std::thread thread_;  // last: starts once everything above exists
+  LatestJobThread thread_;  // last: joined before what its jobs use goes
 };
 
 }  // namespace markerlab::gui
