@@ -10,7 +10,8 @@ add_library(markerlab_gui STATIC
   actor_display.cpp set_display.cpp export_actions.cpp drop_handling.cpp recent_files.cpp
   head_png_dialog.cpp run_dialog.cpp current_selection.cpp glyph_legend.cpp set_solve_worker.cpp
   set_editor.cpp animation_view.cpp curve_chart.cpp curve_model.cpp shape_chart.cpp shape_model.cpp
-  chart_export.cpp figures.cpp)
+  chart_export.cpp figures.cpp latest_job_thread.cpp set_score_worker.cpp layout_edit_panel.cpp
+  edited_set_display.cpp chart_view.cpp)
 target_include_directories(markerlab_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(markerlab_gui PUBLIC markerlab_io markerlab_demo markerlab_figure_files Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   Qt6::Svg ${VTK_LIBRARIES})

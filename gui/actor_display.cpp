@@ -15,6 +15,7 @@
 #include "gui/curve_model.h"
 #include "gui/glyph_legend.h"
 #include "gui/head_scene.h"
+#include "gui/layout_edit_panel.h"
 #include "gui/main_window.h"
 #include "gui/shape_model.h"
 #include "gui/vtk_view.h"
@@ -134,7 +135,7 @@ void MainWindow::rebuildChart() {
   chart_->clear();
   if (!loaded_) return;
   for (const Actor& a : loaded_->study.actors)
-    if (auto r = result(QString::fromStdString(a.name))) chart_->setCurve(curveFromAnalysis(*r));
+    if (auto r = result(QString::fromStdString(a.name))) chart_->setCurve(chartCurveOf(*r));
 }
 
 void MainWindow::selectActor(const QString& actor) {
@@ -169,6 +170,9 @@ QColor curveColour(const CurveChart& chart, const QString& actor) {
 }  // namespace
 
 void MainWindow::showSelection(bool actorChanged) {
+  endEditingIfGone();
+  // The edited set of results that have gone: the actor's best set instead (drawn by then).
+  if (selection_->selector() == kEdited && !editor_->active()) return selectActor(currentActor());
   const QString actor = currentActor();
   const int k = currentK();
   setWindowTitle(selection_->windowTitle());
@@ -197,7 +201,7 @@ void MainWindow::showSelection(bool actorChanged) {
   const ChartSet set = currentSet();
   // A set of another selector (or a compared layout): its markers, not PFA's sweep point.
   const std::optional<ResolvedSet> other =
-      r && !p && set.valid() ? resolveSet(*r, set.selector, set.count, set.k) : std::nullopt;
+      r && !p && set.valid() ? resolveShown(*r, set) : std::nullopt;
   kSlider_->blockSignals(true);
   if (r && (p || other)) {
     // The slider stays on PFA's sweep, so that PFA's sets are one move away from any set.
@@ -215,16 +219,13 @@ void MainWindow::showSelection(bool actorChanged) {
     headScene_->setSelection(*r, *p);
     legend_->setText(glyphLegendHtml(GlyphLegend::Frequencies));
   } else if (other) {
-    // A selector that is not PFA has no restarts: its set is chosen or not (frequency 1 or 0).
-    std::vector<double> frequency(headScene_->layout().markers.size(), 0.0);
-    std::vector<char> selected(frequency.size(), 0);
-    for (int m : other->faceMarkers) {
-      frequency[r->faceMarkerLayoutIndex[m]] = 1.0;
-      selected[r->faceMarkerLayoutIndex[m]] = 1;
-    }
-    headScene_->setSelection(frequency, selected);
+    // A selector that is not PFA has no restarts: its markers are kept or dropped, not a
+    // frequency (a colour of 0 or 1 on the frequency bar would read as a result).
+    std::vector<char> kept(headScene_->layout().markers.size(), 0);
+    for (int m : other->faceMarkers) kept[r->faceMarkerLayoutIndex[m]] = 1;
+    headScene_->setMembership(kept);
     kLabel_->setText(setLabel(set.selector, set.count, set.k));
-    legend_->setText(glyphLegendHtml(GlyphLegend::SelectedHead));
+    legend_->setText(glyphLegendHtml(GlyphLegend::KeptDropped));
   } else {
     kSlider_->setEnabled(false);
     kLabel_->setText("k: -");
@@ -238,19 +239,28 @@ void MainWindow::showSelection(bool actorChanged) {
   animation_->setLineColour(curveColour(*chart_, actor));
   if (p)
     animation_->setComparedSet(p->faceMarkers, k);
-  else if (other)
+  else if (other && (set.selector != kEdited || editor_->scoreIsCurrent()))
+    // The edited set's animation waits for its scores (onEditedSetScored): the scores are
+    // what a click asks for, and the two solves would share the cores.
     animation_->setComparedSet(other->faceMarkers, 0);
-  refreshShapeBars();
+  // The edited set's bars come with its scores (onEditedSetScored); until then they are the
+  // set's before the change, named by its size, and drawing them again would only delay it.
+  if (set.selector != kEdited || editor_->scoreIsCurrent()) refreshShapeBars();
   headView_->requestRender();
   applyState();  // the selection exports follow what is shown
 }
 
-QString MainWindow::pickAt(QPoint position) {
-  if (!headScene_->hasModel()) return {};
+int MainWindow::markerAt(QPoint position) const {
+  if (!headScene_->hasModel()) return -1;
   const double ratio = headView_->devicePixelRatioF();
   // Display coordinates have their origin bottom left.
-  const int marker = headScene_->pick(position.x() * ratio,
-                                      (headView_->height() - position.y()) * ratio, 14.0 * ratio);
+  return headScene_->pick(position.x() * ratio, (headView_->height() - position.y()) * ratio,
+                          14.0 * ratio);
+}
+
+QString MainWindow::pickAt(QPoint position) {
+  if (!headScene_->hasModel()) return {};
+  const int marker = markerAt(position);
   if (marker < 0) {
     picked_.clear();
     return {};

@@ -56,9 +56,10 @@ AnimationView::AnimationView(QWidget* parent) : QWidget(parent) {
     auto* title =
         new QLabel(glyphLegendHtml(i == 0 ? GlyphLegend::CompleteHead : GlyphLegend::SelectedHead));
     title->setAlignment(Qt::AlignCenter);
+    title->setWordWrap(true);
     views_[i] = new VtkView;
     // Large enough to see a mouth corner move; the dock's first size gives them more.
-    views_[i]->setMinimumSize(200, 220);
+    views_[i]->setMinimumSize(160, 150);
     scenes_[i] = std::make_unique<HeadScene>(views_[i]->renderer());
     column->addWidget(title);
     column->addWidget(views_[i], 1);
@@ -84,14 +85,18 @@ AnimationView::AnimationView(QWidget* parent) : QWidget(parent) {
   frameLabel_->setMinimumWidth(frameLabel_->fontMetrics().horizontalAdvance(
       "frame 00000 / 00000, 000.00 s, error 0.000e-00"));
   status_ = new QLabel;
+  // Two rows, so that the comparison also fits a narrow column (MainWindow::arrangeFor puts
+  // it beside the head on a short screen).
   controls->addWidget(play_);
   controls->addWidget(slider_, 1);
   controls->addWidget(frameLabel_);
-  controls->addWidget(speed_);
-  controls->addWidget(worst_);
-  controls->addWidget(colourByError_);
-  controls->addWidget(status_);
   layout->addLayout(controls);
+  auto* options = new QHBoxLayout;
+  options->addWidget(speed_);
+  options->addWidget(worst_);
+  options->addWidget(colourByError_);
+  options->addWidget(status_, 1);
+  layout->addLayout(options);
   auto* chart = new QChart;
   errorSeries_ = new QLineSeries;
   errorSeries_->setName("weight error per frame");
@@ -128,7 +133,7 @@ AnimationView::AnimationView(QWidget* parent) : QWidget(parent) {
     setFrame(static_cast<int>(std::lround(frame)));
   });
   // Low: the heads are what is compared; the plot finds the frame to look at.
-  errorChart_->setMinimumHeight(125);
+  errorChart_->setMinimumHeight(90);
   errorChart_->setMaximumHeight(150);
   layout->addWidget(errorChart_);
   timer_.setInterval(16);  // ~60 fps; frames advance by elapsed time, not by ticks
@@ -199,7 +204,9 @@ void AnimationView::setComparedSet(const std::vector<int>& faceMarkers, int k) {
   if (faceMarkers == requested_ && k == requestedK_) return;  // asked for already
   requested_ = faceMarkers;
   requestedK_ = k;
-  status_->setText(QString("solving k = %1 ...").arg(k));
+  // A set of another selector or the edited one has no k: its size names it.
+  status_->setText(k > 0 ? QString("solving k = %1 ...").arg(k)
+                         : QString("solving %1 markers ...").arg(faceMarkers.size()));
   solver_->submit({analysis_, faceMarkers, k, solverMode_, ++generation_});
 }
 
@@ -232,7 +239,8 @@ void AnimationView::showResult(SetSolveResult result) {
   for (std::size_t m = 0; m < selected.size(); ++m) inSet[m] = selected[m] ? 1.0 : 0.0;
   scenes_[1]->setSelection(inSet, selected);
   for (auto& scene : scenes_) scene->setScalarBarVisible(false);  // not frequencies here
-  status_->setText(QString("k = %1, %2 markers").arg(shownK_).arg(faceMarkers.size()));
+  status_->setText(shownK_ > 0 ? QString("k = %1, %2 markers").arg(shownK_).arg(faceMarkers.size())
+                               : QString("%1 markers").arg(faceMarkers.size()));
   showFrame();
   emit setWeightsReady();
 }

@@ -12,7 +12,6 @@
 #include <QPen>
 #include <QScatterSeries>
 #include <QToolTip>
-#include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
 #include <array>
@@ -20,6 +19,7 @@
 #include <limits>
 
 #include "chart_export.h"
+#include "gui/chart_view.h"
 #include "nice_axis.h"
 
 namespace markerlab::gui {
@@ -42,6 +42,7 @@ SelectorStyle styleOf(const SelectorCurve& s) {
   if (s.compared()) return {QScatterSeries::MarkerShapeStar, Qt::NoPen, 13.0};
   if (s.selector == kPfa) return {QScatterSeries::MarkerShapeCircle, Qt::SolidLine, 8.0};
   if (s.selector == "greedy") return {QScatterSeries::MarkerShapeRectangle, Qt::DashLine, 7.0};
+  if (s.selector == kEdited) return {QScatterSeries::MarkerShapePentagon, Qt::NoPen, 13.0};
   if (s.selector == "consensus")
     return {QScatterSeries::MarkerShapeTriangle, Qt::DashDotLine, 9.0};
   return {QScatterSeries::MarkerShapeRotatedRectangle, Qt::DotLine, 9.0};
@@ -132,16 +133,9 @@ CurveChart::CurveChart(QWidget* parent) : QWidget(parent) {
   attachBoth(selectionRing_, y_[0][0]);
   showInLegend(chart_, selectionRing_, false);
 
-  view_ = new QChartView(chart_, this);  // the view owns the chart
-  view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMouseTracking(true);
-  view_->viewport()->setMouseTracking(true);
   // Picking is ours, over every series at once: a series' own clicked signal goes to the one
   // drawn on top, which misses where curves overlap.
-  view_->viewport()->installEventFilter(this);
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(view_);
+  view_ = fillWithChartView(this, chart_);
   refresh();
 }
 

@@ -16,6 +16,8 @@ namespace markerlab::gui {
 // selector name ("compared:" + its file as given): one key names any set on the chart.
 inline const QString kPfa = QStringLiteral("pfa");
 inline const QString kComparedPrefix = QStringLiteral("compared:");
+// The set chosen by hand (gui/layout_edit_panel): not in the analysis, the window's own.
+inline const QString kEdited = QStringLiteral("edited");
 
 struct ChartPoint {
   int count = 0;  // face markers

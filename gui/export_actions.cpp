@@ -11,6 +11,7 @@
 #include "gui/curve_model.h"
 #include "gui/figures.h"
 #include "gui/main_window.h"
+#include "gui/set_editor.h"
 #include "gui/vtk_view.h"
 #include "io/csv_writer.h"
 #include "io/layout_io.h"
@@ -32,21 +33,15 @@ void saveText(const QString& path, const QByteArray& text) {
 void MainWindow::exportSelectionLayout(const QString& path) const {
   const Actor* actor = actorNamed(currentActor());
   auto r = result(currentActor());
-  // The current set, whichever selector chose it (a PFA point, a greedy one, a layout).
+  // The current set, whichever selector chose it (a PFA point, a greedy one, a layout, the
+  // edited set).
   const ChartSet current = currentSet();
   const std::optional<ResolvedSet> set =
-      r && current.valid() ? resolveSet(*r, current.selector, current.count, current.k)
-                           : std::nullopt;
+      r && current.valid() ? resolveShown(*r, current) : std::nullopt;
   if (!actor || !r || !set)
     throw std::runtime_error("no selection to export: run the analysis first");
-  // The chosen face markers plus every head marker: ready for the next capture session.
-  Layout out;
-  std::vector<char> keep(actor->layout.markers.size(), 0);
-  for (int m : set->faceMarkers) keep[r->faceMarkerLayoutIndex[m]] = 1;
-  for (std::size_t m = 0; m < actor->layout.markers.size(); ++m)
-    if (keep[m] || actor->layout.markers[m].role == MarkerRole::Head)
-      out.markers.push_back(actor->layout.markers[m]);
-  saveText(path, QByteArray::fromStdString(layoutToJson(out)));
+  saveText(path, QByteArray::fromStdString(
+                     layoutToJson(layoutOfSet(*r, actor->layout, set->faceMarkers))));
 }
 
 // One row per face marker of the layout, quoted where a name needs it, so that a spreadsheet
@@ -85,7 +80,10 @@ void MainWindow::exportCurveCsv(const QString& path) const {
 }
 
 void MainWindow::saveResults(const QString& folder) {
-  if (runner_->busy()) throw std::runtime_error("wait for the running job before saving");
+  // A run does not touch the committed results it would replace, so they can be saved
+  // during it (the unsaved question offers that); a load replaces the study they name.
+  if (runner_->state() == JobState::Loading)
+    throw std::runtime_error("wait for the file being opened before saving");
   if (committed_.empty()) throw std::runtime_error("no results to save: run the analysis first");
   // The results of the last completed run (or opened file) with the parameters they were
   // computed with: never a half run's, never a cancelled run's parameters.

@@ -26,6 +26,11 @@ QString glyphLegendHtml(GlyphLegend which) {
              sep + grey;
     case GlyphLegend::CompleteHead:
       return "Complete set: " + swatch("#fde725", "every face marker used") + sep + grey;
+    case GlyphLegend::KeptDropped:
+      return swatch("#0072b2", "kept (caged)") + sep +
+             "<span style='color:#606060;font-size:large'>&#9675;</span>&nbsp;dropped (small, "
+             "white)" +
+             sep + grey;
     case GlyphLegend::SelectedHead:
       return "Selected set: " + swatch("#000000", "caged: in the set", true) + sep +
              swatch("#440154", "left out") + sep + grey;

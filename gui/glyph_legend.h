@@ -11,6 +11,7 @@ enum class GlyphLegend {
   BeforeAnalysis,  // the main head before one: plain markers
   CompleteHead,    // the comparison's left head: every face marker used
   SelectedHead,    // its right head: the compared set caged, the others left out
+  KeptDropped,     // the main head with a set that has no frequencies: kept or dropped
 };
 
 QString glyphLegendHtml(GlyphLegend which);

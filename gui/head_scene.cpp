@@ -3,6 +3,7 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellLocator.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDoubleArray.h>
 #include <vtkGlyph3DMapper.h>
@@ -68,6 +69,15 @@ HeadScene::HeadScene(vtkRenderer* renderer) : renderer_(renderer) {
                             kViridis[a][2] * (1 - u) + kViridis[a + 1][2] * u, 1.0);
   }
   colours_->Build();
+  // Kept or dropped: entry 0 dropped, entry 1 kept (the "frequency" array holds 0 or 1).
+  membershipColours_ = vtkSmartPointer<vtkLookupTable>::New();
+  membershipColours_->SetNumberOfTableValues(2);
+  membershipColours_->SetRange(0.0, 1.0);
+  for (int kept = 0; kept < 2; ++kept) {
+    const Eigen::Vector3d c = membershipColour(kept == 1);
+    membershipColours_->SetTableValue(kept, c.x(), c.y(), c.z(), 1.0);
+  }
+  membershipColours_->Build();
   scalarBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
   scalarBar_->SetLookupTable(colours_);
   scalarBar_->SetTitle("Selection frequency");
@@ -137,9 +147,11 @@ void HeadScene::clearModel() {
   meshActor_ = faceActor_ = headActor_ = ringActor_ = highlightActor_ = nullptr;
   highlighted_.clear();
   mesh_ = nullptr;
+  locator_ = nullptr;
   meshMapper_ = nullptr;
   hasModel_ = false;
   hasSelection_ = false;
+  membership_ = false;
   layout_ = Layout{};
   scalarBar_->SetVisibility(false);
   meshBar_->SetVisibility(false);
@@ -159,6 +171,7 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
   removeActors();
   meshActor_ = nullptr;
   mesh_ = nullptr;
+  locator_ = nullptr;
   meshMapper_ = nullptr;
   meshBar_->SetVisibility(false);
   model_ = model;
@@ -168,6 +181,7 @@ void HeadScene::setModel(const HeadModel& model, const Layout& layout) {
   frequency_.assign(layout.markers.size(), 0.0);
   selected_.assign(layout.markers.size(), 0);
   hasSelection_ = false;
+  membership_ = false;
 
   // Orientation from the data (formats.md: captures come in their own axes). Left-right from
   // the mirror pairs, up from the face's long axis (head markers above the face), front
@@ -342,13 +356,27 @@ void HeadScene::setSelection(const std::vector<double>& frequency,
   showSelection(frequency, selected, true);
 }
 
+Eigen::Vector3d HeadScene::membershipColour(bool kept) {
+  // The chart's first colour (Okabe-Ito blue) for kept; white, smaller, for dropped.
+  return kept ? Eigen::Vector3d(0.0, 0.447, 0.698) : Eigen::Vector3d(1.0, 1.0, 1.0);
+}
+
+void HeadScene::setMembership(const std::vector<char>& kept) {
+  std::vector<double> category(kept.size(), 0.0);
+  for (std::size_t m = 0; m < kept.size(); ++m) category[m] = kept[m] ? 1.0 : 0.0;
+  showSelection(category, kept, true, true);
+}
+
 void HeadScene::clearSelection() {
   showSelection({}, {}, false);
 }
 
 void HeadScene::showSelection(const std::vector<double>& frequency,
-                              const std::vector<char>& selected, bool analysed) {
+                              const std::vector<char>& selected, bool analysed, bool membership) {
   if (!hasModel_) return;
+  membership_ = analysed && membership;
+  auto* faceMapper = static_cast<vtkGlyph3DMapper*>(faceActor_->GetMapper());
+  faceMapper->SetLookupTable(membership_ ? membershipColours_ : colours_);
   frequency_ = frequency;
   selected_ = selected;
   frequency_.resize(layout_.markers.size(), 0.0);
@@ -398,6 +426,7 @@ void HeadScene::setMeshPoints(const VertexMatrix& vertices) {
   for (int v = 0; v < vertices.rows(); ++v)
     points->SetPoint(v, vertices(v, 0), vertices(v, 1), vertices(v, 2));
   points->Modified();
+  locator_ = nullptr;  // the surface moved
   mesh_->Modified();
   for (std::size_t m = 0; m < layout_.markers.size(); ++m) {
     const auto& vertex = layout_.markers[m].vertex;
@@ -433,9 +462,14 @@ void HeadScene::fitScalarBar(int pixels, int viewHeight) {
   scalarBar_->SetBarRatio(0.25 * 0.11 / share);
 }
 
+int HeadScene::scalarBarPixels(int viewHeight) const {
+  return static_cast<int>(scalarBar_->GetHeight() * viewHeight);
+}
+
 void HeadScene::setScalarBarVisible(bool visible) {
   scalarBarWanted_ = visible;
-  scalarBar_->SetVisibility(visible && hasModel_ && hasSelection_);
+  // The frequency bar explains frequencies only: kept or dropped has its legend.
+  scalarBar_->SetVisibility(visible && hasModel_ && hasSelection_ && !membership_);
 }
 
 void HeadScene::setCamera(CameraPreset preset) {
@@ -464,15 +498,40 @@ Eigen::Vector2d HeadScene::project(int marker) const {
   return {d[0], d[1]};
 }
 
+bool HeadScene::hidden(int marker) const {
+  if (!meshActor_ || !mesh_) return false;
+  // The ray from the camera to the marker: hidden when the scan is hit well before it (more
+  // than a glyph's size: the marker sits on the surface it would hit itself).
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  const Eigen::Vector3d eye(camera->GetPosition());
+  const Eigen::Vector3d p = markerPositions_.row(marker).transpose();
+  const double distance = (p - eye).norm();
+  if (distance <= 0.0) return false;
+  const Eigen::Vector3d direction = (p - eye) / distance;
+  const double margin = 3.0 * markerRadius_;
+  if (distance <= margin) return false;
+  const Eigen::Vector3d end = p - direction * margin;
+  if (!locator_) {
+    locator_ = vtkSmartPointer<vtkCellLocator>::New();
+    locator_->SetDataSet(mesh_);
+    locator_->BuildLocator();
+  }
+  double t = 0.0, hit[3], parametric[3];
+  int subId = 0;
+  return locator_->IntersectWithLine(eye.data(), end.data(), 1e-6, t, hit, parametric, subId) != 0;
+}
+
 int HeadScene::pick(double x, double y, double maxPixels) const {
-  int best = -1;
-  double bestDistance = maxPixels;
+  std::vector<std::pair<double, int>> near;
   for (std::size_t m = 0; m < layout_.markers.size(); ++m) {
     if (!model_.placed[m]) continue;
-    const Eigen::Vector2d d = project(static_cast<int>(m)) - Eigen::Vector2d(x, y);
-    if (d.norm() <= bestDistance) bestDistance = d.norm(), best = static_cast<int>(m);
+    const double d = (project(static_cast<int>(m)) - Eigen::Vector2d(x, y)).norm();
+    if (d <= maxPixels) near.push_back({d, static_cast<int>(m)});
   }
-  return best;
+  std::sort(near.begin(), near.end());
+  for (const auto& [d, m] : near)
+    if (!hidden(m)) return m;
+  return -1;
 }
 
 }  // namespace markerlab::gui

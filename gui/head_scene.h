@@ -13,6 +13,7 @@
 #include "core/capture/layout.h"
 
 class vtkActor;
+class vtkCellLocator;
 class vtkGlyph3DMapper;
 class vtkLookupTable;
 class vtkPoints;
@@ -39,6 +40,12 @@ class HeadScene {
   // The same from an analysis: the frequencies and the stable set of one sweep point, its
   // face-marker indices mapped to the layout's.
   void setSelection(const ActorAnalysis& analysis, const SweepPoint& point);
+  // A set of a selector without restarts (greedy, consensus, a layout, the edited set): each
+  // face marker kept (a strong blue, caged) or dropped (small, white), per layout marker;
+  // two categories with a legend, not the frequency colour bar.
+  void setMembership(const std::vector<char>& kept);
+  bool showsMembership() const { return membership_; }
+  static Eigen::Vector3d membershipColour(bool kept);  // RGB in 0..1
   // No analysis to show: face markers in a plain white, not the colour of frequency 0, and no
   // frequency bar, so that a head before the analysis cannot be read as a result.
   void clearSelection();
@@ -61,11 +68,13 @@ class HeadScene {
   // Keeps the bar with its title and labels at least `pixels` high in a view `viewHeight`
   // high: its share of a small view grows, or the title is cut.
   void fitScalarBar(int pixels, int viewHeight);
+  int scalarBarPixels(int viewHeight) const;  // the bar's height with its text, in pixels
   void setCamera(CameraPreset preset);  // oriented from the data: symmetry, head markers
   void resetCamera();
 
   // The marker nearest to a display position (pixels, origin bottom left) within maxPixels,
-  // or -1. Projects the markers with the renderer's current camera.
+  // or -1. Projects the markers with the renderer's current camera; a marker the scan hides
+  // (the far cheek from the side) is not picked, so a click edits the marker it lands on.
   int pick(double displayX, double displayY, double maxPixels) const;
   Eigen::Vector2d project(int marker) const;  // display coordinates of a marker
   const Layout& layout() const { return layout_; }
@@ -75,7 +84,8 @@ class HeadScene {
 
  private:
   void showSelection(const std::vector<double>& frequency, const std::vector<char>& selected,
-                     bool analysed);
+                     bool analysed, bool membership = false);
+  bool hidden(int marker) const;  // behind the scan, seen from the camera
   void rebuildMarkers();
   void removeActors();
   vtkRenderer* renderer_;
@@ -83,6 +93,7 @@ class HeadScene {
   HeadModel model_;
   bool hasModel_ = false;
   bool hasSelection_ = false;
+  bool membership_ = false;
   bool scalarBarWanted_ = true;
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> markerPositions_;
   std::vector<double> frequency_;
@@ -93,13 +104,14 @@ class HeadScene {
   double extent_ = 200.0;
 
   vtkSmartPointer<vtkPolyData> mesh_;
+  mutable vtkSmartPointer<vtkCellLocator> locator_;  // of mesh_ as it is now, built on a pick
   vtkSmartPointer<vtkActor> meshActor_;
   vtkSmartPointer<vtkPolyDataMapper> meshMapper_;
   vtkSmartPointer<vtkLookupTable> meshColours_;
   vtkSmartPointer<vtkScalarBarActor> meshBar_;
   vtkSmartPointer<vtkPolyData> faceGlyphs_, headGlyphs_, ringGlyphs_, highlightGlyphs_;
   vtkSmartPointer<vtkActor> faceActor_, headActor_, ringActor_, highlightActor_;
-  vtkSmartPointer<vtkLookupTable> colours_;
+  vtkSmartPointer<vtkLookupTable> colours_, membershipColours_;
   vtkSmartPointer<vtkScalarBarActor> scalarBar_;
 };
 

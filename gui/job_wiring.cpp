@@ -174,15 +174,24 @@ bool MainWindow::mayDiscard(const QString& title) {
   if (!running && !unsaved_) return true;
   QString text;
   if (running && unsaved_)
-    text = "An analysis is running, and the results of the last one are not saved. Stop the "
-           "run and discard both?";
+    text =
+        "An analysis is running, and the results of the last one are not saved. Stop the "
+        "run and discard both, or save the last results first?";
   else if (running)
     text = "An analysis is running. Stop it and discard what it has found so far?";
   else
-    text = "The results of the last analysis are not saved (File › Save results). Discard them?";
-  const bool yes = askDiscard_(title, text);
-  log(QString("%1: %2 %3").arg(title, text, yes ? "Discarded." : "Kept."));
-  return yes;
+    text = "The results of the last analysis are not saved. Save them first, or discard them?";
+  // Save writes the last completed run's results; a running one has none to save yet.
+  const UnsavedAnswer answer = askDiscard_(title, text, unsaved_);
+  const char* said = answer == UnsavedAnswer::Save      ? "Save."
+                     : answer == UnsavedAnswer::Discard ? "Discarded."
+                                                        : "Kept.";
+  log(QString("%1: %2 %3").arg(title, text, said));
+  if (answer == UnsavedAnswer::Cancel) return false;
+  if (answer == UnsavedAnswer::Discard || !unsaved_) return true;
+  // Saved, or nothing is given up: no folder chosen or the write failed keeps everything.
+  const QString folder = askSaveFolder_ ? askSaveFolder_() : QString();
+  return !folder.isEmpty() && saveResultsTo(folder);
 }
 
 void MainWindow::startLoading(const QString& title, const QString& path,

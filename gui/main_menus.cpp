@@ -68,6 +68,7 @@ void MainWindow::applyState() {
       {"exportHeadPng", loaded_ && !currentActor().isEmpty()},
       {"exportSelectionLayout", currentSet().valid()},  // any selector's set
       {"exportSelectionCsv", point},
+      {"editSet", currentSet().valid()},
   };
   for (const auto& [name, on] : enabled)
     if (QAction* a = action(name)) a->setEnabled(on);
@@ -121,22 +122,32 @@ void MainWindow::buildFileMenu() {
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
 }
 
-void MainWindow::askAndSaveResults() {
-  if (committed_.empty()) return showError("Save results", "There are no results to save yet.");
+QString MainWindow::askResultsFolder() {
   const QString dir = QFileDialog::getExistingDirectory(
       this, "Folder for results.json and curve.csv", QSettings().value("export/folder").toString());
-  if (dir.isEmpty()) return;
+  if (dir.isEmpty()) return {};
   if (QFileInfo::exists(dir + "/results.json") &&
       !qEnvironmentVariableIsSet("MARKERLAB_NO_DIALOGS") &&
       QMessageBox::question(this, "Save results",
                             dir + "/results.json exists already. Replace it?") != QMessageBox::Yes)
-    return;
+    return {};
+  return dir;
+}
+
+bool MainWindow::saveResultsTo(const QString& folder) {
   try {
-    saveResults(dir);
-    log("wrote " + dir + "/results.json");
+    saveResults(folder);
+    log("wrote " + folder + "/results.json");
+    return true;
   } catch (const std::exception& e) {
     showError("Save results", e.what());
+    return false;
   }
+}
+
+void MainWindow::askAndSaveResults() {
+  if (committed_.empty()) return showError("Save results", "There are no results to save yet.");
+  if (const QString dir = askResultsFolder(); !dir.isEmpty()) saveResultsTo(dir);
 }
 
 void MainWindow::buildExportMenu(QMenu* file) {
@@ -221,6 +232,9 @@ void MainWindow::buildAnalysisMenu() {
                             }),
         "run");
   named(analysis->addAction("&Cancel", QKeySequence("Esc"), this, &MainWindow::cancel), "cancel");
+  named(analysis->addAction("&Edit the current set by hand", QKeySequence("Ctrl+E"), this,
+                            &MainWindow::editCurrentSet),
+        "editSet");
 }
 
 void MainWindow::buildViewMenu() {

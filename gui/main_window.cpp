@@ -12,6 +12,7 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
@@ -48,11 +49,21 @@ class LogOutputWindow : public vtkOutputWindow {
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), runner_(new JobRunner(this)), selection_(new CurrentSelection(this)) {
   setWindowTitle(selection_->windowTitle());
-  askDiscard_ = [this](const QString& title, const QString& text) {
-    if (qEnvironmentVariableIsSet("MARKERLAB_NO_DIALOGS")) return true;  // no modal loop
-    return QMessageBox::question(this, title, text, QMessageBox::Discard | QMessageBox::Cancel,
-                                 QMessageBox::Cancel) == QMessageBox::Discard;
+  askDiscard_ = [this](const QString& title, const QString& text, bool canSave) {
+    if (qEnvironmentVariableIsSet("MARKERLAB_NO_DIALOGS")) return UnsavedAnswer::Discard;
+    const auto buttons = (canSave ? QMessageBox::Save : QMessageBox::NoButton) |
+                         QMessageBox::Discard | QMessageBox::Cancel;
+    switch (QMessageBox::question(this, title, text, buttons,
+                                  canSave ? QMessageBox::Save : QMessageBox::Cancel)) {
+      case QMessageBox::Save:
+        return UnsavedAnswer::Save;
+      case QMessageBox::Discard:
+        return UnsavedAnswer::Discard;
+      default:
+        return UnsavedAnswer::Cancel;
+    }
   };
+  askSaveFolder_ = [this] { return askResultsFolder(); };
   setAcceptDrops(true);
   setDockNestingEnabled(true);
   buildHeadPanel();
@@ -143,7 +154,7 @@ QDockWidget* MainWindow::buildDocks() {
     const QString actor = item->data(0, Qt::UserRole).toString();
     if (actor != currentActor()) selectActor(actor);
   });
-  dock("Study", tree_, Qt::LeftDockWidgetArea);
+  QDockWidget* study = dock("Study", tree_, Qt::LeftDockWidgetArea);
   chart_ = new CurveChart;
   connect(chart_, &CurveChart::setClicked, this, &MainWindow::selectSet);
   QDockWidget* curves = dock("Curves", chart_, Qt::RightDockWidgetArea);
@@ -159,6 +170,7 @@ QDockWidget* MainWindow::buildDocks() {
   QDockWidget* logDock = dock("Log", log_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(animation, logDock);
   animation->raise();
+  buildEditDock(study);
   return curves;
 }
 
@@ -191,13 +203,40 @@ void MainWindow::restoreWindowLayout(QDockWidget* curves) {
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
   if (!settings.contains("window/geometry")) {
-    resize(1400, 900);
-    // The first time: room for the chart's axes, the head keeps the rest; the comparison's
-    // heads at least as tall as the main head.
-    resizeDocks({curves}, {460}, Qt::Horizontal);
-    if (auto* animation = findChild<QDockWidget*>("Animation"))
-      resizeDocks({animation}, {height() * 56 / 100}, Qt::Vertical);
+    // The first time: 1400 x 900, or the screen where it is smaller.
+    QSize size(1400, 900);
+    if (const QScreen* s = screen()) size = size.boundedTo(s->availableGeometry().size());
+    arrangeFor(size, curves);
   }
+}
+
+void MainWindow::arrangeFor(QSize size, QDockWidget* curves) {
+  if (!curves) curves = findChild<QDockWidget*>("Curves");
+  auto* animation = findChild<QDockWidget*>("Animation");
+  auto* expressions = findChild<QDockWidget*>("Expressions");
+  auto* logDock = findChild<QDockWidget*>("Log");
+  // Under the head, the comparison's heads at least as tall as the main one where the screen
+  // has room. On a short screen (1280 x 720) the two cannot both be large one above the other:
+  // the comparison and the log go behind the bars' tab at the right, and the head keeps the
+  // window's height, its colour bar's title whole.
+  const bool shortScreen = size.height() < 860;
+  if (animation && expressions && logDock) {
+    if (shortScreen) {
+      tabifyDockWidget(expressions, animation);
+      tabifyDockWidget(expressions, logDock);
+      expressions->raise();
+    } else if (dockWidgetArea(animation) != Qt::BottomDockWidgetArea) {
+      addDockWidget(Qt::BottomDockWidgetArea, animation);
+      addDockWidget(Qt::BottomDockWidgetArea, logDock);
+      tabifyDockWidget(animation, logDock);
+      animation->raise();
+    }
+  }
+  resize(size);
+  // Room for the chart's axes, the head keeps the rest.
+  resizeDocks({curves}, {std::min(460, size.width() * 36 / 100)}, Qt::Horizontal);
+  if (animation && !shortScreen) resizeDocks({animation}, {size.height() * 56 / 100}, Qt::Vertical);
+  if (shortScreen) resizeDocks({curves}, {size.height() * 42 / 100}, Qt::Vertical);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -11,6 +11,7 @@
 
 #include "gui/analysis_job.h"
 #include "gui/curve_chart.h"
+#include "gui/shape_chart.h"
 
 class QAction;
 class QCheckBox;
@@ -31,6 +32,7 @@ inline constexpr const char* kMarkerInfoHint =
 
 class AnimationView;
 class CurrentSelection;
+class LayoutEditPanel;
 class CurveChart;
 class HeadScene;
 class RecentFiles;
@@ -71,11 +73,32 @@ class MainWindow : public QMainWindow {
   // A shape of the bars: its markers ringed on the head, the animation at its strongest frame.
   void showShape(int shape);
 
-  // Asked before unsaved results or a run are given up (open, quit): the question's title
-  // and text; true to go on. The default is a message box; tests set their own.
-  using DiscardQuestion = std::function<bool(const QString& title, const QString& text)>;
+  // Choosing a layout by hand (edited_set_display.cpp): the edited set, started from the
+  // current set or a layout file, becomes the current set ("edited: 31 markers") on every
+  // view; a click on a head marker takes it in or out while the panel edits on the head.
+  LayoutEditPanel* layoutEditor() const { return editor_; }
+  void editCurrentSet();
+  void editLayoutFile(const QString& path);          // errors shown and logged
+  void saveEditedLayout(const QString& path) const;  // throws std::runtime_error
+  // Toggles the face marker at a widget position of the head view; false: none there.
+  bool toggleMarkerAt(QPoint widgetPosition);
+
+  // Asked before unsaved results or a run are given up (open, quit): the question's title,
+  // its text, and whether Save is offered (there are unsaved results); the answer. Save writes
+  // the results to the folder the save question gives, then goes on. The defaults are a
+  // message box and a folder dialog; tests set their own.
+  enum class UnsavedAnswer { Save, Discard, Cancel };
+  using DiscardQuestion =
+      std::function<UnsavedAnswer(const QString& title, const QString& text, bool canSave)>;
   void setDiscardQuestion(DiscardQuestion question) { askDiscard_ = std::move(question); }
+  // The folder Save writes to; empty: not saved, so nothing is given up.
+  using SaveFolderQuestion = std::function<QString()>;
+  void setSaveFolderQuestion(SaveFolderQuestion question) { askSaveFolder_ = std::move(question); }
   bool unsavedResults() const { return unsaved_; }
+
+  // The first start's arrangement for a window of `size`: the docks' shares that leave the
+  // head and the comparison room (a 1280 x 720 screen included).
+  void arrangeFor(QSize size, QDockWidget* curves = nullptr);
 
   // State, for tests and exports.
   bool busy() const { return runner_->busy(); }
@@ -99,6 +122,7 @@ class MainWindow : public QMainWindow {
   QString pickedMarker() const { return picked_; }
   // Picks at a widget position of the head view; returns and shows the marker's name.
   QString pickAt(QPoint widgetPosition);
+  int markerAt(QPoint widgetPosition) const;  // the layout marker there, or -1
 
   // Exports (each to a temporary file renamed into place; errors as std::runtime_error).
   void exportSelectionLayout(const QString& path) const;
@@ -167,6 +191,8 @@ class MainWindow : public QMainWindow {
   void buildViewMenu();
   void buildHelpMenu();
   void askAndSaveResults();
+  QString askResultsFolder();                 // empty: none chosen, or not to be replaced
+  bool saveResultsTo(const QString& folder);  // a failure shown
   void askAndExportChartPng();
   void askAndExportHeadPng();
 
@@ -185,6 +211,14 @@ class MainWindow : public QMainWindow {
   int actorIndex(const QString& name) const;
   const SweepPoint* currentPoint() const;
   void refreshShapeBars();  // the current set's bars beside PFA's of its size (set_display.cpp)
+  // The set a chart key names, the edited set included (edited_set_display.cpp).
+  std::optional<ResolvedSet> resolveShown(const ActorAnalysis& analysis, const ChartSet& set) const;
+  std::optional<ShapeBars> barsShown(const ActorAnalysis& analysis, const ChartSet& set) const;
+  ActorCurve chartCurveOf(const ActorAnalysis& analysis) const;  // with the edited set's point
+  void buildEditDock(QDockWidget* study);                        // behind the study tree's tab
+  void onEditedSetChanged();
+  void onEditedSetScored();
+  void endEditingIfGone();  // the edited set's study or results were replaced
 
   JobRunner* runner_;
   CurrentSelection* selection_;
@@ -201,6 +235,7 @@ class MainWindow : public QMainWindow {
   std::function<void()> afterIdle_;  // a load asked for while a run was stopping
   std::vector<std::function<void()>> announcements_;
   DiscardQuestion askDiscard_;
+  SaveFolderQuestion askSaveFolder_;
   double lastProgress_ = 0.0;
   QString picked_;
 
@@ -212,6 +247,7 @@ class MainWindow : public QMainWindow {
   QCheckBox* scalarBarBox_;
   CurveChart* chart_;
   ShapeErrorChart* shapes_;
+  LayoutEditPanel* editor_ = nullptr;
   AnimationView* animation_;
   QPlainTextEdit* log_;
   QProgressBar* progress_;

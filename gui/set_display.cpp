@@ -30,7 +30,7 @@ void MainWindow::selectSet(const ChartSet& set) {
   // PFA's sets are the sweep's: the k slider, the frequencies and the exports follow them.
   if (set.selector == kPfa) return select(set.actor, set.k);
   auto r = result(set.actor);
-  if (!r || !resolveSet(*r, set.selector, set.count, set.k)) return;
+  if (!r || !resolveShown(*r, set)) return;
   // The current selection draws every view (showSelection); unchanged, it is drawn again.
   if (!selection_->setSet(studyName(), set.actor, set.selector, set.count)) showSelection(false);
 }
@@ -46,8 +46,7 @@ ChartSet MainWindow::currentSet() const {
 void MainWindow::refreshShapeBars() {
   auto r = result(currentActor());
   const ChartSet set = currentSet();
-  const std::optional<ShapeBars> bars =
-      r && set.valid() ? barsOf(*r, set.selector, set.count, set.k) : std::nullopt;
+  const std::optional<ShapeBars> bars = r && set.valid() ? barsShown(*r, set) : std::nullopt;
   headScene_->setHighlighted({});
   if (!bars) return shapes_->clear();
   shapes_->setHighlightedShape(-1);

@@ -20,6 +20,23 @@ std::vector<int> mirrorPartners(const ActorAnalysis& analysis, const Layout& lay
   return partners;
 }
 
+Layout layoutOfSet(const ActorAnalysis& analysis, const Layout& layout,
+                   const std::vector<int>& faceMarkers) {
+  std::vector<char> keep(layout.markers.size(), 0);
+  for (int m : faceMarkers) keep[analysis.faceMarkerLayoutIndex[m]] = 1;
+  std::map<std::string, bool> kept;
+  for (std::size_t m = 0; m < layout.markers.size(); ++m)
+    kept[layout.markers[m].name] = keep[m] || layout.markers[m].role == MarkerRole::Head;
+  Layout out;
+  for (std::size_t m = 0; m < layout.markers.size(); ++m) {
+    if (!kept[layout.markers[m].name]) continue;
+    LayoutMarker marker = layout.markers[m];
+    if (!marker.mirror.empty() && !kept[marker.mirror]) marker.mirror.clear();
+    out.markers.push_back(std::move(marker));
+  }
+  return out;
+}
+
 namespace {
 
 std::vector<int> sortedUnique(std::vector<int> v) {

@@ -1,8 +1,7 @@
 #pragma once
-// A face-marker set edited by hand (issue 12, item 1; the model, not yet its view): markers
-// taken in or out one at a time, a mirror pair together unless the pairs are unlocked, with
-// undo and redo. Plain data, no Qt: the window shows it and asks core (SetErrorEvaluator)
-// for its error.
+// A face-marker set edited by hand (issue 12, item 1; its view is gui/layout_edit_panel):
+// markers taken in or out one at a time, a mirror pair together unless the pairs are unlocked,
+// with undo and redo; and any set as a layout file. Plain data, no Qt.
 #include <vector>
 
 #include "core/capture/layout.h"
@@ -13,6 +12,12 @@ namespace markerlab::gui {
 // Per face marker of the analysis (its face-marker order): the face-marker index of its mirror
 // partner in `layout`, or -1 on the midline.
 std::vector<int> mirrorPartners(const ActorAnalysis& analysis, const Layout& layout);
+
+// A set as a layout for the next capture session: its face markers and every head marker, in
+// the actor's layout order. A marker whose partner was left out is on its own: it names no
+// mirror, so the layout reads back (formats.md: both entries of a pair name each other).
+Layout layoutOfSet(const ActorAnalysis& analysis, const Layout& layout,
+                   const std::vector<int>& faceMarkers);
 
 class SetEditor {
  public:

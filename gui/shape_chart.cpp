@@ -8,13 +8,13 @@
 #include <QLegend>
 #include <QMouseEvent>
 #include <QToolTip>
-#include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 
+#include "gui/chart_view.h"
 #include "nice_axis.h"
 
 namespace markerlab::gui {
@@ -55,13 +55,7 @@ ShapeErrorChart::ShapeErrorChart(QWidget* parent) : QWidget(parent) {
   chart_->addAxis(valueAxis_, Qt::AlignBottom);
   series_->attachAxis(shapesAxis_);
   series_->attachAxis(valueAxis_);
-  view_ = new QChartView(chart_, this);
-  view_->setRenderHint(QPainter::Antialiasing);
-  view_->viewport()->setMouseTracking(true);
-  view_->viewport()->installEventFilter(this);
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(view_);
+  view_ = fillWithChartView(this, chart_);
   rebuild();
 }
 

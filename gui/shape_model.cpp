@@ -10,6 +10,7 @@ QStringList shapeNamesOf(const ActorAnalysis& a) {
 }
 
 QString setLabel(const QString& selector, int count, int k) {
+  if (selector == kEdited) return QStringLiteral("edited: %1 markers").arg(count);
   SelectorCurve s{selector, {}};
   QString label = (s.compared() ? QStringLiteral("layout ") : QString()) + s.label() +
                   QStringLiteral(", %1 markers").arg(count);

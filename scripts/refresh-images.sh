@@ -17,14 +17,15 @@ cmake --build "$build" --target markerlab_gui_tests
 images="$build/tests/gui/images"
 rm -rf "$images"
 # The tests that draw the pictures; a baseline mismatch is expected when refreshing baselines.
-filter='MainWindowTest.HeadViewShowsFrequencyColoursAtTheMarkersAndPicksThem:MainWindowTest.ExportsReadBack:Baselines.*'
+filter='MainWindowTest.HeadViewShowsFrequencyColoursAtTheMarkersAndPicksThem:MainWindowTest.ExportsReadBack:LayoutEditorTest.ClickingMarkersOnTheHeadEditsTheSetAndShowsCoresError:Baselines.*'
 MARKERLAB_NO_DIALOGS=1 xvfb-run -a -s "-screen 0 1920x1200x24" \
   "$build/tests/gui/markerlab_gui_tests" --gtest_filter="$filter" || [[ $baselines == 1 ]]
 cp "$images/main_window.png" docs/images/main-window-demo.png
 cp "$images/head_export.png" docs/images/head-export-demo.png
 cp "$images/baselines/chart_band.png" docs/images/chart-band-demo.png
 cp "$images/baselines/shape_bars.png" docs/images/shape-bars-demo.png
-echo "updated docs/images: main-window, head-export, chart-band and shape-bars"
+cp "$images/layout_editor.png" docs/images/layout-editor-demo.png
+echo "updated docs/images: main-window, head-export, chart-band, shape-bars and layout-editor"
 if [[ $baselines == 1 ]]; then
   for image in "$images"/baselines/*.png; do
     name="$(basename "$image")"

@@ -2,7 +2,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(markerlab_gui_tests gui_test_main.cpp test_main_window.cpp test_window_state.cpp
-  test_set_editor.cpp test_curve_chart.cpp test_shape_chart.cpp test_baselines.cpp)
+  test_set_editor.cpp test_layout_editor.cpp test_curve_chart.cpp test_shape_chart.cpp test_baselines.cpp)
 target_link_libraries(markerlab_gui_tests PRIVATE markerlab_gui Qt6::Test GTest::gtest)
 target_compile_options(markerlab_gui_tests PRIVATE ${MARKERLAB_WARNINGS})
 target_compile_definitions(markerlab_gui_tests PRIVATE MARKERLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

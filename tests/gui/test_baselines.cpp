@@ -188,6 +188,17 @@ TEST_F(Baselines, SelectionCages) {
     s.setHighlighted(markers);
   }), "selection_cages");
 }
+TEST_F(Baselines, HeadKeptAndDropped) {
+  EXPECT_MATCHES_BASELINE(head(CameraPreset::Front, true,
+                               [](HeadScene& s, const ActorAnalysis& a) {
+                                 std::vector<char> kept(s.layout().markers.size(),
+                                                        0);  // a set without frequencies
+                                 for (int m : a.sweep[a.best].faceMarkers)
+                                   kept[a.faceMarkerLayoutIndex[m]] = 1;
+                                 s.setMembership(kept);
+                               }),
+                          "head_kept_dropped");
+}
 TEST_F(Baselines, ChartOfEveryActor) { EXPECT_MATCHES_BASELINE(chart(everyActor()), "chart"); }
 TEST_F(Baselines, ChartWithTheRandomBand) { EXPECT_MATCHES_BASELINE(chart({curveFromAnalysis(pictured().ada)}), "chart_band"); }
 TEST_F(Baselines, LogChart) { EXPECT_MATCHES_BASELINE(chart({curveFromAnalysis(pictured().ada)}, true), "chart_log"); }

@@ -7,6 +7,7 @@
 #include <QChartView>
 #include <QCheckBox>
 #include <QDir>
+#include <QDockWidget>
 #include <QSemaphore>
 #include <QSettings>
 #include <QSignalSpy>
@@ -14,6 +15,7 @@
 #include <QTreeWidget>
 #include <QXYSeries>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -44,12 +46,15 @@ namespace {
 
 class WindowStateTest : public markerlab::test::MainWindowTest {
  protected:
-  // Records every discard question and answers it with `answer_`.
+  // Records every discard question and answers it with `answer_` (true: Discard, false:
+  // Cancel), or Save while `save_` is set.
   void answerDiscard(bool answer) {
     answer_ = answer;
-    window_->setDiscardQuestion([this](const QString& title, const QString& text) {
+    window_->setDiscardQuestion([this](const QString& title, const QString& text, bool canSave) {
       questions_.push_back(title + ": " + text);
-      return answer_;
+      offeredSave_.push_back(canSave);
+      if (save_) return MainWindow::UnsavedAnswer::Save;
+      return answer_ ? MainWindow::UnsavedAnswer::Discard : MainWindow::UnsavedAnswer::Cancel;
     });
   }
   // Starts a run of minutes and waits (on its own progress) until it is under way.
@@ -77,7 +82,9 @@ class WindowStateTest : public markerlab::test::MainWindowTest {
                            static_cast<int>(window_->headView()->height() - d.y() / ratio)));
   }
   bool answer_ = true;
+  bool save_ = false;
   std::vector<QString> questions_;
+  std::vector<bool> offeredSave_;
 };
 
 bool enabled(const MainWindow& w, const char* action) {
@@ -207,6 +214,44 @@ TEST_F(WindowStateTest, UnsavedResultsAreAskedAboutBeforeOpenAndQuit) {
   window_->openDemoStudy();
   EXPECT_EQ(questions_.size(), 2u);
   ASSERT_TRUE(waitFor(loaded, 60000));
+}
+
+TEST_F(WindowStateTest, SaveInTheUnsavedQuestionWritesTheResultsThenGoesOn) {
+  analyse(3, 6);
+  answerDiscard(false);
+  save_ = true;
+  // Save asked, but no folder chosen: nothing is written and nothing given up.
+  QString folder;
+  window_->setSaveFolderQuestion([&folder] { return folder; });
+  auto before = window_->result("Ada");
+  window_->openDemoStudy();
+  ASSERT_EQ(questions_.size(), 1u);
+  EXPECT_TRUE(offeredSave_[0]);
+  EXPECT_EQ(window_->jobState(), JobState::Idle);
+  EXPECT_EQ(window_->result("Ada"), before);
+  EXPECT_TRUE(window_->unsavedResults());
+  // A folder: the results are written there, then the study opens.
+  folder = tempDir("saved on open");
+  QSignalSpy loaded(window_.get(), &MainWindow::studyLoaded);
+  window_->openDemoStudy();
+  ASSERT_EQ(questions_.size(), 2u);
+  const std::string results = (folder + "/results.json").toStdString();
+  ASSERT_TRUE(std::filesystem::exists(results));
+  const ResultsFile back = readResults(results);
+  ASSERT_EQ(back.analysis.actors.size(), 3u);
+  EXPECT_EQ(back.analysis.actors[0].name, "Ada");
+  ASSERT_EQ(back.analysis.actors[0].sweep.size(), before->sweep.size());
+  EXPECT_EQ(back.analysis.actors[0].sweep.front().faceMarkers, before->sweep.front().faceMarkers);
+  ASSERT_TRUE(waitFor(loaded, 60000)) << "saved, yet it does not go on";
+  EXPECT_FALSE(window_->unsavedResults());
+  EXPECT_FALSE(window_->result("Ada"));
+  // During a run with nothing unsaved there is nothing to save: Save is not offered.
+  ASSERT_NO_FATAL_FAILURE(startLongRun());
+  save_ = false;
+  EXPECT_FALSE(window_->close());
+  ASSERT_EQ(offeredSave_.size(), 3u);
+  EXPECT_FALSE(offeredSave_[2]);
+  ASSERT_NO_FATAL_FAILURE(cancelAndWait());
 }
 
 TEST_F(WindowStateTest, OpeningDuringARunAsksThenStopsTheRunAndOpens) {
@@ -513,4 +558,28 @@ TEST(RunDialog, FieldsTheChoiceDoesNotReadAreGreyedOut) {
   dialog.choose("hold", "rmse");
   EXPECT_FALSE(dialog.fieldEnabled("Knee: error weight"));
   EXPECT_FALSE(dialog.fieldEnabled("Error threshold"));
+}
+
+TEST_F(WindowStateTest, At1280x720TheHeadIsLargeAndTheWindowFits) {
+  analyse(3, 6);
+  window_->arrangeFor(QSize(1280, 720));
+  QTest::qWait(100);  // the docks settle
+  EXPECT_EQ(window_->height(), 720) << "the docks' least sizes make the window taller";
+  EXPECT_EQ(window_->width(), 1280) << "the docks' least sizes make the window wider";
+  EXPECT_GE(window_->headView()->height(), 400);
+  EXPECT_GE(window_->headScene()->scalarBarPixels(window_->headView()->height()), 4 * 13 + 6)
+      << "the colour bar's title and labels need about 3.5 lines of 13 px";
+  EXPECT_TRUE(window_->headScene()->scalarBarShown());
+  std::printf("1280 x 720: head %d x %d px, compared heads %d px high\n",
+              window_->headView()->width(), window_->headView()->height(),
+              window_->animation()->completeView()->height());
+  QDir().mkpath(MARKERLAB_OUTPUT_DIR);
+  window_->grab().save(QString(MARKERLAB_OUTPUT_DIR) + "/window_1280x720.png");
+  renderHead().save(QString(MARKERLAB_OUTPUT_DIR) + "/head_1280x720.png");
+  // The comparison one tab away, its heads side by side.
+  window_->findChild<QDockWidget*>("Animation")->raise();
+  QTest::qWait(100);
+  EXPECT_GE(window_->animation()->completeView()->height(), 150);
+  EXPECT_EQ(window_->width(), 1280);
+  window_->grab().save(QString(MARKERLAB_OUTPUT_DIR) + "/window_1280x720_animation.png");
 }
