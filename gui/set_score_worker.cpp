@@ -9,7 +9,11 @@ namespace markerlab::gui {
 SetScoreWorker::SetScoreWorker(std::function<void(SetScoreResult)> deliver)
     : deliver_(std::move(deliver)) {}
 
-SetScoreWorker::~SetScoreWorker() = default;
+SetScoreWorker::~SetScoreWorker() {
+  // A warm-up stops at its next set; then the thread joins (its member's destructor).
+  closing_ = true;
+  warming_.cancel();
+}
 
 void SetScoreWorker::submit(SetScoreRequest request) {
   thread_.submit([this, request = std::move(request)](const std::atomic<bool>& stopping) {
@@ -48,7 +52,7 @@ void SetScoreWorker::warmAround(int count, int faceMarkers, const std::atomic<bo
     const int size = count + (step % 2 == 1 ? pairFirst : -pairFirst);
     if (size < 1 || size > faceMarkers || scorer_->judgedRandomLayouts(size)) continue;
     warming_.resetCancel();
-    if (stopping || thread_.hasPending()) return;
+    if (stopping || closing_ || thread_.hasPending()) return;
     try {
       scorer_->judgeRandomLayouts(size, &warming_);
     } catch (const Cancelled&) {

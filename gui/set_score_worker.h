@@ -5,6 +5,7 @@
 // request runs, one at a time, on a thread the worker owns and joins. Between requests the
 // thread judges the random layouts of the sizes next to the last one (a click moves a pair:
 // two markers), so that the next click's rank costs no random layouts; a request stops that.
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -56,8 +57,9 @@ class SetScoreWorker {
   std::shared_ptr<const ActorAnalysis> scoredAnalysis_;
   std::shared_ptr<const Study> scoredStudy_;
   std::unique_ptr<LayoutScorer> scorer_;
-  Progress warming_;        // cancelled by a new request
-  LatestJobThread thread_;  // last: joined before what its jobs use goes
+  Progress warming_;                  // cancelled by a new request
+  std::atomic<bool> closing_{false};  // the owner is going: no more warm-ups
+  LatestJobThread thread_;            // last: joined before what its jobs use goes
 };
 
 }  // namespace markerlab::gui
