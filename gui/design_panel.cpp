@@ -1,6 +1,7 @@
 #include "design_panel.h"
 
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -21,6 +22,7 @@
 #include "gui/vtk_view.h"
 #include "io/atomic_file.h"
 #include "io/design_io.h"
+#include "io/layout_io.h"
 
 namespace markerlab::gui {
 
@@ -47,6 +49,25 @@ DesignPanel::DesignPanel(std::shared_ptr<const LoadedStudy> study, int actor, QW
   markers_->setRange(2, 200);
   markers_->setValue(options_.maxFaceMarkers);
   top->addWidget(markers_);
+  top->addWidget(new QLabel("spacing ≥"));
+  spacing_ = new QDoubleSpinBox;
+  spacing_->setObjectName("designSpacing");
+  spacing_->setRange(1.0, 50.0);
+  spacing_->setDecimals(1);
+  spacing_->setSuffix(" mm");
+  spacing_->setValue(options_.candidates.minSpacingMm);
+  spacing_->setToolTip("The least distance between two face markers (design --min-spacing)");
+  top->addWidget(spacing_);
+  top->addWidget(new QLabel("noise"));
+  noise_ = new QDoubleSpinBox;
+  noise_->setObjectName("designNoise");
+  noise_->setRange(0.0, 5.0);
+  noise_->setDecimals(2);
+  noise_->setSingleStep(0.05);
+  noise_->setSuffix(" mm");
+  noise_->setValue(options_.noiseMm);
+  noise_->setToolTip("Gaussian noise of every simulated marker coordinate (design --noise)");
+  top->addWidget(noise_);
   run_ = new QPushButton("Design");
   run_->setObjectName("designRun");
   cancel_ = new QPushButton("Cancel");
@@ -74,6 +95,12 @@ DesignPanel::DesignPanel(std::shared_ptr<const LoadedStudy> study, int actor, QW
   builtinButton_->setObjectName("designBuiltinMix");
   builtinButton_->setToolTip("Design and judge on the built-in mix of every shape again");
   inputs->addWidget(builtinButton_);
+  keepButton_ = new QPushButton("Extend a layout…");
+  keepButton_->setObjectName("designKeep");
+  keepButton_->setToolTip(
+      "A layout whose face markers (with their vertices) stay: the design adds the best ones "
+      "to them (design --keep)");
+  inputs->addWidget(keepButton_);
   inputs->addStretch(1);
   layout->addLayout(inputs);
   inputs_ = new QLabel;
@@ -110,6 +137,23 @@ DesignPanel::DesignPanel(std::shared_ptr<const LoadedStudy> study, int actor, QW
   connect(save_, &QPushButton::clicked, this, &DesignPanel::askAndSave);
   connect(weightsButton_, &QPushButton::clicked, this, [this] { askForWeights(false); });
   connect(heldOutButton_, &QPushButton::clicked, this, [this] { askForWeights(true); });
+  connect(keepButton_, &QPushButton::clicked, this, [this] {
+    if (kept_) {  // the button then says "Extend nothing"
+      setKeptLayout(QString());
+      return;
+    }
+    const QString path = QFileDialog::getOpenFileName(
+        this, "Layout to extend", QSettings().value("design/weightsFolder").toString(),
+        "MarkerLab layout (*.layout.json *.json)");
+    if (path.isEmpty()) return;
+    try {
+      setKeptLayout(path);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "Layout to extend", QString::fromStdString(e.what()));
+    }
+  });
+  connect(noise_, &QDoubleSpinBox::valueChanged, this,
+          [this] { inputs_->setText(weightsSummary()); });
   connect(builtinButton_, &QPushButton::clicked, this, [this] {
     setPerformanceWeights(QString());
     setHeldOutWeights(QString());
@@ -129,11 +173,15 @@ void DesignPanel::setOptions(const DesignOptions& options) {
   options_ = options;
   options_.everyCount = true;  // the slider needs every count
   markers_->setValue(options.maxFaceMarkers);
+  spacing_->setValue(options.candidates.minSpacingMm);
+  noise_->setValue(options.noiseMm);
 }
 
 DesignOptions DesignPanel::options() const {
   DesignOptions o = options_;
   o.maxFaceMarkers = markers_->value();
+  o.candidates.minSpacingMm = spacing_->value();
+  o.noiseMm = noise_->value();
   return o;
 }
 
@@ -160,6 +208,7 @@ void DesignPanel::startDesign() {
   input.actorLayout = &a.layout;
   input.weights = weights_;
   input.heldOutWeights = heldOutWeights_;
+  input.keep = kept_ ? &*kept_ : nullptr;
   thread_ = std::thread([this, input, options, progress] {
     std::optional<LayoutDesign> result;
     QString message;
@@ -291,6 +340,19 @@ void DesignPanel::setWeights(const QString& path, std::optional<Eigen::MatrixXd>
   applyState();
 }
 
+void DesignPanel::setKeptLayout(const QString& path) {
+  if (running()) throw std::runtime_error("the layout to extend cannot change during a design run");
+  if (path.isEmpty()) {
+    kept_.reset();
+    keptFile_.clear();
+  } else {
+    kept_ = readLayout(path.toStdString());
+    keptFile_ = path;
+  }
+  keepButton_->setText(kept_ ? "Extend nothing" : "Extend a layout…");
+  inputs_->setText(weightsSummary());
+}
+
 QString DesignPanel::weightsSummary() const {
   const Actor& a = study_->study.actors.at(static_cast<std::size_t>(actor_));
   const auto source = [](const std::optional<Eigen::MatrixXd>& w, const QString& file) {
@@ -300,11 +362,20 @@ QString DesignPanel::weightsSummary() const {
   const QString heldOut = heldOutWeights_ ? source(heldOutWeights_, heldOutFile_)
                           : weights_      ? QString("the built-in mix of every shape")
                                           : QString("the built-in mix, another draw");
-  return QString("On the scans of %1, noise %2 mm. Chosen on: %3. Judged held out on: %4.")
+  QString extends;
+  if (kept_) {
+    int face = 0;
+    for (const LayoutMarker& m : kept_->markers) face += m.role == MarkerRole::Face;
+    extends = QString(" Extends %1 (%2 face markers kept).")
+                  .arg(QFileInfo(keptFile_).fileName())
+                  .arg(face);
+  }
+  return QString("On the scans of %1, noise %2 mm. Chosen on: %3. Judged held out on: %4.%5")
       .arg(QString::fromStdString(a.name))
-      .arg(options_.noiseMm)
+      .arg(noise_->value())
       .arg(source(weights_, weightsFile_))
-      .arg(heldOut);
+      .arg(heldOut)
+      .arg(extends);
 }
 
 void DesignPanel::askForWeights(bool heldOut) {
@@ -343,6 +414,9 @@ void DesignPanel::applyState() {
   weightsButton_->setEnabled(!busy);
   heldOutButton_->setEnabled(!busy);
   builtinButton_->setEnabled(!busy && (weights_ || heldOutWeights_));
+  keepButton_->setEnabled(!busy);
+  spacing_->setEnabled(!busy);
+  noise_->setEnabled(!busy);
   cancel_->setEnabled(busy);
   progressBar_->setVisible(busy);
   slider_->setEnabled(!busy && design_ && design_->greedySequence.size() > 1);

@@ -16,6 +16,7 @@
 #include "core/design/layout_design.h"
 #include "core/util/progress.h"
 
+class QDoubleSpinBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -46,6 +47,9 @@ class DesignPanel : public QDialog {
   // fault; what was set before stays.
   void setPerformanceWeights(const QString& path);
   void setHeldOutWeights(const QString& path);
+  // The layout the design extends (as design --keep): its face markers stay and the design
+  // adds to them. An empty path: none. Throws FileError naming the file; refused during a run.
+  void setKeptLayout(const QString& path);
   QString weightsSummary() const;  // the line that says what the design runs on
 
   void startDesign();   // no-op while a run is going
@@ -86,12 +90,15 @@ class DesignPanel : public QDialog {
   std::optional<LayoutDesign> design_;
   std::optional<Eigen::MatrixXd> weights_, heldOutWeights_;  // nullopt: the built-in mix
   QString weightsFile_, heldOutFile_;
+  std::optional<Layout> kept_;  // read by a running design: changed only between runs
+  QString keptFile_;
   std::thread thread_;
   std::unique_ptr<Progress> progress_;  // of the running design; cancel() from the GUI thread
 
   QSpinBox* markers_;
   QPushButton *run_, *cancel_, *save_, *weightsButton_, *heldOutButton_,
-      *builtinButton_;
+      *builtinButton_, *keepButton_;
+  QDoubleSpinBox *spacing_, *noise_;
   QProgressBar* progressBar_;
   QLabel *inputs_, *status_, *error_, *selectors_;
   QSlider* slider_;

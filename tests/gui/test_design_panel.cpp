@@ -9,6 +9,7 @@
 
 #include <QAction>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
@@ -232,6 +233,66 @@ TEST_F(DesignGui, PerformanceWeightsFromAFileAreWhatTheDesignRunsOn) {
   EXPECT_EQ(panel->currentSet()->mseHeldout, last.mseHeldout);
   // Not the built-in mix's design: the file made a difference.
   EXPECT_NE(panel->currentSet()->mse, coreDesign().greedySequence.back().mse);
+}
+
+// The spacing and noise boxes and a layout to extend, as design --min-spacing, --noise and
+// --keep: the panel's run is the core's with the same options, its face sites are that far
+// apart, and an extended layout keeps every face marker of the file.
+TEST_F(DesignGui, SpacingNoiseAndAKeptLayoutAreWhatTheDesignRunsWith) {
+  const Actor& a = demoStudy()->study.actors.front();
+  const auto first = designedPanel();
+  first->slider()->setValue(1);
+  const std::vector<int> keptSites = first->currentSet()->vertices;
+  const std::filesystem::path keptFile = dir_ / "kept.layout.json";
+  first->saveLayout(QString::fromStdString(keptFile.string()));
+
+  auto panel = std::make_unique<DesignPanel>(demoStudy(), 0);
+  panel->setOptions(smallDesign());
+  panel->findChild<QDoubleSpinBox*>("designSpacing")->setValue(12.0);
+  panel->findChild<QDoubleSpinBox*>("designNoise")->setValue(0.35);
+  panel->setKeptLayout(QString::fromStdString(keptFile.string()));
+  EXPECT_EQ(panel->options().candidates.minSpacingMm, 12.0);
+  EXPECT_EQ(panel->options().noiseMm, 0.35);
+  EXPECT_TRUE(panel->weightsSummary().contains(
+      QString("Extends kept.layout.json (%1 face markers kept)").arg(keptSites.size())))
+      << panel->weightsSummary().toStdString();
+  EXPECT_THROW(panel->setKeptLayout(QString::fromStdString((dir_ / "absent.json").string())),
+               std::exception);
+  EXPECT_TRUE(panel->weightsSummary().contains("Extends kept.layout.json"));
+
+  QSignalSpy finished(panel.get(), &DesignPanel::designFinished);
+  panel->startDesign();
+  ASSERT_TRUE(finished.wait(120000));
+  ASSERT_TRUE(finished.front().front().toBool()) << finished.front()[1].toString().toStdString();
+
+  DesignOptions options = smallDesign();
+  options.candidates.minSpacingMm = 12.0;
+  options.noiseMm = 0.35;
+  const Layout kept = readLayout(keptFile);
+  DesignInput input;
+  input.scans = &*a.scans;
+  input.actorLayout = &a.layout;
+  input.keep = &kept;
+  const LayoutDesign core = designLayout(input, options);
+  ASSERT_FALSE(core.greedySequence.empty());
+  const DesignedSet& last = core.greedySequence.back();
+  ASSERT_NE(panel->currentSet(), nullptr);
+  EXPECT_EQ(sorted(panel->currentSet()->vertices), sorted(last.vertices));
+  EXPECT_EQ(panel->currentSet()->mse, last.mse);
+  EXPECT_EQ(panel->currentSet()->mseHeldout, last.mseHeldout);
+  for (int v : keptSites)
+    EXPECT_NE(std::find(last.vertices.begin(), last.vertices.end(), v), last.vertices.end())
+        << "kept site " << v;
+  // Spacing between the sites the design added (the kept ones were placed 8 mm apart).
+  std::vector<Eigen::Vector3d> added;
+  for (const DesignedMarker& m : panel->currentSet()->markers)
+    if (m.role == MarkerRole::Face && m.vertex &&
+        std::find(keptSites.begin(), keptSites.end(), *m.vertex) == keptSites.end())
+      added.push_back(m.positionMm);
+  ASSERT_GE(added.size(), 2u);
+  for (std::size_t i = 0; i < added.size(); ++i)
+    for (std::size_t j = i + 1; j < added.size(); ++j)
+      EXPECT_GE((added[i] - added[j]).norm(), 12.0 - 1e-9) << i << " " << j;
 }
 
 TEST_F(DesignGui, CancelledRunLeavesWhatWasShown) {
