@@ -19,6 +19,25 @@ std::vector<double> SetError::shapeRmse() const {
   return out;
 }
 
+namespace {
+
+// Summed in storage order (shape by shape, frames in order), as the sweep's evaluation always
+// was, so that its MSE keeps every bit; entries that are not finite (frames not solved) skipped.
+void addSquaredDifferences(const Eigen::MatrixXd& diff, SetError& e) {
+  const Eigen::Index rows = diff.rows();
+  for (Eigen::Index i = 0; i < diff.size(); ++i) {
+    const double d = diff.data()[i];
+    if (!std::isfinite(d)) continue;
+    e.squaredSum += d * d;
+    ++e.count;
+    const Eigen::Index s = i / rows;
+    e.shapeSquaredSum[s] += d * d;
+    ++e.shapeCount[s];
+  }
+}
+
+}  // namespace
+
 SetErrorEvaluator::SetErrorEvaluator(const WeightSolver& solver,
                                      const std::vector<FrameMatrix>& displacementsMm,
                                      const std::vector<std::vector<char>>& frameUsed,
@@ -42,8 +61,7 @@ SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
 }
 
 SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
-                                     const FrameSelection* frames,
-                                     const TakeActiveSets* startFrom,
+                                     const FrameSelection* frames, const TakeActiveSets* startFrom,
                                      TakeActiveSets* endedOn) const {
   SetError e;
   const int shapes = shapeCount();
@@ -68,21 +86,40 @@ SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
     std::vector<char> used = frameUsed_[t];
     if (frames)
       for (std::size_t f = 0; f < used.size(); ++f) used[f] = used[f] && (*frames)[t][f];
-    const Eigen::MatrixXd w =
-        solveTakeWeights(solver_, displacementsMm_[t], used, faceMarkers, &e.notConverged,
-                         startFrom ? &(*startFrom)[t] : nullptr, endedOn ? &(*endedOn)[t] : nullptr);
-    const Eigen::MatrixXd diff = w - reference;
-    // Summed in storage order, as the sweep's evaluation always was, so that its MSE keeps
-    // every bit.
-    for (Eigen::Index i = 0; i < diff.size(); ++i) {
-      const double d = diff.data()[i];
-      if (!std::isfinite(d)) continue;
-      e.squaredSum += d * d;
-      ++e.count;
-      const Eigen::Index s = i / rows;
-      e.shapeSquaredSum[s] += d * d;
-      ++e.shapeCount[s];
+    const FrameActiveSets* start =
+        startFrom && (*startFrom)[t].rows() == rows ? &(*startFrom)[t] : nullptr;
+    FrameActiveSets* ended = endedOn ? &(*endedOn)[t] : nullptr;
+    std::vector<Eigen::Index> solved;  // the frames solved, in order
+    for (std::size_t f = 0; f < used.size(); ++f)
+      if (used[f]) solved.push_back(static_cast<Eigen::Index>(f));
+    if (static_cast<Eigen::Index>(solved.size()) * 2 >= rows) {
+      const Eigen::MatrixXd w = solveTakeWeights(solver_, displacementsMm_[t], used, faceMarkers,
+                                                 &e.notConverged, start, ended);
+      addSquaredDifferences(w - reference, e);
+      continue;
     }
+    // Few frames (a screen's or the random band's every n-th): only their rows are copied
+    // and solved. The solver skips the frames not used, warm start and all, and their rows of
+    // the difference are NaN and skipped, so the same frames are solved in the same order and
+    // the same terms summed in the same order: the same bits as the whole take's matrices.
+    const Eigen::Index n = static_cast<Eigen::Index>(solved.size());
+    FrameMatrix d(n, displacementsMm_[t].cols());
+    Eigen::MatrixXd r(n, reference.cols());
+    FrameActiveSets startRows, endedRows;
+    if (start) startRows.resize(n, start->cols());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      d.row(i) = displacementsMm_[t].row(solved[i]);
+      r.row(i) = reference.row(solved[i]);
+      if (start) startRows.row(i) = start->row(solved[i]);
+    }
+    const Eigen::MatrixXd w =
+        solveTakeWeights(solver_, d, std::vector<char>(n, 1), faceMarkers, &e.notConverged,
+                         start ? &startRows : nullptr, ended ? &endedRows : nullptr);
+    if (ended) {
+      ended->setZero(rows, shapes);
+      for (Eigen::Index i = 0; i < n; ++i) ended->row(solved[i]) = endedRows.row(i);
+    }
+    addSquaredDifferences(w - r, e);
   }
   return e;
 }

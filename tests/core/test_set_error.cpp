@@ -1,0 +1,146 @@
+// The error of a marker set over chosen frames (core/evaluation/set_error): against weights
+// solved here frame by frame with the textbook active-set method (tests/plain_weight_solve.h),
+// and, where only a few frames are chosen (the evaluator then solves copies of their rows
+// alone), bit for bit against the whole take solved with those frames marked, which is what it
+// computed before.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/animation/take_weights.h"
+#include "core/evaluation/set_error.h"
+#include "core/util/random.h"
+#include "plain_weight_solve.h"
+#include "same_bits.h"
+
+using namespace markerlab;
+
+namespace {
+
+struct Actor {
+  Eigen::MatrixXd basis;
+  std::vector<FrameMatrix> takes;
+  std::vector<std::vector<char>> used;
+};
+
+// 12 face markers, 20 correlated shapes, two takes of 300 and 170 frames with gap runs and
+// isolated gaps, weights in and beyond the box so that bounds bind; frame 5 of every 11 unused.
+Actor syntheticActor() {
+  Random random(7, 3, 1);
+  Actor a;
+  const int markers = 12, shapes = 20;
+  a.basis.resize(3 * markers, shapes);
+  for (int i = 0; i < a.basis.rows(); ++i)
+    for (int j = 0; j < shapes; ++j) a.basis(i, j) = random.normal() * (1.0 + j % 4);
+  for (int frames : {300, 170}) {
+    FrameMatrix take(frames, 3 * markers);
+    std::vector<char> used(frames, 1);
+    for (int f = 0; f < frames; ++f) {
+      Eigen::VectorXd w(shapes);
+      for (int j = 0; j < shapes; ++j) w[j] = 0.6 * std::sin(0.05 * f * (j + 1) + j) + 0.2;
+      Eigen::VectorXd d = a.basis * w;
+      for (int i = 0; i < d.size(); ++i) d[i] += 0.05 * random.normal();
+      take.row(f) = d.transpose();
+      if ((f / 9) % 4 == 1) take.block<1, 3>(f, 3 * 2).setConstant(std::nan(""));  // a gap run
+      if (f % 13 == 0) take.block<1, 3>(f, 3 * 7).setConstant(std::nan(""));
+      if (f % 11 == 5) used[f] = 0;
+    }
+    a.takes.push_back(std::move(take));
+    a.used.push_back(std::move(used));
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST(SetError, FewChosenFramesGiveTheTextbookErrorAndTheWholeTakesBits) {
+  const Actor a = syntheticActor();
+  for (SolverMode mode :
+       {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
+    const WeightSolver solver(a.basis, mode);
+    const std::vector<Eigen::MatrixXd> complete = completeSetWeights(solver, a.takes, a.used);
+    const SetErrorEvaluator evaluator(solver, a.takes, a.used, complete);
+    for (int stride : {1, 3, 17}) {
+      const FrameSelection frames = everyNthFrame(a.used, stride);
+      for (const std::vector<int>& set :
+           {std::vector<int>{0, 2, 5}, std::vector<int>{1, 2, 3, 7, 9},
+            std::vector<int>{0, 2, 4, 6, 7, 8, 10, 11},
+            std::vector<int>{0, 1, 2, 3, 4, 6, 7, 8, 10, 11}}) {
+        const SetError e = evaluator.evaluate(set, &frames);
+        // The textbook weights of every chosen frame, cold, against the complete set's, the
+        // complete set's also solved the textbook way.
+        double squared = 0.0;
+        long count = 0;
+        std::vector<int> all(12);
+        for (int m = 0; m < 12; ++m) all[m] = m;
+        const double ridge = test::documentedRidge(a.basis);
+        for (std::size_t t = 0; t < a.takes.size(); ++t)
+          for (Eigen::Index f = 0; f < a.takes[t].rows(); ++f) {
+            if (!frames[t][f]) continue;
+            const Eigen::VectorXd mine = test::plainWeights(
+                test::normalEquations(a.basis, a.takes[t].row(f).data(), set, ridge),
+                solver.lowerBound(), solver.upperBound());
+            const Eigen::VectorXd reference = test::plainWeights(
+                test::normalEquations(a.basis, a.takes[t].row(f).data(), all, ridge),
+                solver.lowerBound(), solver.upperBound());
+            squared += (mine - reference).squaredNorm();
+            count += mine.size();
+          }
+        ASSERT_EQ(e.count, count) << toString(mode) << " stride " << stride;
+        // Where the gaps leave fewer equations than shapes, mode none is up to the ridge
+        // alone: too ill-conditioned for two factorisations to agree closely (1e-6 here).
+        const bool wellPosed = mode != SolverMode::Unconstrained || 3 * (set.size() - 2) >= 20;
+        // Two factorisations of nearly flat systems (frames whose gaps leave fewer equations
+        // than shapes) agree to about 1e-8 here; a frame too many or too few moves the mean by
+        // about 1 / count, far more.
+        if (wellPosed) {
+          EXPECT_NEAR(e.mse(), squared / count, 1e-6 * (squared / count))
+              << toString(mode) << " stride " << stride << ", " << set.size() << " markers";
+        }
+
+        // What the evaluator computed before it solved copies of the chosen rows: the whole
+        // take with only those frames marked, summed in storage order.
+        SetError whole;
+        whole.shapeSquaredSum = Eigen::VectorXd::Zero(solver.shapeCount());
+        whole.shapeCount = Eigen::VectorXi::Zero(solver.shapeCount());
+        TakeActiveSets endedWhole(a.takes.size()), ended;
+        for (std::size_t t = 0; t < a.takes.size(); ++t) {
+          std::vector<char> marked = a.used[t];
+          for (std::size_t f = 0; f < marked.size(); ++f) marked[f] = marked[f] && frames[t][f];
+          const Eigen::MatrixXd diff =
+              solveTakeWeights(solver, a.takes[t], marked, set, nullptr, nullptr, &endedWhole[t]) -
+              complete[t];
+          for (Eigen::Index i = 0; i < diff.size(); ++i) {
+            const double d = diff.data()[i];
+            if (!std::isfinite(d)) continue;
+            whole.squaredSum += d * d;
+            ++whole.count;
+            whole.shapeSquaredSum[i / diff.rows()] += d * d;
+          }
+        }
+        const SetError recorded = evaluator.evaluate(set, &frames, nullptr, &ended);
+        EXPECT_TRUE(test::sameBits(e.squaredSum, whole.squaredSum))
+            << toString(mode) << " stride " << stride;
+        EXPECT_TRUE(test::sameBits(e.shapeSquaredSum, whole.shapeSquaredSum));
+        EXPECT_TRUE(test::sameBits(recorded.squaredSum, whole.squaredSum));
+        // The active sets the frames ended on, at the take's frames (0 where not solved), and
+        // started from, as the whole take's are.
+        ASSERT_EQ(ended.size(), a.takes.size());
+        for (std::size_t t = 0; t < a.takes.size(); ++t) EXPECT_TRUE(ended[t] == endedWhole[t]);
+        const SetError started = evaluator.evaluate(set, &frames, &ended, nullptr);
+        SetError startedWhole;
+        for (std::size_t t = 0; t < a.takes.size(); ++t) {
+          std::vector<char> marked = a.used[t];
+          for (std::size_t f = 0; f < marked.size(); ++f) marked[f] = marked[f] && frames[t][f];
+          const Eigen::MatrixXd diff =
+              solveTakeWeights(solver, a.takes[t], marked, set, nullptr, &endedWhole[t]) -
+              complete[t];
+          for (Eigen::Index i = 0; i < diff.size(); ++i)
+            if (std::isfinite(diff.data()[i]))
+              startedWhole.squaredSum += diff.data()[i] * diff.data()[i];
+        }
+        EXPECT_TRUE(test::sameBits(started.squaredSum, startedWhole.squaredSum));
+      }
+    }
+  }
+}
