@@ -153,9 +153,14 @@ TEST_F(Cli, BadOptionValueIsBadInput) {
       << r.output;
 }
 
+// PFA and the random band, two folds: what the round trip of the written study needs, without
+// greedy's search (as deterministic, checked on the virtual actors and by the cluster tests),
+// which was most of the time of the two analyses.
+const std::string kDemoRun = " --restarts 5 --k-max 6 --selectors pfa,random --quiet";
+
 TEST_F(Cli, DemoWritesStudyAndResultsAndKeepsThemUnlessForced) {
   const fs::path out = dir_ / "demo";
-  const CliRun r = run("demo --out " + out.string() + " --restarts 5 --k-max 6 --quiet");
+  const CliRun r = run("demo --out " + out.string() + kDemoRun);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "results.json"));
   EXPECT_TRUE(fs::exists(out / "curve.csv"));
@@ -166,14 +171,13 @@ TEST_F(Cli, DemoWritesStudyAndResultsAndKeepsThemUnlessForced) {
   EXPECT_NE(info.output.find("3 actors"), std::string::npos) << info.output;
   // A second run must not overwrite what the first wrote...
   const auto before = fs::last_write_time(out / "results.json");
-  const CliRun again = run("demo --out " + out.string() + " --restarts 5 --k-max 6 --quiet");
+  const CliRun again = run("demo --out " + out.string() + kDemoRun);
   EXPECT_EQ(again.status, 1);
   EXPECT_NE(again.output.find("exists already"), std::string::npos) << again.output;
   EXPECT_EQ(fs::last_write_time(out / "results.json"), before);
   // ...unless asked to; and analysing the written study gives the same results file.
-  const CliRun analyzed =
-      run("analyze " + (out / "study" / "demo.study.json").string() + " --out " +
-          (dir_ / "again").string() + " --restarts 5 --k-max 6 --quiet");
+  const CliRun analyzed = run("analyze " + (out / "study" / "demo.study.json").string() +
+                              " --out " + (dir_ / "again").string() + kDemoRun);
   ASSERT_EQ(analyzed.status, 0) << analyzed.output;
   std::ifstream a(out / "curve.csv"), b(dir_ / "again" / "curve.csv");
   const std::string ca((std::istreambuf_iterator<char>(a)), {}),
@@ -347,11 +351,15 @@ TEST_F(Cli, EvaluateGivesTheNumbersAnalyzeGaveItsSets) {
   const double percentile = compared["random_percentile"].get<double>();
   EXPECT_GE(percentile, 0.0);
   EXPECT_LE(percentile, 100.0);
-  // analyze --compare puts the same layout on the curves with the same numbers.
+  // analyze --compare puts the same layout on the curves with the same numbers. A compared
+  // layout is scored from the prepared actor and the random draws of its own size alone,
+  // whatever the selectors and the sweep: greedy's search and most of the sweep (and so of the
+  // band's counts), a second whole analysis, are left out.
   const fs::path withLayout = dir_ / "compared";
   const CliRun c = run("analyze " + (out / "study" / "demo.study.json").string() + " --compare " +
                        (dir_ / "set.layout.json").string() +
-                       " --restarts 5 --seed 3 --quiet --out " + withLayout.string());
+                       " --selectors pfa,random --k-max 6 --restarts 5 --seed 3 --quiet --out " +
+                       withLayout.string());
   ASSERT_EQ(c.status, 0) << c.output;
   const nlohmann::json written = nlohmann::json::parse(std::ifstream(withLayout / "results.json"));
   const nlohmann::json& onCurve = written["actors"][0]["compared"][0];
