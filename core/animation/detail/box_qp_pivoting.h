@@ -88,15 +88,20 @@ int solveBoxQp(Steps& steps, BoxQpIterate& it, int n, double lower, double upper
   if (n == 0) return 1;
   // Block principal pivoting (Judice & Pires 1994; Kim & Park 2011 for NNLS): exchange every
   // infeasible variable at once, which usually ends in two or three factorisations even when
-  // many near-zero weights change side between frames. After three rounds that do not reduce
-  // the number of infeasible variables (it cycles on the nearly flat problems of small
+  // many near-zero weights change side between frames. At the first round that does not
+  // reduce the number of infeasible variables (it cycles on the nearly flat problems of small
   // marker sets) the primal active-set method below finishes from where it stands; its
   // objective decreases monotonically, so it cannot cycle. Both end on the same exact
   // KKT point, which is unique because H is positive definite.
   const double slack = 1e-12 * (1.0 + (std::isfinite(upper) ? std::abs(upper) : 0.0) +
                                 (std::isfinite(lower) ? std::abs(lower) : 0.0));
   int fewestInfeasible = n + 1;
-  int backup = 3;
+  // Rounds without progress allowed before the fallback. Three were allowed until issue 15;
+  // on the selectors' small sets a cycling round seldom recovered, and each cost a fresh
+  // factorisation: none saves 4 % of the random band's instructions and 13 % of greedy's,
+  // and the final active sets, hence the weights, stayed the same (docs/performance.md).
+  constexpr int kRoundsWithoutProgress = 0;
+  int backup = kRoundsWithoutProgress;
   const int maxPivots = 5 * n + 20;
   int pivot = 1;
   it.infeasible.resize(n);
@@ -132,7 +137,7 @@ int solveBoxQp(Steps& steps, BoxQpIterate& it, int n, double lower, double upper
     };
     if (infeasible < fewestInfeasible) {
       fewestInfeasible = infeasible;
-      backup = 3;
+      backup = kRoundsWithoutProgress;
     } else if (backup > 0) {
       --backup;
     } else {
