@@ -220,6 +220,11 @@ void MainWindow::arrangeFor(QSize size, QDockWidget* curves) {
   // the comparison and the log go behind the bars' tab at the right, and the head keeps the
   // window's height, its colour bar's title whole.
   const bool shortScreen = size.height() < 860;
+  // Otherwise the right column (curves, bars) runs down to the status bar: the chart and the
+  // bars get the window's height and keep their axis labels whole; the comparison sits under
+  // the head.
+  setCorner(Qt::BottomRightCorner,
+            shortScreen ? Qt::BottomDockWidgetArea : Qt::RightDockWidgetArea);
   if (animation && expressions && logDock) {
     if (shortScreen) {
       tabifyDockWidget(expressions, animation);
