@@ -20,16 +20,10 @@ PfaDesignChoice choosePfaSites(const SimulatedJudge& judge, const Eigen::MatrixX
                      " face markers already: --markers " + std::to_string(options.maxFaceMarkers) +
                      " leaves none to add");
   if (units.empty()) throw InputError("no candidate sites to choose from");
-  FeatureGroups groups;
-  groups.groupCount = static_cast<int>(units.size());
-  groups.groupOfFeature.assign(static_cast<std::size_t>(captureMm.cols()), -1);
+  const FeatureGroups groups =
+      featureGroupsOfMarkers(units, static_cast<int>(captureMm.cols() / 3));
   std::size_t largestUnit = 1;
-  for (std::size_t u = 0; u < units.size(); ++u) {
-    largestUnit = std::max(largestUnit, units[u].size());
-    for (int s : units[u])
-      for (int a = 0; a < 3; ++a)
-        groups.groupOfFeature.at(3 * static_cast<std::size_t>(s) + a) = static_cast<int>(u);
-  }
+  for (const std::vector<int>& unit : units) largestUnit = std::max(largestUnit, unit.size());
   if (std::find(groups.groupOfFeature.begin(), groups.groupOfFeature.end(), -1) !=
       groups.groupOfFeature.end())
     throw Error("PFA design: a capture column belongs to no unit");

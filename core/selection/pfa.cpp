@@ -11,6 +11,18 @@
 
 namespace markerlab {
 
+FeatureGroups featureGroupsOfMarkers(const std::vector<std::vector<int>>& markerGroups,
+                                     int markerCount) {
+  FeatureGroups groups;
+  groups.groupCount = static_cast<int>(markerGroups.size());
+  groups.groupOfFeature.assign(3 * static_cast<std::size_t>(markerCount), -1);
+  for (std::size_t g = 0; g < markerGroups.size(); ++g)
+    for (int m : markerGroups[g])
+      for (int a = 0; a < 3; ++a)
+        groups.groupOfFeature.at(3 * static_cast<std::size_t>(m) + a) = static_cast<int>(g);
+  return groups;
+}
+
 std::vector<int> pfaRestart(const PointMatrix& points, const FeatureGroups& groups, int k,
                             std::uint64_t seed, int restart, int maxIterations, bool* converged) {
   // Each (seed, k, restart) has its own generator: any thread may run any restart.

@@ -28,6 +28,11 @@ struct FeatureGroups {
   int groupCount = 0;
 };
 
+// Three features (x, y, z) per marker, one group per entry of `markerGroups` (a pair's two
+// markers, or a midline marker alone). A feature of a marker in no group gets group -1.
+FeatureGroups featureGroupsOfMarkers(const std::vector<std::vector<int>>& markerGroups,
+                                     int markerCount);
+
 struct PfaStep {
   int k = 0;
   std::vector<int> groupCount;    // per group: restarts whose selection contained it

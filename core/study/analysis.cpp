@@ -278,17 +278,6 @@ PcaInput pcaInput(std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnaly
   return input;
 }
 
-// Features -> groups: three features per face marker, one group per pair or midline marker.
-FeatureGroups featureGroupsOf(const detail::SelectionUnits& units, int faceCount) {
-  FeatureGroups featureGroups;
-  featureGroups.groupCount = static_cast<int>(units.markers.size());
-  featureGroups.groupOfFeature.resize(3 * static_cast<std::size_t>(faceCount));
-  for (std::size_t g = 0; g < units.markers.size(); ++g)
-    for (int m : units.markers[g])
-      for (int a = 0; a < 3; ++a) featureGroups.groupOfFeature[3 * m + a] = static_cast<int>(g);
-  return featureGroups;
-}
-
 // PCA, then the PFA sweep over k.
 PfaSweep pfaSweepOf(const FrameMatrix& samples, const FeatureGroups& groups,
                     const AnalysisParameters& parameters, const std::string& actor,
@@ -451,7 +440,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   const PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
   out.framesUsed = static_cast<int>(input.samples.rows());
   const detail::SelectionUnits units = detail::selectionUnits(layout);
-  const FeatureGroups featureGroups = featureGroupsOf(units, faceCount);
+  const FeatureGroups featureGroups = featureGroupsOfMarkers(units.markers, faceCount);
 
   out.timings.preparation = seconds(started);
   const auto pfaStarted = Clock::now();
