@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <string>
 
@@ -41,18 +42,37 @@ class Search {
          const GreedyOptions& options, const Progress* progress)
       : sizes_(sizes), error_(error), screen_(screen), options_(options), progress_(progress) {}
 
-  // The errors of many candidate sets, evaluated in parallel and returned by index.
+  // The errors of many candidate sets, evaluated in parallel and returned by index. A set
+  // asked about again from the same `near` gets its first answer (an exchange pass screens
+  // the neighbours of a set that the elimination screened already): the same number a second
+  // call would give, since the errors are functions of their arguments.
   std::vector<double> errors(const std::vector<Units>& candidates, const Units& near,
                              bool screening = false) {
     if (progress_) progress_->throwIfCancelled();
-    const UnitSetError& f = screening && screen_ ? *screen_ : error_;
+    const bool screened = screening && screen_;
+    const UnitSetError& f = screened ? *screen_ : error_;
+    std::map<std::pair<Units, Units>, double>& known = screened ? screenKnown_ : errorKnown_;
     std::vector<double> out(candidates.size());
-    parallelFor(0, static_cast<int>(candidates.size()), options_.threads, [&](int i) {
+    std::vector<int> asked;  // the candidates not answered before, each once
+    std::map<Units, int> askedAt;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const auto it = known.find({candidates[i], near});
+      if (it != known.end()) {
+        out[i] = it->second;
+      } else if (askedAt.emplace(candidates[i], static_cast<int>(i)).second) {
+        asked.push_back(static_cast<int>(i));
+      }
+    }
+    parallelFor(0, static_cast<int>(asked.size()), options_.threads, [&](int a) {
       if (progress_) progress_->throwIfCancelled();
-      out[i] = f(candidates[i], near);
+      out[asked[a]] = f(candidates[asked[a]], near);
     });
-    (screening && screen_ ? screenEvaluations_ : evaluations_) +=
-        static_cast<long>(candidates.size());
+    for (int i : asked) known.emplace(std::make_pair(candidates[i], near), out[i]);
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const auto it = askedAt.find(candidates[i]);
+      if (it != askedAt.end()) out[i] = out[it->second];
+    }
+    (screened ? screenEvaluations_ : evaluations_) += static_cast<long>(asked.size());
     return out;
   }
 
@@ -142,6 +162,8 @@ class Search {
   const GreedyOptions& options_;
   const Progress* progress_;
   long evaluations_ = 0, screenEvaluations_ = 0;
+  // The answers so far, by (set, near).
+  std::map<std::pair<Units, Units>, double> errorKnown_, screenKnown_;
 };
 
 }  // namespace

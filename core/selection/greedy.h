@@ -27,7 +27,8 @@ struct GreedyOptions {
 // The error of a set of units (ascending unit indices, never empty). `near` is the set whose
 // neighbours are being judged (a unit or a swap away; empty for none), which the error may
 // start its work from; the value must not depend on it beyond rounding. Called from several
-// threads at once.
+// threads at once, and at most once for each (units, near): a question asked again is
+// answered with the first call's value.
 using UnitSetError =
     std::function<double(const std::vector<int>& units, const std::vector<int>& near)>;
 
@@ -37,7 +38,7 @@ struct GreedyPath {
   // exchanges), never worse than `eliminated` in the error the search saw.
   std::vector<std::vector<int>> eliminated, chosen;
   std::vector<double> eliminatedError, chosenError;
-  long evaluations = 0;        // calls of the error
+  long evaluations = 0;        // calls of the error (distinct questions)
   long screenEvaluations = 0;  // calls of the screening error
 };
 

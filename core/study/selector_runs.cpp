@@ -126,11 +126,23 @@ std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& 
       judge.screenOn && screen ? judge.screenOn(*screen, units.markers) : nullptr;
   const FrameSelection smallSetFrames =
       screen ? everyNthFrame(*screen, parameters.smallSetScreenStride) : FrameSelection();
+  // The unconstrained error does not depend on `near`: each set is screened once (an
+  // exchange pass asks about many sets the elimination screened from another centre).
+  std::mutex screenedMutex;
+  std::map<std::vector<int>, double> screened;
   const UnitSetError screening = [&](const std::vector<int>& set, const std::vector<int>& near) {
     const std::vector<int> faceMarkers = units.faceMarkersOf(set);
     if (static_cast<int>(faceMarkers.size()) < boundedScreenBelow)
       return judgeNear(faceMarkers, screen ? &smallSetFrames : nullptr, near).mse();
-    return unconstrained->error(set).mse();
+    {
+      const std::lock_guard<std::mutex> lock(screenedMutex);
+      const auto it = screened.find(set);
+      if (it != screened.end()) return it->second;
+    }
+    const double e = unconstrained->error(set).mse();
+    const std::lock_guard<std::mutex> lock(screenedMutex);
+    screened.emplace(set, e);
+    return e;
   };
   const GreedyPath path = greedySelection(units.sizes, error, options, progress, 0.0, 1.0,
                                           unconstrained ? &screening : nullptr);
