@@ -209,6 +209,64 @@ TEST(SolverFast, RowFactorAndSolveEqualTheStraightforwardOnesBitForBit) {
   }
 }
 
+// A free set that begins as an earlier one (the active-set steps bind or release a variable or
+// two) is factored from the earlier factor's rows: the same factor and the same solve, bit for
+// bit, as the straightforward factorisation of its own block.
+TEST(SolverFast, FactorStartedFromAnEarlierSetsRowsEqualsTheStraightforwardOne) {
+  for (SimdPath path : paths()) {
+    const ScopedSimdPath scoped(path);
+    SCOPED_TRACE(toString(path));
+    Random random(53);
+    const int n = 47;
+    const Eigen::MatrixXd h = randomGram(n, 20, random);
+    int checked = 0, sharedPrefixes = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<int> earlier, later;
+      for (int i = 0; i < n; ++i)
+        if (random.uniform() < 0.55) earlier.push_back(i);
+      // The later set: the earlier one with one to three variables dropped or added, at any
+      // place (the prefix is what comes before the first change).
+      std::vector<char> in(n, 0);
+      for (int i : earlier) in[i] = 1;
+      const int changes = 1 + trial % 3;
+      for (int c = 0; c < changes; ++c) {
+        const int v = static_cast<int>(random.uniform() * n) % n;
+        in[v] = !in[v];
+      }
+      for (int i = 0; i < n; ++i)
+        if (in[i]) later.push_back(i);
+      const int ne = static_cast<int>(earlier.size()), nl = static_cast<int>(later.size());
+      if (ne == 0 || nl == 0) continue;
+      int prefix = 0;
+      while (prefix < ne && prefix < nl && earlier[prefix] == later[prefix]) ++prefix;
+      sharedPrefixes += prefix >= 4;
+      std::vector<double> earlierRows(static_cast<std::size_t>(ne) * ne);
+      ASSERT_TRUE(choleskyRowsOf(h, earlier.data(), ne, earlierRows.data()));
+      std::vector<double> laterRows(static_cast<std::size_t>(nl) * nl);
+      Eigen::VectorXd b(nl);
+      for (int a = 0; a < nl; ++a) b[a] = random.normal();
+      Eigen::VectorXd y = b;
+      ASSERT_TRUE(detail::choleskyRowsForwardFrom(h, later.data(), nl, laterRows.data(), y.data(),
+                                                  {earlier.data(), ne, earlierRows.data()}));
+      detail::backwardSolveRows(laterRows.data(), nl, y.data());
+      Eigen::MatrixXd plain(nl, nl);
+      for (int a = 0; a < nl; ++a)
+        for (int c = 0; c < nl; ++c) plain(a, c) = h(later[a], later[c]);
+      ASSERT_TRUE(reference::choleskyInPlace(plain, nl));
+      for (int k = 0; k < nl; ++k)
+        for (int i = k; i < nl; ++i)
+          ASSERT_EQ(laterRows[static_cast<std::size_t>(k) * nl + i], plain(k, i))
+              << "trial " << trial << " row " << k << " column " << i;
+      Eigen::VectorXd x = b;
+      reference::choleskySolveInPlace(plain, nl, x.data());
+      for (int a = 0; a < nl; ++a) ASSERT_EQ(x[a], y[a]) << "trial " << trial << " " << a;
+      ++checked;
+    }
+    EXPECT_GT(checked, 150);
+    EXPECT_GT(sharedPrefixes, 100);  // most factors were made from earlier rows
+  }
+}
+
 TEST(SolverFast, CachedBoxQpMatchesTheStraightforwardOneOnRandomSequences) {
   for (SimdPath path : paths()) {
     const ScopedSimdPath scoped(path);

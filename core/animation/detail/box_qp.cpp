@@ -1,5 +1,6 @@
 #include "core/animation/detail/box_qp.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -57,25 +58,54 @@ bool BoxQpSolver::solveFreeCached(const Eigen::MatrixXd& H, FreeSetFactorCache* 
   if (nf == 0) return true;
   for (int a = 0; a < nf; ++a) rhs_[a] = it_.gradient[it_.free[a]];
   const double* factor = cache ? cache->find(freeSet) : nullptr;
-  if (!factor) {
-    double* entry;
-    if (cache) {
-      entry = cache->insert(freeSet, nf);
-    } else {
-      factorRows_.resize(static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf));
-      entry = factorRows_.data();
-    }
+  if (factor) {
+    choleskySolveRows(factor, nf, rhs_.data());
+    keepAsPrevious(H, *cache, factor);
+  } else if (!cache) {
+    factorRows_.resize(static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf));
     // The forward solve along with the factorisation, then the backward one.
-    if (!choleskyRowsForward(H, it_.free.data(), nf, entry, rhs_.data())) {
-      if (cache) cache->clear();  // no half-made entry stays behind
+    if (!choleskyRowsForward(H, it_.free.data(), nf, factorRows_.data(), rhs_.data())) return false;
+    backwardSolveRows(factorRows_.data(), nf, rhs_.data());
+  } else {
+    const std::size_t length = static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf);
+    const bool fromPrevious = previousFactor_ && previousMatrix_ == &H && previousCache_ == cache &&
+                              previousGeneration_ == cache->generation();
+    // A previous factor in the cache is overwritten when the cache starts over: then the new
+    // one is made beside it first.
+    const bool previousInCache = fromPrevious && previousFactor_ != previousRows_.data();
+    double* entry;
+    if (previousInCache && cache->startsOverFor(nf)) {
+      previousRows_.resize(length);
+      entry = previousRows_.data();
+    } else {
+      entry = cache->insert(freeSet, nf);
+    }
+    const bool made =
+        fromPrevious
+            ? detail::choleskyRowsForwardFrom(
+                  H, it_.free.data(), nf, entry, rhs_.data(),
+                  {previousFree_.data(), static_cast<int>(previousFree_.size()), previousFactor_})
+            : choleskyRowsForward(H, it_.free.data(), nf, entry, rhs_.data());
+    if (!made) {
+      cache->clear();  // no half-made entry stays behind
+      previousFactor_ = nullptr;
       return false;
     }
+    if (entry == previousRows_.data()) std::copy(entry, entry + length, cache->insert(freeSet, nf));
     backwardSolveRows(entry, nf, rhs_.data());
-  } else {
-    choleskySolveRows(factor, nf, rhs_.data());
+    keepAsPrevious(H, *cache, entry);
   }
   for (int a = 0; a < nf; ++a) it_.z[it_.free[a]] = rhs_[a];
   return true;
+}
+
+void BoxQpSolver::keepAsPrevious(const Eigen::MatrixXd& H, const FreeSetFactorCache& cache,
+                                 const double* factor) {
+  previousFree_ = it_.free;
+  previousFactor_ = factor;
+  previousMatrix_ = &H;
+  previousCache_ = &cache;
+  previousGeneration_ = cache.generation();
 }
 
 // H z - c and its rounding bound 4 n eps (|H| |z| + |c|), each row summed in column order from

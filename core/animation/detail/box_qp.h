@@ -1,6 +1,7 @@
 #pragma once
 // Internal to core/animation: the bounded least-squares step of the weight solver.
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "core/animation/detail/box_qp_pivoting.h"
@@ -37,7 +38,19 @@ class BoxQpSolver {
                        const std::vector<signed char>& state);
   // it_.gradient and it_.gradientError by columns, skipping the exact zeros of it_.z.
   void boundGradients(const Eigen::MatrixXd& H, const Eigen::VectorXd& c);
+  // The factor of the free set before the one being solved: the next factor of the same
+  // matrix starts from its rows where the two sets begin alike (the active-set steps bind or
+  // release a variable or two). Where it is: a cache entry (valid until the cache's next
+  // insert or clear) or previousRows_.
+  void keepAsPrevious(const Eigen::MatrixXd& H, const FreeSetFactorCache& cache,
+                      const double* factor);
   std::vector<double> factorRows_;  // a fresh factor without a cache
+  std::vector<double> previousRows_;
+  std::vector<int> previousFree_;
+  const double* previousFactor_ = nullptr;
+  const Eigen::MatrixXd* previousMatrix_ = nullptr;
+  const FreeSetFactorCache* previousCache_ = nullptr;
+  std::uint64_t previousGeneration_ = 0;
   Eigen::VectorXd rhs_;
   detail::BoxQpIterate it_;
 };

@@ -24,18 +24,22 @@ template <int L>
   subtractScaled<L>(b + k + 1, uk + k + 1, b[k], n - k - 1);
 }
 
-// With b (not null), the forward solve U^T y = b runs along: step k right after row k of U
-// is made, the same operations on b in the same order as choleskySolveRowsImpl's, so that
-// its dependency chain overlaps the factorisation's work.
-template <int L>
-[[gnu::always_inline]] inline bool choleskyRowsImpl(const Eigen::MatrixXd& a, const int* indices,
-                                                    int n, double* u, double* b) {
-  for (int j = 0; j < n; ++j) {
+// Rows `first`.. of u from the upper triangle of a(indices, indices), as choleskyInPlace
+// reads it (a need not be exactly symmetric).
+inline void loadUpperTriangle(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
+                              int first) {
+  for (int j = first; j < n; ++j) {
     double* uj = u + static_cast<std::ptrdiff_t>(j) * n;
-    // The upper triangle, as choleskyInPlace reads it (a need not be exactly symmetric).
     for (int i = j; i < n; ++i) uj[i] = a(indices[j], indices[i]);
   }
-  for (int k = 0; k < n; ++k) {
+}
+
+// The rows from `first` on, each made final and its terms subtracted from the rows below it
+// (the forward solve of b along with it, when b is not null). Rows before `first` are final
+// and their terms already subtracted.
+template <int L>
+[[gnu::always_inline]] inline bool eliminateRows(double* u, int n, double* b, int first) {
+  for (int k = first; k < n; ++k) {
     double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
     // uk holds A(k, .) minus the terms of rows 0..k-1: choleskyInPlace's d and s.
     const double d = uk[k];
@@ -48,6 +52,61 @@ template <int L>
       subtractScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, uk + j, uk[j], n - j);
   }
   return true;
+}
+
+// With b (not null), the forward solve U^T y = b runs along: step k right after row k of U
+// is made, the same operations on b in the same order as choleskySolveRowsImpl's, so that
+// its dependency chain overlaps the factorisation's work.
+template <int L>
+[[gnu::always_inline]] inline bool choleskyRowsImpl(const Eigen::MatrixXd& a, const int* indices,
+                                                    int n, double* u, double* b) {
+  loadUpperTriangle(a, indices, n, u, 0);
+  return eliminateRows<L>(u, n, b, 0);
+}
+
+// choleskyRowsImpl for a free set whose first `prefix` indices are those of a set factored
+// before (`previous`, rows of stride previousN). Entry (k, i) of U is made of A(k, i) and of
+// rows 0..k-1 alone, one term at a time in the order 0, 1, ..., so the prefix rows are the
+// previous factor's wherever the column was there too; the columns new to them get the same
+// terms in the same order here. The rows after the prefix get their updates from the prefix
+// rows in the order l = 0, 1, ... as in the full factorisation, which then carries on from
+// row `prefix`: every entry is rounded exactly as choleskyRowsImpl rounds it, and b too.
+template <int L>
+[[gnu::always_inline]] inline bool choleskyRowsFromImpl(const Eigen::MatrixXd& a,
+                                                        const int* indices, int n, double* u,
+                                                        double* b, const PreviousFactor& previous,
+                                                        int prefix) {
+  // Where each column's variable was in the previous set (-1: not there). Both ascending.
+  int oldColumn[64];
+  for (int i = prefix, o = prefix; i < n; ++i) {
+    while (o < previous.n && previous.indices[o] < indices[i]) ++o;
+    oldColumn[i] = o < previous.n && previous.indices[o] == indices[i] ? o : -1;
+  }
+  for (int k = 0; k < prefix; ++k) {
+    const double* from = previous.u + static_cast<std::ptrdiff_t>(k) * previous.n;
+    double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
+    for (int i = k; i < prefix; ++i) uk[i] = from[i];
+    for (int i = prefix; i < n; ++i) {
+      if (oldColumn[i] >= 0) {
+        uk[i] = from[oldColumn[i]];
+        continue;
+      }
+      double v = a(indices[k], indices[i]);
+      for (int l = 0; l < k; ++l) {
+        const double* ul = u + static_cast<std::ptrdiff_t>(l) * n;
+        v = v - ul[k] * ul[i];
+      }
+      uk[i] = v / uk[k];
+    }
+  }
+  loadUpperTriangle(a, indices, n, u, prefix);
+  for (int k = 0; k < prefix; ++k) {
+    const double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
+    if (b) forwardStep<L>(uk, k, n, b);
+    for (int j = prefix; j < n; ++j)
+      subtractScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, uk + j, uk[j], n - j);
+  }
+  return eliminateRows<L>(u, n, b, prefix);
 }
 
 template <int L>
@@ -64,6 +123,16 @@ struct CholeskyRows {
     return choleskyRowsImpl<L>(a, indices, n, u, b);
   }
 };
+struct CholeskyRowsFrom {
+  using Signature = bool(const Eigen::MatrixXd&, const int*, int, double*, double*,
+                         const PreviousFactor&, int);
+  template <int L>
+  [[gnu::always_inline]] static bool run(const Eigen::MatrixXd& a, const int* indices, int n,
+                                         double* u, double* b, const PreviousFactor& previous,
+                                         int prefix) {
+    return choleskyRowsFromImpl<L>(a, indices, n, u, b, previous, prefix);
+  }
+};
 struct CholeskySolveRows {
   using Signature = void(const double*, int, double*);
   template <int L>
@@ -77,6 +146,15 @@ struct CholeskySolveRows {
 bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
                          double* b) {
   return simd::dispatchSimd<CholeskyRows>(simdPath(), a, indices, n, u, b);
+}
+
+bool choleskyRowsForwardFrom(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
+                             double* b, const PreviousFactor& previous) {
+  int prefix = 0;
+  while (prefix < n && prefix < previous.n && indices[prefix] == previous.indices[prefix]) ++prefix;
+  // A short common prefix saves less than the bookkeeping costs.
+  if (prefix < 4 || n > 64) return choleskyRowsForward(a, indices, n, u, b);
+  return simd::dispatchSimd<CholeskyRowsFrom>(simdPath(), a, indices, n, u, b, previous, prefix);
 }
 
 }  // namespace detail

@@ -22,6 +22,19 @@ namespace detail {
 // choleskyRowsOf, and with b (not null) the forward half of choleskySolveRows on b.
 bool choleskyRowsForward(const Eigen::MatrixXd& a, const int* indices, int n, double* u, double* b);
 
+// A factor made before from the same matrix: its free set (ascending) and its rows.
+struct PreviousFactor {
+  const int* indices = nullptr;
+  int n = 0;
+  const double* u = nullptr;
+};
+
+// choleskyRowsForward's numbers, bit for bit, with the rows of the longest common prefix of
+// `indices` and previous.indices taken from the previous factor instead of computed again
+// (u and previous.u must not overlap).
+bool choleskyRowsForwardFrom(const Eigen::MatrixXd& a, const int* indices, int n, double* u,
+                             double* b, const PreviousFactor& previous);
+
 // U x = y: x_i = (y_i - sum_{k>i} U(i, k) x_k) / U(i, i), along row i as there.
 inline void backwardSolveRows(const double* u, int n, double* b) {
   for (int i = n - 1; i >= 0; --i) {

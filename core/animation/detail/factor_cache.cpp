@@ -25,10 +25,14 @@ const double* FreeSetFactorCache::find(std::uint64_t freeSet) const {
   return factor;
 }
 
+bool FreeSetFactorCache::startsOverFor(int nf) const {
+  const std::size_t length = static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf);
+  return filled_.size() >= maxEntries_ || (used_ + length > kChunk && chunk_ + 1 == kMaxChunks);
+}
+
 double* FreeSetFactorCache::insert(std::uint64_t freeSet, int nf) {
   const std::size_t length = static_cast<std::size_t>(nf) * static_cast<std::size_t>(nf);
-  if (filled_.size() >= maxEntries_ || (used_ + length > kChunk && chunk_ + 1 == kMaxChunks))
-    clear();
+  if (startsOverFor(nf)) clear();
   ++misses_;
   if (chunks_.empty() || used_ + length > kChunk) {
     if (!chunks_.empty()) ++chunk_, used_ = 0;
@@ -49,6 +53,7 @@ void FreeSetFactorCache::clear() {
   filled_.clear();
   chunk_ = 0;
   used_ = 0;
+  ++generation_;
 }
 
 }  // namespace markerlab

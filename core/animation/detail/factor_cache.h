@@ -20,7 +20,12 @@ class FreeSetFactorCache {
   // next insert or clear. When full, the cache starts over: entries are only ever a speed-up,
   // never part of the answer.
   double* insert(std::uint64_t freeSet, int nf);
+  // Whether insert(., nf) would start over (and so reuse the storage of every entry).
+  bool startsOverFor(int nf) const;
   void clear();
+  // Changes at every clear: a factor kept from before is of this cache's matrix only while
+  // its generation stays (the solver clears a cache when the matrix changes).
+  std::uint64_t generation() const { return generation_; }
   std::size_t size() const { return filled_.size(); }
   long long hits() const { return hits_; }
   long long misses() const { return misses_; }
@@ -42,6 +47,7 @@ class FreeSetFactorCache {
   std::size_t chunk_ = 0, used_ = 0;  // where the next factor goes: chunks_[chunk_] + used_
   std::size_t maxEntries_;
   int shift_ = 63;
+  std::uint64_t generation_ = 0;
   mutable long long hits_ = 0;
   long long misses_ = 0;
 };
