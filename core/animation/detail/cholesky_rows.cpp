@@ -34,23 +34,38 @@ inline void loadUpperTriangle(const Eigen::MatrixXd& a, const int* indices, int 
   }
 }
 
+// Row k made final: its diagonal's root, the division, and the forward step on b (when b is
+// not null). uk holds A(k, .) minus the terms of rows 0..k-1: choleskyInPlace's d and s.
+template <int L>
+[[gnu::always_inline]] inline bool finishRow(double* uk, int k, int n, double* b) {
+  const double d = uk[k];
+  if (!(d > 0.0)) return false;
+  const double root = std::sqrt(d);
+  uk[k] = root;
+  divideBy<L>(uk + k + 1, root, n - k - 1);
+  if (b) forwardStep<L>(uk, k, n, b);
+  return true;
+}
+
 // The rows from `first` on, each made final and its terms subtracted from the rows below it
-// (the forward solve of b along with it, when b is not null). Rows before `first` are final
-// and their terms already subtracted.
+// (the forward solve of b along with it). Rows before `first` are final and their terms
+// already subtracted. Two rows at a time: rows k and k + 1 are made final, and then the rows
+// below get both terms in one pass (y - a0 x0 - a1 x1, in that order: the bits of two passes
+// with half the loads and stores).
 template <int L>
 [[gnu::always_inline]] inline bool eliminateRows(double* u, int n, double* b, int first) {
-  for (int k = first; k < n; ++k) {
-    double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
-    // uk holds A(k, .) minus the terms of rows 0..k-1: choleskyInPlace's d and s.
-    const double d = uk[k];
-    if (!(d > 0.0)) return false;
-    const double root = std::sqrt(d);
-    uk[k] = root;
-    divideBy<L>(uk + k + 1, root, n - k - 1);
-    if (b) forwardStep<L>(uk, k, n, b);
-    for (int j = k + 1; j < n; ++j)
-      subtractScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, uk + j, uk[j], n - j);
+  int k = first;
+  for (; k + 1 < n; k += 2) {
+    double* u0 = u + static_cast<std::ptrdiff_t>(k) * n;
+    double* u1 = u0 + n;
+    if (!finishRow<L>(u0, k, n, b)) return false;
+    subtractScaled<L>(u1 + k + 1, u0 + k + 1, u0[k + 1], n - k - 1);
+    if (!finishRow<L>(u1, k + 1, n, b)) return false;
+    for (int j = k + 2; j < n; ++j)
+      subtractTwoScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, u0 + j, u0[j], u1 + j, u1[j],
+                           n - j);
   }
+  if (k < n) return finishRow<L>(u + static_cast<std::ptrdiff_t>(k) * n, k, n, b);
   return true;
 }
 
@@ -100,9 +115,20 @@ template <int L>
     }
   }
   loadUpperTriangle(a, indices, n, u, prefix);
-  for (int k = 0; k < prefix; ++k) {
+  if (b)
+    for (int k = 0; k < prefix; ++k)
+      forwardStep<L>(u + static_cast<std::ptrdiff_t>(k) * n, k, n, b);
+  // The prefix rows' terms, two rows at a time as in eliminateRows.
+  int k = 0;
+  for (; k + 1 < prefix; k += 2) {
+    const double* u0 = u + static_cast<std::ptrdiff_t>(k) * n;
+    const double* u1 = u0 + n;
+    for (int j = prefix; j < n; ++j)
+      subtractTwoScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, u0 + j, u0[j], u1 + j, u1[j],
+                           n - j);
+  }
+  if (k < prefix) {
     const double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
-    if (b) forwardStep<L>(uk, k, n, b);
     for (int j = prefix; j < n; ++j)
       subtractScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, uk + j, uk[j], n - j);
   }

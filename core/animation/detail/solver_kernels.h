@@ -36,6 +36,28 @@ template <int L>
   for (; i < n; ++i) y[i] -= a * x[i];
 }
 
+// y = (y - a0 x0) - a1 x1 element by element: subtractScaled with (x0, a0), then with
+// (x1, a1), in one pass.
+template <int L>
+[[gnu::always_inline]] inline void subtractTwoScaled(double* y, const double* x0, double a0,
+                                                     const double* x1, double a1, int n) {
+  if constexpr (L == 8) {
+    if (n < 8) return subtractTwoScaled<4>(y, x0, a0, x1, a1, n);
+    const auto last = (MARKERLAB_LOAD(8, y + n - 8) - a0 * MARKERLAB_LOAD(8, x0 + n - 8)) -
+                      a1 * MARKERLAB_LOAD(8, x1 + n - 8);
+    for (int i = 0; i + 8 <= n; i += 8)
+      MARKERLAB_STORE(8, y + i) = (MARKERLAB_LOAD(8, y + i) - a0 * MARKERLAB_LOAD(8, x0 + i)) -
+                                  a1 * MARKERLAB_LOAD(8, x1 + i);
+    MARKERLAB_STORE(8, y + n - 8) = last;
+    return;
+  }
+  int i = 0;
+  for (; i + L <= n; i += L)
+    MARKERLAB_STORE(L, y + i) = (MARKERLAB_LOAD(L, y + i) - a0 * MARKERLAB_LOAD(L, x0 + i)) -
+                                a1 * MARKERLAB_LOAD(L, x1 + i);
+  for (; i < n; ++i) y[i] = (y[i] - a0 * x0[i]) - a1 * x1[i];
+}
+
 template <int L>
 [[gnu::always_inline]] inline void addScaled(double* y, const double* x, double a, int n) {
   if constexpr (L == 8) {
