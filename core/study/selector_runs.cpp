@@ -181,7 +181,21 @@ std::vector<RandomBandPoint> runRandomBand(const SetJudge& judge, const Selectio
       sets.push_back(units.faceMarkersOf(layout));
   }
   first.push_back(sets.size());
-  const std::vector<SetError> e = judgeSets(judge, sets, frames, parameters.pfa.threads, progress);
+  // Draws are with replacement: at the smallest and largest counts few layouts exist (about
+  // 30 of one pair), and the same layout drawn again is judged once, with the same numbers.
+  std::map<std::vector<int>, std::size_t> distinctAt;
+  std::vector<std::vector<int>> distinct;
+  std::vector<std::size_t> judged(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const auto [it, isNew] = distinctAt.emplace(sets[i], distinct.size());
+    if (isNew) distinct.push_back(sets[i]);
+    judged[i] = it->second;
+  }
+  const std::vector<SetError> distinctErrors =
+      judgeSets(judge, distinct, frames, parameters.pfa.threads, progress);
+  std::vector<SetError> e;
+  e.reserve(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) e.push_back(distinctErrors[judged[i]]);
   std::vector<RandomBandPoint> band;
   for (std::size_t c = 0; c < counts.size(); ++c) {
     std::vector<double> errors;
