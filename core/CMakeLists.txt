@@ -13,7 +13,7 @@ add_library(markerlab_core
   selection/detail/kmeans_kernels.cpp selection/detail/kmeans_float_bound.cpp
   evaluation/evaluation.cpp evaluation/set_error.cpp evaluation/unconstrained_screen.cpp
   study/study.cpp study/analysis.cpp study/selector_runs.cpp study/layout_score.cpp
-  study/consensus.cpp
+  study/consensus.cpp study/pca_input.cpp
   design/surface.cpp design/face_frame.cpp design/candidates.cpp
   design/simulated_capture.cpp design/simulated_judge.cpp design/layout_choice.cpp
   design/landmarks.cpp design/pfa_choice.cpp design/layout_design.cpp)

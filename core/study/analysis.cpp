@@ -12,6 +12,7 @@
 #include "core/evaluation/set_error.h"
 #include "core/evaluation/unconstrained_screen.h"
 #include "core/study/consensus.h"
+#include "core/study/detail/pca_input.h"
 #include "core/study/detail/selector_runs.h"
 #include "core/study/layout_score.h"
 #include "core/util/parallel.h"
@@ -240,41 +241,20 @@ ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& paramet
 
 namespace {
 
-// The PCA input: the stabilised face markers with short gaps filled, complete frames only, and
-// where each row came from (take, frame), so that a fold can take its training rows.
-struct PcaInput {
-  FrameMatrix samples;
-  std::vector<std::pair<int, int>> origin;
-};
+using detail::PcaInput;
 
+// The PCA input from the stabilised face blocks, which are not needed after it (the weights
+// were solved from the displacements): they are moved in, filled and compacted in place.
 PcaInput pcaInput(std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnalysis& out) {
-  std::vector<FrameMatrix> filled;
-  long complete = 0;
-  for (auto& t : takes) {
-    // The stabilised face block is not needed after this (the weights were solved from the
-    // displacements): the gaps are filled in it rather than in a copy, which at 100k frames
-    // is 160 MB per take.
-    FrameMatrix f = std::move(t.face);
-    out.samplesFilled += fillShortGaps(f, maxGapFrames);
-    for (int r = 0; r < f.rows(); ++r) {
-      if (!t.stabilised.frameValid[r]) continue;
-      if (f.row(r).allFinite())
-        ++complete;
-      else
-        ++out.framesIncomplete;
-    }
-    filled.push_back(std::move(f));
+  std::vector<FrameMatrix> faces;
+  std::vector<std::vector<char>> frameValid;
+  for (PreparedTake& t : takes) {
+    faces.push_back(std::move(t.face));
+    frameValid.push_back(t.stabilised.frameValid);
   }
-  PcaInput input;
-  input.samples.resize(complete, filled.empty() ? 0 : filled.front().cols());
-  input.origin.reserve(complete);
-  long row = 0;
-  for (std::size_t t = 0; t < takes.size(); ++t)
-    for (int r = 0; r < filled[t].rows(); ++r)
-      if (takes[t].stabilised.frameValid[r] && filled[t].row(r).allFinite()) {
-        input.samples.row(row++) = filled[t].row(r);
-        input.origin.emplace_back(static_cast<int>(t), r);
-      }
+  PcaInput input = detail::pcaInputOf(std::move(faces), frameValid, maxGapFrames);
+  out.samplesFilled += input.samplesFilled;
+  out.framesIncomplete += input.framesIncomplete;
   return input;
 }
 
