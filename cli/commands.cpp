@@ -299,7 +299,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
   if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
-  const Study study = readStudy(studyPath, &progress, parameters.pfa.threads, actors);
+  Study study = readStudy(studyPath, &progress, parameters.pfa.threads, actors);
   // The bytes just read, so that merge can tell parts of this study from parts of an edited one.
   const std::string studySha256 = fileSha256(studyPath);
   const std::string filesSha256 = studyFilesSha256(studyPath);
@@ -308,7 +308,8 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
     for (const Actor& a : study.actors) names.push_back(a.name);
     refuseExistingFigures(names, out);
   }
-  const StudyAnalysis analysis = analyzeStudy(study, parameters, &progress);
+  // Handed over: nothing below reads the takes, which then go as soon as they are stabilised.
+  const StudyAnalysis analysis = analyzeStudy(std::move(study), parameters, &progress);
   printer.finish();
   writeResults(out, analysis, kTool, force, studyPath.string(), studySha256, filesSha256);
   printSummary(analysis);
@@ -595,9 +596,10 @@ int benchCommand(std::vector<std::string> args) {
   double total = 0;
   long long runs = 0;
   double pfaTotal = 0;
-  for (const Actor& actor : study.actors) {
+  for (Actor& actor : study.actors) {
     const auto started = Clock::now();
-    const ActorAnalysis a = analyzeActor(actor, parameters, &progress);
+    // Handed over, as analyze hands its study: the peak below is the analysis's own.
+    const ActorAnalysis a = analyzeActor(std::move(actor), parameters, &progress);
     const double s = std::chrono::duration<double>(Clock::now() - started).count();
     total += s;
     runs += a.timings.kMeansRuns;

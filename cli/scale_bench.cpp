@@ -177,7 +177,8 @@ void runCell(const std::function<Study()>& load, AnalysisParameters parameters,
   }
   parameters.pfa.restarts = cell.restarts;
   r.build = std::chrono::duration<double>(Clock::now() - started).count();
-  const ActorAnalysis a = analyzeActor(actor, parameters, nullptr);
+  // Handed over: the raw take goes once it is stabilised (1.6 GiB at 1M frames).
+  const ActorAnalysis a = analyzeActor(std::move(actor), parameters, nullptr);
   r.preparation = a.timings.preparation;
   r.pfa = a.timings.pfa;
   r.evaluation = a.timings.evaluation;

@@ -17,7 +17,8 @@ markerlab_test(markerlab_core_tests LIBS markerlab_core markerlab_demo markerlab
   core/test_weight_solver.cpp core/test_pfa.cpp core/test_evaluation.cpp core/test_kmeans_fast.cpp
   core/test_solver_fast.cpp core/test_marker_data.cpp core/test_greedy.cpp
   core/test_consensus.cpp core/test_unconstrained_screen.cpp core/test_design.cpp
-  core/test_shape_focus.cpp core/test_set_error.cpp core/test_pca_input.cpp)
+  core/test_shape_focus.cpp core/test_set_error.cpp core/test_pca_input.cpp
+  core/test_actor_handed_over.cpp)
 markerlab_test(markerlab_io_tests LIBS markerlab_io markerlab_demo LABELS io SOURCES
   io/test_atomic_file.cpp io/test_c3d.cpp io/test_csv_take.cpp io/test_scan_io.cpp
   io/test_weights_csv.cpp io/test_study_io.cpp io/test_take_formats.cpp

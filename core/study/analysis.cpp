@@ -136,10 +136,15 @@ struct PreparedActor {
   std::optional<WeightSolver> solver;  // of actors with scans
 };
 
+// Called with a take's index once it is stabilised: nothing reads its marker positions after
+// that, and a caller that owns the actor may release them.
+using TakeStabilised = std::function<void(std::size_t take)>;
+
 // Everything before PCA: stabilise every take, build the basis, solve the complete set's
 // weights. Shared by the analysis and by views of results read back from results.json.
 PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parameters,
-                            const std::function<void(const std::string&, double)>& report) {
+                            const std::function<void(const std::string&, double)>& report,
+                            const TakeStabilised& takeStabilised = {}) {
   validateActor(actor);
   PreparedActor prepared;
   ActorAnalysis& out = prepared.out;
@@ -167,8 +172,10 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
       (actor.isPlainCapture() ? "take " : "basis take ") + referenceTake.source);
 
   // Frames are stabilised in parallel within each take (the takes one after the other).
-  for (const Take& take : actor.takes)
-    takes.push_back(prepareTake(take, layout, head, face, reference, threads));
+  for (std::size_t t = 0; t < actor.takes.size(); ++t) {
+    takes.push_back(prepareTake(actor.takes[t], layout, head, face, reference, threads));
+    if (takeStabilised) takeStabilised(t);
+  }
 
   // The basis and the complete set's weights (the reference the MSE is measured against).
   if (!actor.isPlainCapture()) {
@@ -396,8 +403,11 @@ const std::vector<SelectedSet>* ActorAnalysis::selection(const std::string& sele
   return nullptr;
 }
 
-ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
-                           const Progress* progress, double progressStart, double progressSpan) {
+namespace {
+
+ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& parameters,
+                                const Progress* progress, double progressStart,
+                                double progressSpan, const TakeStabilised& takeStabilised) {
   auto report = [&](const std::string& stage, double within) {
     if (!progress) return;
     progress->throwIfCancelled();
@@ -408,7 +418,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     return std::chrono::duration<double>(Clock::now() - since).count();
   };
   const auto started = Clock::now();
-  PreparedActor prepared = prepareStages(actor, parameters, report);
+  PreparedActor prepared = prepareStages(actor, parameters, report, takeStabilised);
   ActorAnalysis& out = prepared.out;
   std::vector<PreparedTake>& takes = prepared.takes;
   const std::optional<WeightSolver>& solver = prepared.solver;
@@ -417,7 +427,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   const bool weights = out.metric == ErrorMetric::WeightMse;
 
   report("PCA", 0.08);
-  const PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
+  PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
   out.framesUsed = static_cast<int>(input.samples.rows());
   const detail::SelectionUnits units = detail::selectionUnits(layout);
   const FeatureGroups featureGroups = featureGroupsOfMarkers(units.markers, faceCount);
@@ -430,6 +440,9 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   out.q = pca.q;
   out.explainedVariance = pca.explainedVariance;
   out.timings.pfa = seconds(pfaStarted);
+  // The samples are read again only by the folds' PCA and by a plain capture's reconstruction
+  // error; otherwise they go now, before the evaluation (1.5 GiB at 1M frames).
+  if (weights && parameters.folds < 2) input = PcaInput();
   out.timings.kMeansRuns = static_cast<long long>(sweep.steps.size()) * parameters.pfa.restarts;
   out.sweepComplete = sweep.complete;
   for (const PfaStep& step : sweep.steps) {
@@ -562,25 +575,62 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     }
   for (const auto& t : takes) out.takes.push_back(t.summary);
   report("done", 1.0);
-  return out;
+  // Moved: `out` is a reference into `prepared`, and a copy would hold the displacements and
+  // the weights twice (1.8 GiB at 1M frames).
+  return std::move(prepared.out);
 }
 
-StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
-                           const Progress* progress) {
+}  // namespace
+
+ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress, double progressStart, double progressSpan) {
+  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan, {});
+}
+
+ActorAnalysis analyzeActor(Actor&& actor, const AnalysisParameters& parameters,
+                           const Progress* progress, double progressStart, double progressSpan) {
+  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan,
+                           [&actor](std::size_t t) {
+                             FrameMatrix& positions = actor.takes[t].positionsMm;
+                             positions.resize(0, positions.cols());
+                           });
+}
+
+namespace {
+
+// Every actor by `analyse`, then the consensus, which reads only the actors' layouts.
+template <typename AnalyseActor>
+StudyAnalysis analyzeStudyBy(const Study& study, const AnalysisParameters& parameters,
+                             const Progress* progress, const AnalyseActor& analyse) {
   StudyAnalysis out;
   out.parameters = parameters;
   const double span = study.actors.empty() ? 1.0 : 1.0 / study.actors.size();
   // With --consensus the actors take the first 70 % of the bar, the common search the rest.
   const double actorsShare = parameters.consensus ? 0.7 : 1.0;
   for (std::size_t a = 0; a < study.actors.size(); ++a)
-    out.actors.push_back(analyzeActor(study.actors[a], parameters, progress,
-                                      actorsShare * a * span, actorsShare * span));
+    out.actors.push_back(analyse(a, actorsShare * a * span, actorsShare * span));
   if (parameters.consensus) {
     std::optional<Progress> part;
     if (progress) part.emplace(progress, actorsShare, 1.0 - actorsShare, "every actor: ");
     addConsensus(study, out, parameters, part ? &*part : nullptr);
   }
   return out;
+}
+
+}  // namespace
+
+StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  return analyzeStudyBy(study, parameters, progress, [&](std::size_t a, double start, double span) {
+    return analyzeActor(study.actors[a], parameters, progress, start, span);
+  });
+}
+
+StudyAnalysis analyzeStudy(Study&& study, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  return analyzeStudyBy(study, parameters, progress, [&](std::size_t a, double start, double span) {
+    return analyzeActor(std::move(study.actors[a]), parameters, progress, start, span);
+  });
 }
 
 }  // namespace markerlab

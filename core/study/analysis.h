@@ -186,12 +186,25 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
                            const Progress* progress = nullptr, double progressStart = 0.0,
                            double progressSpan = 1.0);
 
+// The same analysis of an actor handed over: each take's marker positions are released as soon
+// as it is stabilised (nothing reads them after that; a take of 1M frames of 72 markers holds
+// 1.6 GiB), so the actor's takes come back with no frames. The rest of the actor is left as
+// it was, and the result is the one above, field by field. For callers that do not need the
+// raw takes after the analysis (the CLI); the desktop tool keeps its study.
+ActorAnalysis analyzeActor(Actor&& actor, const AnalysisParameters& parameters,
+                           const Progress* progress = nullptr, double progressStart = 0.0,
+                           double progressSpan = 1.0);
+
 // The stages before PFA only: stabilisation, the basis, the complete set's weights, the take
 // summaries (no PCA, no sweep). What a view needs to show results read back from a file.
 ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& parameters,
                            const Progress* progress = nullptr);
 
 StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
+                           const Progress* progress = nullptr);
+// Every actor as analyzeActor(Actor&&) analyses it: the study comes back with takes of no
+// frames (its layouts, scans and basis takes as they were).
+StudyAnalysis analyzeStudy(Study&& study, const AnalysisParameters& parameters,
                            const Progress* progress = nullptr);
 
 }  // namespace markerlab
