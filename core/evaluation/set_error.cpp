@@ -3,7 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include "core/animation/take_weights.h"
 
 namespace markerlab {
 
@@ -21,22 +20,68 @@ std::vector<double> SetError::shapeRmse() const {
 
 namespace {
 
-// Summed in storage order (shape by shape, frames in order), as the sweep's evaluation always
-// was, so that its MSE keeps every bit; entries that are not finite (frames not solved) skipped.
-void addSquaredDifferences(const Eigen::MatrixXd& diff, SetError& e) {
-  const Eigen::Index rows = diff.rows();
-  for (Eigen::Index i = 0; i < diff.size(); ++i) {
-    const double d = diff.data()[i];
-    if (!std::isfinite(d)) continue;
-    e.squaredSum += d * d;
-    ++e.count;
-    const Eigen::Index s = i / rows;
-    e.shapeSquaredSum[s] += d * d;
-    ++e.shapeCount[s];
-  }
+// One difference of a frame's weight for shape s from the reference's; entries that are not
+// finite (frames not solved) skipped.
+inline void addSquaredDifference(double d, Eigen::Index s, SetError& e) {
+  if (!std::isfinite(d)) return;
+  e.squaredSum += d * d;
+  ++e.count;
+  e.shapeSquaredSum[s] += d * d;
+  ++e.shapeCount[s];
 }
 
 }  // namespace
+
+void solveUsedFrames(
+    const WeightSolver& solver, const FrameMatrix& displacementsMm,
+    const std::vector<char>& frameUsed, const std::vector<int>& faceMarkers,
+    Eigen::Index blockFrames,
+    const std::function<void(const std::vector<Eigen::Index>& frames, const RowMajorMatrix& weights)>&
+        use,
+    int* notConverged, const FrameActiveSets* startFrom, FrameActiveSets* endedOn) {
+  SetWeightSolver set(solver, faceMarkers);
+  const Eigen::Index frames = displacementsMm.rows();
+  const int shapes = solver.shapeCount();
+  if (endedOn) endedOn->setZero(frames, shapes);
+  std::vector<Eigen::Index> block;
+  FrameMatrix rows;
+  RowMajorMatrix weights;
+  FrameActiveSets startRows, endedRows;
+  for (Eigen::Index f = 0; f < frames;) {
+    block.clear();
+    for (; f < frames && static_cast<Eigen::Index>(block.size()) < blockFrames; ++f)
+      if (frameUsed[static_cast<std::size_t>(f)]) block.push_back(f);
+    if (block.empty()) break;
+    const Eigen::Index n = static_cast<Eigen::Index>(block.size());
+    rows.resize(n, displacementsMm.cols());
+    if (startFrom) startRows.resize(n, shapes);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      rows.row(i) = displacementsMm.row(block[i]);
+      if (startFrom) startRows.row(i) = startFrom->row(block[i]);
+    }
+    set.solveFrames(rows, std::vector<char>(n, 1), weights, startFrom ? &startRows : nullptr,
+                    endedOn ? &endedRows : nullptr);
+    if (endedOn)
+      for (Eigen::Index i = 0; i < n; ++i) endedOn->row(block[i]) = endedRows.row(i);
+    use(block, weights);
+  }
+  if (notConverged) *notConverged += set.nonConverged();
+}
+
+Eigen::MatrixXd takeWeightsInBlocks(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                                    const std::vector<char>& frameUsed,
+                                    const std::vector<int>& faceMarkers, int* notConverged) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(displacementsMm.rows(), solver.shapeCount(),
+                                                  std::numeric_limits<double>::quiet_NaN());
+  solveUsedFrames(
+      solver, displacementsMm, frameUsed, faceMarkers, kSolveBlockFrames,
+      [&](const std::vector<Eigen::Index>& frames, const RowMajorMatrix& weights) {
+        for (std::size_t i = 0; i < frames.size(); ++i)
+          out.row(frames[i]) = weights.row(static_cast<Eigen::Index>(i));
+      },
+      notConverged);
+  return out;
+}
 
 SetErrorEvaluator::SetErrorEvaluator(const WeightSolver& solver,
                                      const std::vector<FrameMatrix>& displacementsMm,
@@ -89,37 +134,28 @@ SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
     const FrameActiveSets* start =
         startFrom && (*startFrom)[t].rows() == rows ? &(*startFrom)[t] : nullptr;
     FrameActiveSets* ended = endedOn ? &(*endedOn)[t] : nullptr;
-    std::vector<Eigen::Index> solved;  // the frames solved, in order
-    for (std::size_t f = 0; f < used.size(); ++f)
-      if (used[f]) solved.push_back(static_cast<Eigen::Index>(f));
-    if (static_cast<Eigen::Index>(solved.size()) * 2 >= rows) {
-      const Eigen::MatrixXd w = solveTakeWeights(solver_, displacementsMm_[t], used, faceMarkers,
-                                                 &e.notConverged, start, ended);
-      addSquaredDifferences(w - reference, e);
-      continue;
-    }
-    // Few frames (a screen's or the random band's every n-th): only their rows are copied
-    // and solved. The solver skips the frames not used, warm start and all, and their rows of
-    // the difference are NaN and skipped, so the same frames are solved in the same order and
-    // the same terms summed in the same order: the same bits as the whole take's matrices.
-    const Eigen::Index n = static_cast<Eigen::Index>(solved.size());
-    FrameMatrix d(n, displacementsMm_[t].cols());
-    Eigen::MatrixXd r(n, reference.cols());
-    FrameActiveSets startRows, endedRows;
-    if (start) startRows.resize(n, start->cols());
-    for (Eigen::Index i = 0; i < n; ++i) {
-      d.row(i) = displacementsMm_[t].row(solved[i]);
-      r.row(i) = reference.row(solved[i]);
-      if (start) startRows.row(i) = start->row(solved[i]);
-    }
-    const Eigen::MatrixXd w =
-        solveTakeWeights(solver_, d, std::vector<char>(n, 1), faceMarkers, &e.notConverged,
-                         start ? &startRows : nullptr, ended ? &endedRows : nullptr);
-    if (ended) {
-      ended->setZero(rows, shapes);
-      for (Eigen::Index i = 0; i < n; ++i) ended->row(solved[i]) = endedRows.row(i);
-    }
-    addSquaredDifferences(w - r, e);
+    long solvedFrames = 0;
+    for (char u : used) solvedFrames += u != 0;
+    // Only the frames solved are copied and solved (solveUsedFrames): the solver skips frames
+    // not used, warm start and all, so these are the weights of the whole take's solve with
+    // the frames marked, which is what the error was first computed from. Their differences
+    // are summed in the storage order of the frames x shapes difference, as the sweep's errors
+    // always were: the same terms in the same order, so the MSE keeps every bit.
+    Eigen::MatrixXd w(solvedFrames, shapes);
+    std::vector<Eigen::Index> solved;
+    solved.reserve(static_cast<std::size_t>(solvedFrames));
+    solveUsedFrames(
+        solver_, displacementsMm_[t], used, faceMarkers, kSolveBlockFrames,
+        [&](const std::vector<Eigen::Index>& block, const RowMajorMatrix& weights) {
+          for (std::size_t i = 0; i < block.size(); ++i)
+            w.row(static_cast<Eigen::Index>(solved.size() + i)) =
+                weights.row(static_cast<Eigen::Index>(i));
+          solved.insert(solved.end(), block.begin(), block.end());
+        },
+        &e.notConverged, start, ended);
+    for (Eigen::Index s = 0; s < shapes; ++s)
+      for (Eigen::Index i = 0; i < solvedFrames; ++i)
+        addSquaredDifference(w(i, s) - reference(solved[static_cast<std::size_t>(i)], s), s, e);
   }
   return e;
 }

@@ -205,8 +205,10 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
       for (int f = 0; f < takes[t].face.rows(); ++f)
         if (valid[f] && !takes[t].face.row(f).array().isFinite().any()) valid[f] = 0;
       out.displacementsMm[t] = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
+      // Block by block into the one matrix (solveTakeWeights' weights, bit for bit, without
+      // its whole-take row-major copy beside them: 0.35 GiB at 1M frames).
       out.referenceWeights[t] =
-          solveTakeWeights(*solver, out.displacementsMm[t], valid, all, &notConverged[t]);
+          takeWeightsInBlocks(*solver, out.displacementsMm[t], valid, all, &notConverged[t]);
       out.frameUsed[t] = valid;
     });
     for (int n : notConverged) out.solverNotConverged += n;
@@ -471,7 +473,11 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
   std::vector<Eigen::MatrixXd> screenReference;
   if (weights && parameters.greedy && parameters.solver != SolverMode::Unconstrained) {
     screenSolver.emplace(out.basis->shapesMm, SolverMode::Unconstrained);
-    screenReference = completeSetWeights(*screenSolver, out.displacementsMm, out.frameUsed);
+    std::vector<int> all(faceCount);
+    std::iota(all.begin(), all.end(), 0);
+    for (std::size_t t = 0; t < out.displacementsMm.size(); ++t)
+      screenReference.push_back(
+          takeWeightsInBlocks(*screenSolver, out.displacementsMm[t], out.frameUsed[t], all));
   }
   detail::SetJudge judge;
   if (weights) judge.shapes = evaluator->shapeCount();

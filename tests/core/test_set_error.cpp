@@ -23,16 +23,17 @@ struct Actor {
   std::vector<std::vector<char>> used;
 };
 
-// 12 face markers, 20 correlated shapes, two takes of 300 and 170 frames with gap runs and
-// isolated gaps, weights in and beyond the box so that bounds bind; frame 5 of every 11 unused.
-Actor syntheticActor() {
+// 12 face markers, 20 correlated shapes, takes of 300 and 170 frames (or as given) with gap
+// runs and isolated gaps, weights in and beyond the box so that bounds bind; frame 5 of every
+// 11 unused.
+Actor syntheticActor(const std::vector<int>& takeFrames = {300, 170}) {
   Random random(7, 3, 1);
   Actor a;
   const int markers = 12, shapes = 20;
   a.basis.resize(3 * markers, shapes);
   for (int i = 0; i < a.basis.rows(); ++i)
     for (int j = 0; j < shapes; ++j) a.basis(i, j) = random.normal() * (1.0 + j % 4);
-  for (int frames : {300, 170}) {
+  for (int frames : takeFrames) {
     FrameMatrix take(frames, 3 * markers);
     std::vector<char> used(frames, 1);
     for (int f = 0; f < frames; ++f) {
@@ -142,5 +143,102 @@ TEST(SetError, FewChosenFramesGiveTheTextbookErrorAndTheWholeTakesBits) {
         EXPECT_TRUE(test::sameBits(started.squaredSum, startedWhole.squaredSum));
       }
     }
+  }
+}
+
+// The blocked solve behind the evaluation and the reference weights: one SetWeightSolver
+// through blocks of 256 solved frames, against solveTakeWeights on the whole take.
+TEST(SetError, WeightsSolvedInBlocksAreTheWholeTakesBitForBit) {
+  const Actor a = syntheticActor({700, 170});
+  for (SolverMode mode :
+       {SolverMode::Bounded, SolverMode::NonNegative, SolverMode::Unconstrained}) {
+    const WeightSolver solver(a.basis, mode);
+    for (const std::vector<int>& set :
+         {std::vector<int>{0, 2, 5}, std::vector<int>{0, 1, 2, 3, 4, 6, 7, 8, 10, 11}}) {
+      for (std::size_t t = 0; t < a.takes.size(); ++t) {
+        int wholeNotConverged = 0, blockedNotConverged = 0;
+        FrameActiveSets endedWhole, endedBlocked, endedStarted, endedStartedWhole;
+        const Eigen::MatrixXd whole = solveTakeWeights(solver, a.takes[t], a.used[t], set,
+                                                       &wholeNotConverged, nullptr, &endedWhole);
+        Eigen::MatrixXd blocked =
+            Eigen::MatrixXd::Constant(a.takes[t].rows(), 20, std::nan(""));
+        int blocks = 0;
+        solveUsedFrames(
+            solver, a.takes[t], a.used[t], set, 256,
+            [&](const std::vector<Eigen::Index>& frames, const RowMajorMatrix& w) {
+              ASSERT_EQ(w.rows(), static_cast<Eigen::Index>(frames.size()));
+              for (std::size_t i = 0; i < frames.size(); ++i)
+                blocked.row(frames[i]) = w.row(static_cast<Eigen::Index>(i));
+              ++blocks;
+            },
+            &blockedNotConverged, nullptr, &endedBlocked);
+        EXPECT_EQ(blocks, t == 0 ? 3 : 1);  // 636 solved frames of the first take
+        EXPECT_TRUE(test::sameBits(blocked, whole)) << toString(mode) << " take " << t;
+        EXPECT_EQ(blockedNotConverged, wholeNotConverged);
+        EXPECT_TRUE(endedBlocked == endedWhole);
+        EXPECT_TRUE(test::sameBits(takeWeightsInBlocks(solver, a.takes[t], a.used[t], set), whole));
+        // Started from the active sets just recorded, as the greedy search starts a set's
+        // frames from a neighbour's.
+        const Eigen::MatrixXd startedWhole = solveTakeWeights(
+            solver, a.takes[t], a.used[t], set, nullptr, &endedWhole, &endedStartedWhole);
+        Eigen::MatrixXd started = Eigen::MatrixXd::Constant(a.takes[t].rows(), 20, std::nan(""));
+        solveUsedFrames(
+            solver, a.takes[t], a.used[t], set, 256,
+            [&](const std::vector<Eigen::Index>& frames, const RowMajorMatrix& w) {
+              for (std::size_t i = 0; i < frames.size(); ++i)
+                started.row(frames[i]) = w.row(static_cast<Eigen::Index>(i));
+            },
+            nullptr, &endedWhole, &endedStarted);
+        EXPECT_TRUE(test::sameBits(started, startedWhole)) << toString(mode) << " take " << t;
+        EXPECT_TRUE(endedStarted == endedStartedWhole);
+      }
+    }
+  }
+}
+
+namespace {
+
+// The error as it was first computed: the whole take solved with the frames marked, its
+// difference from the complete set's summed in storage order (shape by shape, frames in
+// order), takes in order.
+SetError storageOrderError(const WeightSolver& solver, const Actor& a,
+                           const std::vector<Eigen::MatrixXd>& complete,
+                           const std::vector<int>& set) {
+  SetError e;
+  e.shapeSquaredSum = Eigen::VectorXd::Zero(solver.shapeCount());
+  e.shapeCount = Eigen::VectorXi::Zero(solver.shapeCount());
+  for (std::size_t t = 0; t < a.takes.size(); ++t) {
+    const Eigen::MatrixXd diff =
+        solveTakeWeights(solver, a.takes[t], a.used[t], set, &e.notConverged) - complete[t];
+    for (Eigen::Index i = 0; i < diff.size(); ++i) {
+      const double d = diff.data()[i];
+      if (!std::isfinite(d)) continue;
+      e.squaredSum += d * d;
+      ++e.count;
+      e.shapeSquaredSum[i / diff.rows()] += d * d;
+      ++e.shapeCount[i / diff.rows()];
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
+// Takes of more solved frames than one block of the evaluation's solve: the error is the
+// storage order's of the whole take's solve, bit for bit.
+TEST(SetError, TakesSolvedInSeveralBlocksKeepTheStorageOrdersBits) {
+  const Actor a = syntheticActor({9000, 5000});
+  const WeightSolver solver(a.basis, SolverMode::Bounded);
+  const std::vector<Eigen::MatrixXd> complete = completeSetWeights(solver, a.takes, a.used);
+  const SetErrorEvaluator evaluator(solver, a.takes, a.used, complete);
+  for (const std::vector<int>& set :
+       {std::vector<int>{0, 2, 5}, std::vector<int>{1, 2, 3, 7, 9, 11}}) {
+    const SetError storage = storageOrderError(solver, a, complete, set);
+    const SetError e = evaluator.evaluate(set);
+    EXPECT_TRUE(test::sameBits(e.squaredSum, storage.squaredSum));
+    EXPECT_TRUE(test::sameBits(e.shapeSquaredSum, storage.shapeSquaredSum));
+    EXPECT_TRUE(e.shapeCount == storage.shapeCount);
+    EXPECT_EQ(e.count, storage.count);
+    EXPECT_EQ(e.notConverged, storage.notConverged);
   }
 }
