@@ -3,7 +3,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace markerlab {
 
 double SetError::mse() const {
@@ -32,13 +31,13 @@ inline void addSquaredDifference(double d, Eigen::Index s, SetError& e) {
 
 }  // namespace
 
-void solveUsedFrames(
-    const WeightSolver& solver, const FrameMatrix& displacementsMm,
-    const std::vector<char>& frameUsed, const std::vector<int>& faceMarkers,
-    Eigen::Index blockFrames,
-    const std::function<void(const std::vector<Eigen::Index>& frames, const RowMajorMatrix& weights)>&
-        use,
-    int* notConverged, const FrameActiveSets* startFrom, FrameActiveSets* endedOn) {
+void solveUsedFrames(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                     const std::vector<char>& frameUsed, const std::vector<int>& faceMarkers,
+                     Eigen::Index blockFrames,
+                     const std::function<void(const std::vector<Eigen::Index>& frames,
+                                              const RowMajorMatrix& weights)>& use,
+                     int* notConverged, const FrameActiveSets* startFrom,
+                     FrameActiveSets* endedOn) {
   SetWeightSolver set(solver, faceMarkers);
   const Eigen::Index frames = displacementsMm.rows();
   const int shapes = solver.shapeCount();
@@ -138,24 +137,40 @@ SetError SetErrorEvaluator::evaluate(const std::vector<int>& faceMarkers,
     for (char u : used) solvedFrames += u != 0;
     // Only the frames solved are copied and solved (solveUsedFrames): the solver skips frames
     // not used, warm start and all, so these are the weights of the whole take's solve with
-    // the frames marked, which is what the error was first computed from. Their differences
-    // are summed in the storage order of the frames x shapes difference, as the sweep's errors
-    // always were: the same terms in the same order, so the MSE keeps every bit.
-    Eigen::MatrixXd w(solvedFrames, shapes);
-    std::vector<Eigen::Index> solved;
-    solved.reserve(static_cast<std::size_t>(solvedFrames));
+    // the frames marked, which is what the error was first computed from.
+    if (solvedFrames * shapes <= exactSumMaxValues_) {
+      // Their differences summed in the storage order of the frames x shapes difference, as
+      // the sweep's errors always were: the same terms in the same order, so the MSE keeps
+      // every bit.
+      Eigen::MatrixXd w(solvedFrames, shapes);
+      std::vector<Eigen::Index> solved;
+      solved.reserve(static_cast<std::size_t>(solvedFrames));
+      solveUsedFrames(
+          solver_, displacementsMm_[t], used, faceMarkers, kSolveBlockFrames,
+          [&](const std::vector<Eigen::Index>& block, const RowMajorMatrix& weights) {
+            for (std::size_t i = 0; i < block.size(); ++i)
+              w.row(static_cast<Eigen::Index>(solved.size() + i)) =
+                  weights.row(static_cast<Eigen::Index>(i));
+            solved.insert(solved.end(), block.begin(), block.end());
+          },
+          &e.notConverged, start, ended);
+      for (Eigen::Index s = 0; s < shapes; ++s)
+        for (Eigen::Index i = 0; i < solvedFrames; ++i)
+          addSquaredDifference(w(i, s) - reference(solved[static_cast<std::size_t>(i)], s), s, e);
+      continue;
+    }
+    // A take too large to hold its weights per evaluating thread: each block's differences
+    // summed as it is solved (kExactSumMaxValues).
     solveUsedFrames(
         solver_, displacementsMm_[t], used, faceMarkers, kSolveBlockFrames,
         [&](const std::vector<Eigen::Index>& block, const RowMajorMatrix& weights) {
-          for (std::size_t i = 0; i < block.size(); ++i)
-            w.row(static_cast<Eigen::Index>(solved.size() + i)) =
-                weights.row(static_cast<Eigen::Index>(i));
-          solved.insert(solved.end(), block.begin(), block.end());
+          const Eigen::Index n = static_cast<Eigen::Index>(block.size());
+          for (Eigen::Index s = 0; s < shapes; ++s)
+            for (Eigen::Index i = 0; i < n; ++i)
+              addSquaredDifference(weights(i, s) - reference(block[static_cast<std::size_t>(i)], s),
+                                   s, e);
         },
         &e.notConverged, start, ended);
-    for (Eigen::Index s = 0; s < shapes; ++s)
-      for (Eigen::Index i = 0; i < solvedFrames; ++i)
-        addSquaredDifference(w(i, s) - reference(solved[static_cast<std::size_t>(i)], s), s, e);
   }
   return e;
 }

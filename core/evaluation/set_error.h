@@ -37,14 +37,13 @@ struct SetError {
 // bit, without its whole-take matrices (at 1M frames and 47 shapes, 0.35 GiB each, and
 // solveTakeWeights makes two). `startFrom` and `endedOn` as in solveTakeWeights (frames of the
 // take x shapes; endedOn's rows of frames not solved 0).
-void solveUsedFrames(
-    const WeightSolver& solver, const FrameMatrix& displacementsMm,
-    const std::vector<char>& frameUsed, const std::vector<int>& faceMarkers,
-    Eigen::Index blockFrames,
-    const std::function<void(const std::vector<Eigen::Index>& frames, const RowMajorMatrix& weights)>&
-        use,
-    int* notConverged = nullptr, const FrameActiveSets* startFrom = nullptr,
-    FrameActiveSets* endedOn = nullptr);
+void solveUsedFrames(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                     const std::vector<char>& frameUsed, const std::vector<int>& faceMarkers,
+                     Eigen::Index blockFrames,
+                     const std::function<void(const std::vector<Eigen::Index>& frames,
+                                              const RowMajorMatrix& weights)>& use,
+                     int* notConverged = nullptr, const FrameActiveSets* startFrom = nullptr,
+                     FrameActiveSets* endedOn = nullptr);
 
 // The blocks the evaluation and takeWeightsInBlocks solve: a multiple of 256, and small beside
 // a take worth blocking (4096 frames of 66 markers: 6.5 MB of displacements).
@@ -72,6 +71,17 @@ class SetErrorEvaluator {
   int faceMarkerCount() const { return faceMarkers_; }
   int shapeCount() const;
 
+  // Up to this many values (a take's solved frames x shapes) a set's weights of a take are
+  // held whole, and their squared differences from the reference summed in the storage order
+  // of the frames x shapes difference (shape by shape, frames in order), as they always were.
+  // Beyond it they are summed as they are solved, block after block of kSolveBlockFrames
+  // solved frames, within a block shape by shape and frames in order: every shape's sum keeps
+  // its order and its bits (so the per-shape RMSE), the total's last bits differ. 2^24 values
+  // are 128 MiB per evaluating thread, a take of about 357 000 frames at 47 shapes; the
+  // largest take of the tests, the demo and the shared data has about 10^5 (2101 x 47).
+  static constexpr long kExactSumMaxValues = 1L << 24;
+  void setExactSumMaxValues(long values) { exactSumMaxValues_ = values; }  // for tests
+
   // `faceMarkers`: ascending indices into the face markers. `frames` (optional) narrows the
   // frames further. The complete set's error is 0 without a solve: its weights are the
   // reference's own solve, the same arithmetic bit for bit.
@@ -90,6 +100,7 @@ class SetErrorEvaluator {
   const std::vector<Eigen::MatrixXd>& completeWeights_;
   int faceMarkers_ = 0;
   bool referenceIsCompleteSet_ = true;
+  long exactSumMaxValues_ = kExactSumMaxValues;
 };
 
 // Every `stride`-th used frame of every take (stride 1: all of them), counted per take from its

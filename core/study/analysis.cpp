@@ -408,8 +408,8 @@ const std::vector<SelectedSet>* ActorAnalysis::selection(const std::string& sele
 namespace {
 
 ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& parameters,
-                                const Progress* progress, double progressStart,
-                                double progressSpan, const TakeStabilised& takeStabilised) {
+                                const Progress* progress, double progressStart, double progressSpan,
+                                const TakeStabilised& takeStabilised) {
   auto report = [&](const std::string& stage, double within) {
     if (!progress) return;
     progress->throwIfCancelled();

@@ -160,8 +160,7 @@ TEST(SetError, WeightsSolvedInBlocksAreTheWholeTakesBitForBit) {
         FrameActiveSets endedWhole, endedBlocked, endedStarted, endedStartedWhole;
         const Eigen::MatrixXd whole = solveTakeWeights(solver, a.takes[t], a.used[t], set,
                                                        &wholeNotConverged, nullptr, &endedWhole);
-        Eigen::MatrixXd blocked =
-            Eigen::MatrixXd::Constant(a.takes[t].rows(), 20, std::nan(""));
+        Eigen::MatrixXd blocked = Eigen::MatrixXd::Constant(a.takes[t].rows(), 20, std::nan(""));
         int blocks = 0;
         solveUsedFrames(
             solver, a.takes[t], a.used[t], set, 256,
@@ -240,5 +239,54 @@ TEST(SetError, TakesSolvedInSeveralBlocksKeepTheStorageOrdersBits) {
     EXPECT_TRUE(e.shapeCount == storage.shapeCount);
     EXPECT_EQ(e.count, storage.count);
     EXPECT_EQ(e.notConverged, storage.notConverged);
+  }
+}
+
+// Beyond kExactSumMaxValues (forced down here) every shape's sum and count keep their bits,
+// and the total is the sum of the same terms in the documented block order, within a few units
+// in the last place of the storage order's; at the limit itself nothing changes.
+TEST(SetError, BeyondTheExactSizeTheErrorIsSummedBlockByBlock) {
+  const Actor a = syntheticActor({9000, 5000});
+  const WeightSolver solver(a.basis, SolverMode::Bounded);
+  const std::vector<Eigen::MatrixXd> complete = completeSetWeights(solver, a.takes, a.used);
+  long largest = 0;  // the first take's solved frames x shapes
+  for (char u : a.used[0]) largest += u != 0;
+  largest *= solver.shapeCount();
+  SetErrorEvaluator atLimit(solver, a.takes, a.used, complete);
+  atLimit.setExactSumMaxValues(largest);
+  SetErrorEvaluator blocked(solver, a.takes, a.used, complete);
+  blocked.setExactSumMaxValues(largest - 1);  // the first take blocked, the second not
+  for (const std::vector<int>& set :
+       {std::vector<int>{0, 2, 5}, std::vector<int>{1, 2, 3, 7, 9, 11}}) {
+    const SetError storage = storageOrderError(solver, a, complete, set);
+    EXPECT_TRUE(test::sameBits(atLimit.evaluate(set).squaredSum, storage.squaredSum));
+
+    const SetError b = blocked.evaluate(set);
+    EXPECT_TRUE(test::sameBits(b.shapeSquaredSum, storage.shapeSquaredSum));
+    EXPECT_TRUE(b.shapeCount == storage.shapeCount);
+    EXPECT_EQ(b.count, storage.count);
+    EXPECT_EQ(b.notConverged, storage.notConverged);
+    EXPECT_NEAR(b.mse(), storage.mse(), 1e-13 * storage.mse());
+    // The documented order: the first take by blocks of kSolveBlockFrames solved frames,
+    // within a block shape by shape, frames in order; then the second as always.
+    double inOrder = 0.0;
+    for (std::size_t t = 0; t < a.takes.size(); ++t) {
+      const Eigen::MatrixXd diff =
+          solveTakeWeights(solver, a.takes[t], a.used[t], set) - complete[t];
+      std::vector<Eigen::Index> solved;
+      for (Eigen::Index f = 0; f < diff.rows(); ++f)
+        if (a.used[t][f]) solved.push_back(f);
+      const std::size_t block = t == 0 ? kSolveBlockFrames : solved.size();
+      for (std::size_t first = 0; first < solved.size(); first += block) {
+        const std::size_t last = std::min(solved.size(), first + block);
+        for (Eigen::Index s = 0; s < diff.cols(); ++s)
+          for (std::size_t i = first; i < last; ++i)
+            if (std::isfinite(diff(solved[i], s)))
+              inOrder += diff(solved[i], s) * diff(solved[i], s);
+      }
+    }
+    EXPECT_TRUE(test::sameBits(b.squaredSum, inOrder));
+    // The orders do differ on these takes, so the blocked sum is the one taken.
+    EXPECT_FALSE(test::sameBits(b.squaredSum, storage.squaredSum));
   }
 }

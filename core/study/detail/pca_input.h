@@ -11,8 +11,8 @@ namespace markerlab::detail {
 struct PcaInput {
   FrameMatrix samples;                      // complete frames, takes in order, frames in order
   std::vector<std::pair<int, int>> origin;  // per row of samples: (take, frame)
-  int framesIncomplete = 0;  // valid frames left out for gaps longer than the fill
-  int samplesFilled = 0;     // gap samples interpolated
+  int framesIncomplete = 0;                 // valid frames left out for gaps longer than the fill
+  int samplesFilled = 0;                    // gap samples interpolated
 };
 
 // Takes over every take's stabilised face block (frames x 3 * face markers, NaN gaps; rows of
