@@ -110,17 +110,24 @@ PreparedTake prepareTake(const Take& take, const Layout& layout, const std::vect
   return p;
 }
 
-// Truth weights re-ordered to the basis shapes and aligned to the take's frames.
-Eigen::MatrixXd alignedTruth(const WeightTable& truth, const std::vector<std::string>& shapes,
-                             int frames, const std::string& take) {
-  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(frames, static_cast<int>(shapes.size()),
-                                                  std::numeric_limits<double>::quiet_NaN());
+// The truth's column of every basis shape; throws InputError for a shape it lacks.
+std::vector<int> truthColumns(const WeightTable& truth, const std::vector<std::string>& shapes,
+                              const std::string& take) {
   std::vector<int> column(shapes.size());
   for (std::size_t s = 0; s < shapes.size(); ++s) {
     column[s] = truth.shapeIndex(shapes[s]);
     if (column[s] < 0)
       throw InputError("truth of take " + take + " has no column for shape '" + shapes[s] + "'");
   }
+  return column;
+}
+
+// Truth weights re-ordered to the basis shapes and aligned to the take's frames.
+Eigen::MatrixXd alignedTruth(const WeightTable& truth, const std::vector<std::string>& shapes,
+                             int frames, const std::string& take) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(frames, static_cast<int>(shapes.size()),
+                                                  std::numeric_limits<double>::quiet_NaN());
+  const std::vector<int> column = truthColumns(truth, shapes, take);
   for (std::size_t r = 0; r < truth.frames.size(); ++r) {
     const int f = truth.frames[r];
     if (f < 0 || f >= frames) continue;
@@ -140,8 +147,9 @@ struct PreparedActor {
 // that, and a caller that owns the actor may release them.
 using TakeStabilised = std::function<void(std::size_t take)>;
 
-// Everything before PCA: stabilise every take, build the basis, solve the complete set's
-// weights. Shared by the analysis and by views of results read back from results.json.
+// Everything before PCA: stabilise every take, build the basis, the displacements from its
+// neutral. Then, after PCA (solveReference), the complete set's weights. Shared by the
+// analysis and by views of results read back from results.json.
 PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parameters,
                             const std::function<void(const std::string&, double)>& report,
                             const TakeStabilised& takeStabilised = {}) {
@@ -154,7 +162,6 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
   const Layout& layout = actor.layout;
   const std::vector<int> head = layout.headMarkers();
   const std::vector<int> face = layout.faceMarkers();
-  const int faceCount = static_cast<int>(face.size());
 
   out.name = actor.name;
   out.faceMarkerLayoutIndex = face;
@@ -177,7 +184,7 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
     if (takeStabilised) takeStabilised(t);
   }
 
-  // The basis and the complete set's weights (the reference the MSE is measured against).
+  // The basis and the displacements from its neutral, which every set's weights are solved from.
   if (!actor.isPlainCapture()) {
     report("building the basis", 0.04);
     PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference, threads);
@@ -189,50 +196,68 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
     }
     out.basisTake = basisTake.summary;
     solver.emplace(out.basis->shapesMm, parameters.solver);
-    std::vector<int> all(faceCount);
-    std::iota(all.begin(), all.end(), 0);
-    // Each take's solve is its own (a SetWeightSolver per call, warm-started frame after frame
-    // within the take), so the takes can be solved in parallel.
-    const std::size_t solvedTakes = takes.size();
-    out.referenceWeights.resize(solvedTakes);
-    out.displacementsMm.resize(solvedTakes);
-    out.frameUsed.resize(solvedTakes);
-    std::vector<int> notConverged(solvedTakes, 0);
-    parallelFor(0, static_cast<int>(solvedTakes), threads, [&](int t) {
+    // A truth without a column for a shape is refused now, before the hours of the analysis.
+    for (std::size_t t = 0; t < takes.size() && t < actor.truth.size(); ++t)
+      if (actor.truth[t])
+        truthColumns(*actor.truth[t], out.basis->shapeNames, takes[t].summary.source);
+    out.displacementsMm.resize(takes.size());
+    out.frameUsed.resize(takes.size());
+    parallelFor(0, static_cast<int>(takes.size()), threads, [&](int t) {
       // A frame without a single valid face marker has no weights to compare: it is left out
       // like a frame that could not be stabilised, not counted as a perfect match.
       std::vector<char>& valid = takes[t].stabilised.frameValid;
       for (int f = 0; f < takes[t].face.rows(); ++f)
         if (valid[f] && !takes[t].face.row(f).array().isFinite().any()) valid[f] = 0;
       out.displacementsMm[t] = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
-      // Block by block into the one matrix (solveTakeWeights' weights, bit for bit, without
-      // its whole-take row-major copy beside them: 0.35 GiB at 1M frames).
-      out.referenceWeights[t] =
-          takeWeightsInBlocks(*solver, out.displacementsMm[t], valid, all, &notConverged[t]);
       out.frameUsed[t] = valid;
     });
-    for (int n : notConverged) out.solverNotConverged += n;
-    // Ground truth, where the study has it (test data): how well the complete set does.
-    double squared = 0.0;
-    long count = 0;
-    for (std::size_t t = 0; t < takes.size(); ++t) {
-      if (t >= actor.truth.size() || !actor.truth[t]) continue;
-      const Eigen::MatrixXd truth = alignedTruth(*actor.truth[t], out.basis->shapeNames,
-                                                 takes[t].summary.frames, takes[t].summary.source);
-      const Eigen::MatrixXd diff = out.referenceWeights[t] - truth;
-      double takeSquared = 0.0;
-      long takeCount = 0;
-      for (Eigen::Index i = 0; i < diff.size(); ++i)
-        if (std::isfinite(diff.data()[i]))
-          takeSquared += diff.data()[i] * diff.data()[i], ++takeCount;
-      if (takeCount) takes[t].summary.truthRmse = std::sqrt(takeSquared / takeCount);
-      squared += takeSquared;
-      count += takeCount;
-    }
-    if (count) out.truthRmse = std::sqrt(squared / count);
   }
 
   return prepared;
+}
+
+// The complete set's weights, the reference the MSE is measured against (actors with scans),
+// and how they compare with the truth where the study has it. Apart from the preparation so
+// that the analysis can run it after PCA, when the PCA samples are gone: at 1M frames the
+// samples, the displacements and these weights are 3.3 GiB together.
+void solveReference(PreparedActor& prepared, const Actor& actor, int threads) {
+  if (!prepared.solver) return;
+  ActorAnalysis& out = prepared.out;
+  const std::vector<PreparedTake>& takes = prepared.takes;
+  std::vector<int> all(out.faceMarkerNames.size());
+  std::iota(all.begin(), all.end(), 0);
+  // Each take's solve is its own (a SetWeightSolver per call, warm-started frame after frame
+  // within the take), so the takes can be solved in parallel.
+  const std::size_t solvedTakes = takes.size();
+  out.referenceWeights.resize(solvedTakes);
+  std::vector<int> notConverged(solvedTakes, 0);
+  parallelFor(0, static_cast<int>(solvedTakes), threads, [&](int t) {
+    // Block by block into the one matrix (solveTakeWeights' weights, bit for bit, without its
+    // whole-take row-major copy beside them: 0.35 GiB at 1M frames).
+    out.referenceWeights[t] = takeWeightsInBlocks(*prepared.solver, out.displacementsMm[t],
+                                                  out.frameUsed[t], all, &notConverged[t]);
+  });
+  for (int n : notConverged) out.solverNotConverged += n;
+  // Ground truth, where the study has it (test data): how well the complete set does, summed
+  // in the storage order of the difference.
+  double squared = 0.0;
+  long count = 0;
+  for (std::size_t t = 0; t < takes.size(); ++t) {
+    if (t >= actor.truth.size() || !actor.truth[t]) continue;
+    const Eigen::MatrixXd truth = alignedTruth(*actor.truth[t], out.basis->shapeNames,
+                                               takes[t].summary.frames, takes[t].summary.source);
+    const Eigen::MatrixXd& weights = out.referenceWeights[t];
+    double takeSquared = 0.0;
+    long takeCount = 0;
+    for (Eigen::Index i = 0; i < truth.size(); ++i) {
+      const double d = weights.data()[i] - truth.data()[i];
+      if (std::isfinite(d)) takeSquared += d * d, ++takeCount;
+    }
+    if (takeCount) prepared.takes[t].summary.truthRmse = std::sqrt(takeSquared / takeCount);
+    squared += takeSquared;
+    count += takeCount;
+  }
+  if (count) out.truthRmse = std::sqrt(squared / count);
 }
 
 }  // namespace
@@ -244,6 +269,7 @@ ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& paramet
     progress->throwIfCancelled();
     progress->report("actor " + actor.name + ": " + stage, 0.0);
   });
+  solveReference(prepared, actor, parameters.pfa.threads);
   for (const auto& t : prepared.takes) prepared.out.takes.push_back(t.summary);
   return std::move(prepared.out);
 }
@@ -445,6 +471,9 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
   // The samples are read again only by the folds' PCA and by a plain capture's reconstruction
   // error; otherwise they go now, before the evaluation (1.5 GiB at 1M frames).
   if (weights && parameters.folds < 2) input = PcaInput();
+  const auto referenceStarted = Clock::now();
+  solveReference(prepared, actor, parameters.pfa.threads);
+  out.timings.preparation += seconds(referenceStarted);
   out.timings.kMeansRuns = static_cast<long long>(sweep.steps.size()) * parameters.pfa.restarts;
   out.sweepComplete = sweep.complete;
   for (const PfaStep& step : sweep.steps) {
