@@ -126,15 +126,18 @@ void expectSameAnalysis(const ActorAnalysis& a, const ActorAnalysis& b) {
   EXPECT_EQ(a.frameUsed, b.frameUsed);
 }
 
-// PFA, greedy, the random band and 2 folds, small, so that every stage runs in a second.
+// PFA, greedy (forward steps only), the random band and 2 folds, small, so that every stage
+// runs in well under a second.
 AnalysisParameters everyStage() {
   AnalysisParameters p;
   p.pfa.restarts = 5;
-  p.pfa.kMax = 6;
+  p.pfa.kMax = 4;
   p.greedy = true;
+  p.greedyOptions.exchange = false;
+  p.greedyOptions.forwardUnits = 3;
   p.randomDraws = 5;
   p.folds = 2;
-  p.screenFrames = 40;
+  p.screenFrames = 20;
   p.randomFrames = 20;
   return p;
 }
@@ -147,7 +150,7 @@ TEST(ActorHandedOver, GivesTheSameAnalysisAndLeavesTakesWithoutFrames) {
   // alone (the samples released before the evaluation).
   AnalysisParameters posterOnly;
   posterOnly.pfa.restarts = 5;
-  posterOnly.pfa.kMax = 6;
+  posterOnly.pfa.kMax = 4;
   for (const AnalysisParameters& p : {everyStage(), posterOnly}) {
     const Actor& kept = demo.actors.front();
     const ActorAnalysis fromKept = analyzeActor(kept, p);
@@ -156,6 +159,12 @@ TEST(ActorHandedOver, GivesTheSameAnalysisAndLeavesTakesWithoutFrames) {
     expectSameAnalysis(fromKept, fromHanded);
     ASSERT_GT(fromKept.takes.front().frames, 100);  // the summary counts the take's frames
     ASSERT_FALSE(fromKept.sweep.empty());
+    if (p.greedy) {  // every stage ran and was compared
+      ASSERT_NE(fromKept.selection("greedy"), nullptr);
+      EXPECT_FALSE(fromKept.selection("greedy")->empty());
+      EXPECT_FALSE(fromKept.randomBand.empty());
+      EXPECT_TRUE(fromKept.selection("pfa")->front().errorHeldout.has_value());
+    }
     for (const Take& t : handed.takes) {
       EXPECT_EQ(t.frameCount(), 0);
       EXPECT_EQ(t.positionsMm.cols(), 3 * t.markerCount());
@@ -187,13 +196,9 @@ TEST(ActorHandedOver, PlainCaptureKeepsItsReconstructionErrors) {
 TEST(ActorHandedOver, StudyHandedOverGivesEveryActorsAnalysis) {
   Study demo = makeDemoStudy();
   demo.actors.resize(2);
-  AnalysisParameters p;
-  p.pfa.restarts = 5;
-  p.pfa.kMax = 4;
-  p.greedy = true;
-  p.greedyOptions.exchange = false;
-  p.greedyOptions.forwardUnits = 3;
-  p.screenFrames = 20;
+  AnalysisParameters p = everyStage();
+  p.randomDraws = 0;
+  p.folds = 1;
   p.consensus = true;  // reads the actors' layouts after their takes are gone
   const StudyAnalysis fromKept = analyzeStudy(demo, p);
   const StudyAnalysis fromHanded = analyzeStudy(Study(demo), p);
