@@ -3,6 +3,7 @@
 // complete set's weights, over chosen frames. What every selector and every score of a layout
 // is measured by, so that all of them stand on one curve.
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "core/animation/weight_solver.h"
@@ -27,6 +28,34 @@ struct SetError {
   std::vector<double> shapeRmse() const;  // per shape, NaN where a shape has no entry
 };
 
+// The weights of the frames `frameUsed` marks in one take, solved with one set of face
+// markers a block of `blockFrames` such frames at a time: the block's rows are copied out, so
+// the solver sees only frames it solves, and `use` gets each block's weights (rows: the frames
+// in `frames`, ascending). One SetWeightSolver runs through every block, its warm start going
+// on from block to block, and with blockFrames a multiple of 256 its lanes of 16 frames hold
+// the frames one call on the whole take gives them: the weights are solveTakeWeights', bit for
+// bit, without its whole-take matrices (at 1M frames and 47 shapes, 0.35 GiB each, and
+// solveTakeWeights makes two). `startFrom` and `endedOn` as in solveTakeWeights (frames of the
+// take x shapes; endedOn's rows of frames not solved 0).
+void solveUsedFrames(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                     const std::vector<char>& frameUsed, const std::vector<int>& faceMarkers,
+                     Eigen::Index blockFrames,
+                     const std::function<void(const std::vector<Eigen::Index>& frames,
+                                              const RowMajorMatrix& weights)>& use,
+                     int* notConverged = nullptr, const FrameActiveSets* startFrom = nullptr,
+                     FrameActiveSets* endedOn = nullptr);
+
+// The blocks the evaluation and takeWeightsInBlocks solve: a multiple of 256, and small beside
+// a take worth blocking (4096 frames of 66 markers: 6.5 MB of displacements).
+inline constexpr Eigen::Index kSolveBlockFrames = 4096;
+
+// solveTakeWeights' matrix (frames x shapes, NaN rows for frames not used), bit for bit,
+// filled block by block by solveUsedFrames.
+Eigen::MatrixXd takeWeightsInBlocks(const WeightSolver& solver, const FrameMatrix& displacementsMm,
+                                    const std::vector<char>& frameUsed,
+                                    const std::vector<int>& faceMarkers,
+                                    int* notConverged = nullptr);
+
 class SetErrorEvaluator {
  public:
   // Borrows everything: the solver of the actor's basis, per take the stabilised face-marker
@@ -41,6 +70,17 @@ class SetErrorEvaluator {
 
   int faceMarkerCount() const { return faceMarkers_; }
   int shapeCount() const;
+
+  // Up to this many values (a take's solved frames x shapes) a set's weights of a take are
+  // held whole, and their squared differences from the reference summed in the storage order
+  // of the frames x shapes difference (shape by shape, frames in order), as they always were.
+  // Beyond it they are summed as they are solved, block after block of kSolveBlockFrames
+  // solved frames, within a block shape by shape and frames in order: every shape's sum keeps
+  // its order and its bits (so the per-shape RMSE), the total's last bits differ. 2^24 values
+  // are 128 MiB per evaluating thread, a take of about 357 000 frames at 47 shapes; the
+  // largest take of the tests, the demo and the shared data has about 10^5 (2101 x 47).
+  static constexpr long kExactSumMaxValues = 1L << 24;
+  void setExactSumMaxValues(long values) { exactSumMaxValues_ = values; }  // for tests
 
   // `faceMarkers`: ascending indices into the face markers. `frames` (optional) narrows the
   // frames further. The complete set's error is 0 without a solve: its weights are the
@@ -60,6 +100,7 @@ class SetErrorEvaluator {
   const std::vector<Eigen::MatrixXd>& completeWeights_;
   int faceMarkers_ = 0;
   bool referenceIsCompleteSet_ = true;
+  long exactSumMaxValues_ = kExactSumMaxValues;
 };
 
 // Every `stride`-th used frame of every take (stride 1: all of them), counted per take from its

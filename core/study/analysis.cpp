@@ -12,6 +12,7 @@
 #include "core/evaluation/set_error.h"
 #include "core/evaluation/unconstrained_screen.h"
 #include "core/study/consensus.h"
+#include "core/study/detail/pca_input.h"
 #include "core/study/detail/selector_runs.h"
 #include "core/study/layout_score.h"
 #include "core/util/parallel.h"
@@ -109,17 +110,24 @@ PreparedTake prepareTake(const Take& take, const Layout& layout, const std::vect
   return p;
 }
 
-// Truth weights re-ordered to the basis shapes and aligned to the take's frames.
-Eigen::MatrixXd alignedTruth(const WeightTable& truth, const std::vector<std::string>& shapes,
-                             int frames, const std::string& take) {
-  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(frames, static_cast<int>(shapes.size()),
-                                                  std::numeric_limits<double>::quiet_NaN());
+// The truth's column of every basis shape; throws InputError for a shape it lacks.
+std::vector<int> truthColumns(const WeightTable& truth, const std::vector<std::string>& shapes,
+                              const std::string& take) {
   std::vector<int> column(shapes.size());
   for (std::size_t s = 0; s < shapes.size(); ++s) {
     column[s] = truth.shapeIndex(shapes[s]);
     if (column[s] < 0)
       throw InputError("truth of take " + take + " has no column for shape '" + shapes[s] + "'");
   }
+  return column;
+}
+
+// Truth weights re-ordered to the basis shapes and aligned to the take's frames.
+Eigen::MatrixXd alignedTruth(const WeightTable& truth, const std::vector<std::string>& shapes,
+                             int frames, const std::string& take) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(frames, static_cast<int>(shapes.size()),
+                                                  std::numeric_limits<double>::quiet_NaN());
+  const std::vector<int> column = truthColumns(truth, shapes, take);
   for (std::size_t r = 0; r < truth.frames.size(); ++r) {
     const int f = truth.frames[r];
     if (f < 0 || f >= frames) continue;
@@ -135,10 +143,16 @@ struct PreparedActor {
   std::optional<WeightSolver> solver;  // of actors with scans
 };
 
-// Everything before PCA: stabilise every take, build the basis, solve the complete set's
-// weights. Shared by the analysis and by views of results read back from results.json.
+// Called with a take's index once it is stabilised: nothing reads its marker positions after
+// that, and a caller that owns the actor may release them.
+using TakeStabilised = std::function<void(std::size_t take)>;
+
+// Everything before PCA: stabilise every take, build the basis, the displacements from its
+// neutral. Then, after PCA (solveReference), the complete set's weights. Shared by the
+// analysis and by views of results read back from results.json.
 PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parameters,
-                            const std::function<void(const std::string&, double)>& report) {
+                            const std::function<void(const std::string&, double)>& report,
+                            const TakeStabilised& takeStabilised = {}) {
   validateActor(actor);
   PreparedActor prepared;
   ActorAnalysis& out = prepared.out;
@@ -148,7 +162,6 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
   const Layout& layout = actor.layout;
   const std::vector<int> head = layout.headMarkers();
   const std::vector<int> face = layout.faceMarkers();
-  const int faceCount = static_cast<int>(face.size());
 
   out.name = actor.name;
   out.faceMarkerLayoutIndex = face;
@@ -166,10 +179,12 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
       (actor.isPlainCapture() ? "take " : "basis take ") + referenceTake.source);
 
   // Frames are stabilised in parallel within each take (the takes one after the other).
-  for (const Take& take : actor.takes)
-    takes.push_back(prepareTake(take, layout, head, face, reference, threads));
+  for (std::size_t t = 0; t < actor.takes.size(); ++t) {
+    takes.push_back(prepareTake(actor.takes[t], layout, head, face, reference, threads));
+    if (takeStabilised) takeStabilised(t);
+  }
 
-  // The basis and the complete set's weights (the reference the MSE is measured against).
+  // The basis and the displacements from its neutral, which every set's weights are solved from.
   if (!actor.isPlainCapture()) {
     report("building the basis", 0.04);
     PreparedTake basisTake = prepareTake(*actor.basisTake, layout, head, face, reference, threads);
@@ -181,48 +196,68 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
     }
     out.basisTake = basisTake.summary;
     solver.emplace(out.basis->shapesMm, parameters.solver);
-    std::vector<int> all(faceCount);
-    std::iota(all.begin(), all.end(), 0);
-    // Each take's solve is its own (a SetWeightSolver per call, warm-started frame after frame
-    // within the take), so the takes can be solved in parallel.
-    const std::size_t solvedTakes = takes.size();
-    out.referenceWeights.resize(solvedTakes);
-    out.displacementsMm.resize(solvedTakes);
-    out.frameUsed.resize(solvedTakes);
-    std::vector<int> notConverged(solvedTakes, 0);
-    parallelFor(0, static_cast<int>(solvedTakes), threads, [&](int t) {
+    // A truth without a column for a shape is refused now, before the hours of the analysis.
+    for (std::size_t t = 0; t < takes.size() && t < actor.truth.size(); ++t)
+      if (actor.truth[t])
+        truthColumns(*actor.truth[t], out.basis->shapeNames, takes[t].summary.source);
+    out.displacementsMm.resize(takes.size());
+    out.frameUsed.resize(takes.size());
+    parallelFor(0, static_cast<int>(takes.size()), threads, [&](int t) {
       // A frame without a single valid face marker has no weights to compare: it is left out
       // like a frame that could not be stabilised, not counted as a perfect match.
       std::vector<char>& valid = takes[t].stabilised.frameValid;
       for (int f = 0; f < takes[t].face.rows(); ++f)
         if (valid[f] && !takes[t].face.row(f).array().isFinite().any()) valid[f] = 0;
       out.displacementsMm[t] = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
-      out.referenceWeights[t] =
-          solveTakeWeights(*solver, out.displacementsMm[t], valid, all, &notConverged[t]);
       out.frameUsed[t] = valid;
     });
-    for (int n : notConverged) out.solverNotConverged += n;
-    // Ground truth, where the study has it (test data): how well the complete set does.
-    double squared = 0.0;
-    long count = 0;
-    for (std::size_t t = 0; t < takes.size(); ++t) {
-      if (t >= actor.truth.size() || !actor.truth[t]) continue;
-      const Eigen::MatrixXd truth = alignedTruth(*actor.truth[t], out.basis->shapeNames,
-                                                 takes[t].summary.frames, takes[t].summary.source);
-      const Eigen::MatrixXd diff = out.referenceWeights[t] - truth;
-      double takeSquared = 0.0;
-      long takeCount = 0;
-      for (Eigen::Index i = 0; i < diff.size(); ++i)
-        if (std::isfinite(diff.data()[i]))
-          takeSquared += diff.data()[i] * diff.data()[i], ++takeCount;
-      if (takeCount) takes[t].summary.truthRmse = std::sqrt(takeSquared / takeCount);
-      squared += takeSquared;
-      count += takeCount;
-    }
-    if (count) out.truthRmse = std::sqrt(squared / count);
   }
 
   return prepared;
+}
+
+// The complete set's weights, the reference the MSE is measured against (actors with scans),
+// and how they compare with the truth where the study has it. Apart from the preparation so
+// that the analysis can run it after PCA, when the PCA samples are gone: at 1M frames the
+// samples, the displacements and these weights are 3.3 GiB together.
+void solveReference(PreparedActor& prepared, const Actor& actor, int threads) {
+  if (!prepared.solver) return;
+  ActorAnalysis& out = prepared.out;
+  const std::vector<PreparedTake>& takes = prepared.takes;
+  std::vector<int> all(out.faceMarkerNames.size());
+  std::iota(all.begin(), all.end(), 0);
+  // Each take's solve is its own (a SetWeightSolver per call, warm-started frame after frame
+  // within the take), so the takes can be solved in parallel.
+  const std::size_t solvedTakes = takes.size();
+  out.referenceWeights.resize(solvedTakes);
+  std::vector<int> notConverged(solvedTakes, 0);
+  parallelFor(0, static_cast<int>(solvedTakes), threads, [&](int t) {
+    // Block by block into the one matrix (solveTakeWeights' weights, bit for bit, without its
+    // whole-take row-major copy beside them: 0.35 GiB at 1M frames).
+    out.referenceWeights[t] = takeWeightsInBlocks(*prepared.solver, out.displacementsMm[t],
+                                                  out.frameUsed[t], all, &notConverged[t]);
+  });
+  for (int n : notConverged) out.solverNotConverged += n;
+  // Ground truth, where the study has it (test data): how well the complete set does, summed
+  // in the storage order of the difference.
+  double squared = 0.0;
+  long count = 0;
+  for (std::size_t t = 0; t < takes.size(); ++t) {
+    if (t >= actor.truth.size() || !actor.truth[t]) continue;
+    const Eigen::MatrixXd truth = alignedTruth(*actor.truth[t], out.basis->shapeNames,
+                                               takes[t].summary.frames, takes[t].summary.source);
+    const Eigen::MatrixXd& weights = out.referenceWeights[t];
+    double takeSquared = 0.0;
+    long takeCount = 0;
+    for (Eigen::Index i = 0; i < truth.size(); ++i) {
+      const double d = weights.data()[i] - truth.data()[i];
+      if (std::isfinite(d)) takeSquared += d * d, ++takeCount;
+    }
+    if (takeCount) prepared.takes[t].summary.truthRmse = std::sqrt(takeSquared / takeCount);
+    squared += takeSquared;
+    count += takeCount;
+  }
+  if (count) out.truthRmse = std::sqrt(squared / count);
 }
 
 }  // namespace
@@ -234,47 +269,27 @@ ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& paramet
     progress->throwIfCancelled();
     progress->report("actor " + actor.name + ": " + stage, 0.0);
   });
+  solveReference(prepared, actor, parameters.pfa.threads);
   for (const auto& t : prepared.takes) prepared.out.takes.push_back(t.summary);
   return std::move(prepared.out);
 }
 
 namespace {
 
-// The PCA input: the stabilised face markers with short gaps filled, complete frames only, and
-// where each row came from (take, frame), so that a fold can take its training rows.
-struct PcaInput {
-  FrameMatrix samples;
-  std::vector<std::pair<int, int>> origin;
-};
+using detail::PcaInput;
 
+// The PCA input from the stabilised face blocks, which are not needed after it (the weights
+// were solved from the displacements): they are moved in, filled and compacted in place.
 PcaInput pcaInput(std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnalysis& out) {
-  std::vector<FrameMatrix> filled;
-  long complete = 0;
-  for (auto& t : takes) {
-    // The stabilised face block is not needed after this (the weights were solved from the
-    // displacements): the gaps are filled in it rather than in a copy, which at 100k frames
-    // is 160 MB per take.
-    FrameMatrix f = std::move(t.face);
-    out.samplesFilled += fillShortGaps(f, maxGapFrames);
-    for (int r = 0; r < f.rows(); ++r) {
-      if (!t.stabilised.frameValid[r]) continue;
-      if (f.row(r).allFinite())
-        ++complete;
-      else
-        ++out.framesIncomplete;
-    }
-    filled.push_back(std::move(f));
+  std::vector<FrameMatrix> faces;
+  std::vector<std::vector<char>> frameValid;
+  for (PreparedTake& t : takes) {
+    faces.push_back(std::move(t.face));
+    frameValid.push_back(t.stabilised.frameValid);
   }
-  PcaInput input;
-  input.samples.resize(complete, filled.empty() ? 0 : filled.front().cols());
-  input.origin.reserve(complete);
-  long row = 0;
-  for (std::size_t t = 0; t < takes.size(); ++t)
-    for (int r = 0; r < filled[t].rows(); ++r)
-      if (takes[t].stabilised.frameValid[r] && filled[t].row(r).allFinite()) {
-        input.samples.row(row++) = filled[t].row(r);
-        input.origin.emplace_back(static_cast<int>(t), r);
-      }
+  PcaInput input = detail::pcaInputOf(std::move(faces), frameValid, maxGapFrames);
+  out.samplesFilled += input.samplesFilled;
+  out.framesIncomplete += input.framesIncomplete;
   return input;
 }
 
@@ -416,8 +431,11 @@ const std::vector<SelectedSet>* ActorAnalysis::selection(const std::string& sele
   return nullptr;
 }
 
-ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
-                           const Progress* progress, double progressStart, double progressSpan) {
+namespace {
+
+ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& parameters,
+                                const Progress* progress, double progressStart, double progressSpan,
+                                const TakeStabilised& takeStabilised) {
   auto report = [&](const std::string& stage, double within) {
     if (!progress) return;
     progress->throwIfCancelled();
@@ -428,7 +446,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     return std::chrono::duration<double>(Clock::now() - since).count();
   };
   const auto started = Clock::now();
-  PreparedActor prepared = prepareStages(actor, parameters, report);
+  PreparedActor prepared = prepareStages(actor, parameters, report, takeStabilised);
   ActorAnalysis& out = prepared.out;
   std::vector<PreparedTake>& takes = prepared.takes;
   const std::optional<WeightSolver>& solver = prepared.solver;
@@ -437,7 +455,7 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   const bool weights = out.metric == ErrorMetric::WeightMse;
 
   report("PCA", 0.08);
-  const PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
+  PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
   out.framesUsed = static_cast<int>(input.samples.rows());
   const detail::SelectionUnits units = detail::selectionUnits(layout);
   const FeatureGroups featureGroups = featureGroupsOfMarkers(units.markers, faceCount);
@@ -450,6 +468,12 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   out.q = pca.q;
   out.explainedVariance = pca.explainedVariance;
   out.timings.pfa = seconds(pfaStarted);
+  // The samples are read again only by the folds' PCA and by a plain capture's reconstruction
+  // error; otherwise they go now, before the evaluation (1.5 GiB at 1M frames).
+  if (weights && parameters.folds < 2) input = PcaInput();
+  const auto referenceStarted = Clock::now();
+  solveReference(prepared, actor, parameters.pfa.threads);
+  out.timings.preparation += seconds(referenceStarted);
   out.timings.kMeansRuns = static_cast<long long>(sweep.steps.size()) * parameters.pfa.restarts;
   out.sweepComplete = sweep.complete;
   for (const PfaStep& step : sweep.steps) {
@@ -478,7 +502,11 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
   std::vector<Eigen::MatrixXd> screenReference;
   if (weights && parameters.greedy && parameters.solver != SolverMode::Unconstrained) {
     screenSolver.emplace(out.basis->shapesMm, SolverMode::Unconstrained);
-    screenReference = completeSetWeights(*screenSolver, out.displacementsMm, out.frameUsed);
+    std::vector<int> all(faceCount);
+    std::iota(all.begin(), all.end(), 0);
+    for (std::size_t t = 0; t < out.displacementsMm.size(); ++t)
+      screenReference.push_back(
+          takeWeightsInBlocks(*screenSolver, out.displacementsMm[t], out.frameUsed[t], all));
   }
   detail::SetJudge judge;
   if (weights) judge.shapes = evaluator->shapeCount();
@@ -582,25 +610,62 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
     }
   for (const auto& t : takes) out.takes.push_back(t.summary);
   report("done", 1.0);
-  return out;
+  // Moved: `out` is a reference into `prepared`, and a copy would hold the displacements and
+  // the weights twice (1.8 GiB at 1M frames).
+  return std::move(prepared.out);
 }
 
-StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
-                           const Progress* progress) {
+}  // namespace
+
+ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
+                           const Progress* progress, double progressStart, double progressSpan) {
+  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan, {});
+}
+
+ActorAnalysis analyzeActor(Actor&& actor, const AnalysisParameters& parameters,
+                           const Progress* progress, double progressStart, double progressSpan) {
+  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan,
+                           [&actor](std::size_t t) {
+                             FrameMatrix& positions = actor.takes[t].positionsMm;
+                             positions.resize(0, positions.cols());
+                           });
+}
+
+namespace {
+
+// Every actor by `analyse`, then the consensus, which reads only the actors' layouts.
+template <typename AnalyseActor>
+StudyAnalysis analyzeStudyBy(const Study& study, const AnalysisParameters& parameters,
+                             const Progress* progress, const AnalyseActor& analyse) {
   StudyAnalysis out;
   out.parameters = parameters;
   const double span = study.actors.empty() ? 1.0 : 1.0 / study.actors.size();
   // With --consensus the actors take the first 70 % of the bar, the common search the rest.
   const double actorsShare = parameters.consensus ? 0.7 : 1.0;
   for (std::size_t a = 0; a < study.actors.size(); ++a)
-    out.actors.push_back(analyzeActor(study.actors[a], parameters, progress,
-                                      actorsShare * a * span, actorsShare * span));
+    out.actors.push_back(analyse(a, actorsShare * a * span, actorsShare * span));
   if (parameters.consensus) {
     std::optional<Progress> part;
     if (progress) part.emplace(progress, actorsShare, 1.0 - actorsShare, "every actor: ");
     addConsensus(study, out, parameters, part ? &*part : nullptr);
   }
   return out;
+}
+
+}  // namespace
+
+StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  return analyzeStudyBy(study, parameters, progress, [&](std::size_t a, double start, double span) {
+    return analyzeActor(study.actors[a], parameters, progress, start, span);
+  });
+}
+
+StudyAnalysis analyzeStudy(Study&& study, const AnalysisParameters& parameters,
+                           const Progress* progress) {
+  return analyzeStudyBy(study, parameters, progress, [&](std::size_t a, double start, double span) {
+    return analyzeActor(std::move(study.actors[a]), parameters, progress, start, span);
+  });
 }
 
 }  // namespace markerlab
