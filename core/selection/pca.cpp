@@ -58,28 +58,60 @@ PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
                         variance);
 }
 
-PcaResult principalComponents(
-    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
-    double variance, Eigen::Index blockFrames) {
-  checkPcaInput(samples.rows(), variance);
-  const Eigen::Index frames = samples.rows(), features = samples.cols();
-  const Eigen::Index block = blockFrames > 0 ? blockFrames : pcaBlockFrames(features);
-  if (frames <= block) return principalComponents(Eigen::MatrixXd(samples), variance);
-  // Each block copied column-major, as the one-block case is, for the sums and the product.
+namespace {
+
+// PCA of `frames` frames that `fill(r, n, part)` copies, n at a time from frame r, into a
+// column-major block: up to `block` frames the one copy principalComponents takes, beyond it
+// the covariance summed over blocks.
+PcaResult principalComponentsOfBlocks(
+    Eigen::Index frames, Eigen::Index features, double variance, Eigen::Index block,
+    const std::function<void(Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part)>& fill) {
+  checkPcaInput(frames, variance);
   Eigen::MatrixXd part;
+  if (frames <= block) {
+    fill(0, frames, part);
+    return principalComponents(part, variance);
+  }
   Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(features);
   for (Eigen::Index r = 0; r < frames; r += block) {
-    part = samples.middleRows(r, std::min(block, frames - r));
+    fill(r, std::min(block, frames - r), part);
     sum += part.colwise().sum();
   }
   const Eigen::RowVectorXd mean = sum / static_cast<double>(frames);
   Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(features, features);
   for (Eigen::Index r = 0; r < frames; r += block) {
-    part = samples.middleRows(r, std::min(block, frames - r));
+    fill(r, std::min(block, frames - r), part);
     part.rowwise() -= mean;
     covariance.noalias() += part.transpose() * part;
   }
   return fromCovariance(covariance / static_cast<double>(frames - 1), variance);
+}
+
+}  // namespace
+
+PcaResult principalComponents(
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
+    double variance, Eigen::Index blockFrames) {
+  const Eigen::Index features = samples.cols();
+  return principalComponentsOfBlocks(samples.rows(), features, variance,
+                                     blockFrames > 0 ? blockFrames : pcaBlockFrames(features),
+                                     [&](Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part) {
+                                       part = samples.middleRows(r, n);
+                                     });
+}
+
+PcaResult principalComponentsOfRows(
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
+    const std::vector<Eigen::Index>& rows, double variance, Eigen::Index blockFrames) {
+  const Eigen::Index features = samples.cols();
+  return principalComponentsOfBlocks(static_cast<Eigen::Index>(rows.size()), features, variance,
+                                     blockFrames > 0 ? blockFrames : pcaBlockFrames(features),
+                                     [&](Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part) {
+                                       part.resize(n, features);
+                                       for (Eigen::Index i = 0; i < n; ++i)
+                                         part.row(i) =
+                                             samples.row(rows[static_cast<std::size_t>(r + i)]);
+                                     });
 }
 
 namespace {

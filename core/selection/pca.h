@@ -2,6 +2,8 @@
 // Principal Component Analysis of the marker features: the first step of PFA (Cohen et al.
 // 2002; Lu et al. 2007). Each face marker gives three features (x, y, z displacement).
 #include <Eigen/Core>
+#include <functional>
+#include <vector>
 
 namespace markerlab {
 
@@ -24,6 +26,12 @@ PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance);
 PcaResult principalComponents(
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
     double variance, Eigen::Index blockFrames = 0);
+
+// The same from the rows `rows` (ascending) of frames held row by row, as if those rows had
+// been copied out first (a fold's training frames), without the copy: the same numbers.
+PcaResult principalComponentsOfRows(
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
+    const std::vector<Eigen::Index>& rows, double variance, Eigen::Index blockFrames = 0);
 
 // Frames per block of the covariance: 2^23 values (64 MiB), at least 4096 frames.
 Eigen::Index pcaBlockFrames(Eigen::Index features);

@@ -294,13 +294,17 @@ PcaInput pcaInput(std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnaly
 }
 
 // PCA, then the PFA sweep over k.
+// `rows` (when given): only those rows of the samples (a fold's training frames).
 PfaSweep pfaSweepOf(const FrameMatrix& samples, const FeatureGroups& groups,
                     const AnalysisParameters& parameters, const std::string& actor,
-                    const Progress* progress, double start, double span, PcaResult* pcaOut) {
-  if (samples.rows() < 2)
-    throw InputError("actor '" + actor + "': only " + std::to_string(samples.rows()) +
+                    const Progress* progress, double start, double span, PcaResult* pcaOut,
+                    const std::vector<Eigen::Index>* rows = nullptr) {
+  const Eigen::Index frames = rows ? static_cast<Eigen::Index>(rows->size()) : samples.rows();
+  if (frames < 2)
+    throw InputError("actor '" + actor + "': only " + std::to_string(frames) +
                      " frames are complete after gap filling; PCA needs at least 2");
-  PcaResult pca = principalComponents(samples, parameters.variance);
+  PcaResult pca = rows ? principalComponentsOfRows(samples, *rows, parameters.variance)
+                       : principalComponents(samples, parameters.variance);
   // Its steps named after the actor, as every other stage of the actor is.
   std::optional<Progress> part;
   if (progress) part.emplace(progress, start, span, "actor " + actor + ": ");
@@ -360,15 +364,13 @@ void heldOutErrors(ActorAnalysis& out, const PcaInput& input, const FeatureGroup
     const double within = static_cast<double>(fold) / folds;
     if (pfa) {
       report("fold " + std::to_string(fold + 1) + ": PFA on its training frames", within);
-      long rows = 0;
-      for (const auto& [t, f] : input.origin) rows += training[t][f] != 0;
-      FrameMatrix samples(rows, input.samples.cols());
-      rows = 0;
+      // The training rows of the samples, read in place (a copy would be half the take).
+      std::vector<Eigen::Index> rows;
       for (std::size_t r = 0; r < input.origin.size(); ++r)
         if (training[input.origin[r].first][input.origin[r].second])
-          samples.row(rows++) = input.samples.row(static_cast<Eigen::Index>(r));
-      const PfaSweep sweep =
-          pfaSweepOf(samples, groups, parameters, out.name, nullptr, 0.0, 1.0, nullptr);
+          rows.push_back(static_cast<Eigen::Index>(r));
+      const PfaSweep sweep = pfaSweepOf(input.samples, groups, parameters, out.name, nullptr, 0.0,
+                                        1.0, nullptr, &rows);
       // The fold's set at each k of the whole-data curve; past its sweep's end the complete set.
       std::vector<std::vector<int>> sets;
       for (const SelectedSet& s : *pfa) {

@@ -85,6 +85,34 @@ TEST(Pca, CovarianceSummedInBlocksOfFramesFindsTheSameComponents) {
   EXPECT_TRUE(oneBlock.eigenvalues == whole.eigenvalues);
 }
 
+TEST(Pca, RowsReadInPlaceGiveWhatTheirCopyGives) {
+  // A fold's training rows (every frame outside one run of them) read in place: the numbers of
+  // the same rows copied out, bit for bit, in one block and in blocks of 700; and the
+  // spectrum of the independent features (variances 16, 4, 0.25), which these rows still have.
+  Random random(11);
+  const int frames = 6000;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> samples(frames, 3);
+  for (int f = 0; f < frames; ++f)
+    samples.row(f) << 4 * random.normal() + 1, 2 * random.normal(), 0.5 * random.normal() - 3;
+  std::vector<Eigen::Index> rows;
+  for (int f = 0; f < frames; ++f)
+    if (f < 2000 || f >= 4000) rows.push_back(f);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> copied(rows.size(), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    copied.row(static_cast<Eigen::Index>(i)) = samples.row(rows[i]);
+  for (Eigen::Index block : {Eigen::Index{0}, Eigen::Index{700}}) {
+    const PcaResult inPlace = principalComponentsOfRows(samples, rows, 0.98, block);
+    const PcaResult ofCopy = principalComponents(copied, 0.98, block);
+    EXPECT_TRUE(inPlace.eigenvalues == ofCopy.eigenvalues) << "block " << block;
+    EXPECT_TRUE(inPlace.components == ofCopy.components) << "block " << block;
+    EXPECT_EQ(inPlace.q, ofCopy.q);
+    EXPECT_NEAR(inPlace.eigenvalues[0], 16.0, 0.8);
+    EXPECT_NEAR(inPlace.eigenvalues[1], 4.0, 0.2);
+    EXPECT_NEAR(inPlace.eigenvalues[2], 0.25, 0.015);
+  }
+  EXPECT_THROW(principalComponentsOfRows(samples, {3}, 0.98), InputError);
+}
+
 TEST(KMeans, SeparatesWellSeparatedClusters) {
   // Three tight blobs far apart. Started with one seed in each, Lloyd finds them; from random
   // starts it may settle in a local optimum (two seeds in one blob), which is why the poster
