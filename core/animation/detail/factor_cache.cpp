@@ -1,11 +1,23 @@
 #include "core/animation/detail/factor_cache.h"
 
 #include <algorithm>
+#include <atomic>
 
 namespace markerlab {
 
+namespace {
+
+// Generations unique across caches, so that a cache made where another one was is not taken
+// for it.
+std::uint64_t newGeneration() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
 FreeSetFactorCache::FreeSetFactorCache(std::size_t maxEntries)
-    : maxEntries_(std::max<std::size_t>(maxEntries, 1)) {
+    : maxEntries_(std::max<std::size_t>(maxEntries, 1)), generation_(newGeneration()) {
   std::size_t slots = 2;
   while (slots < 2 * maxEntries_) slots *= 2, --shift_;
   keys_.assign(slots, 0);
@@ -53,7 +65,7 @@ void FreeSetFactorCache::clear() {
   filled_.clear();
   chunk_ = 0;
   used_ = 0;
-  ++generation_;
+  generation_ = newGeneration();
 }
 
 }  // namespace markerlab

@@ -23,8 +23,9 @@ class FreeSetFactorCache {
   // Whether insert(., nf) would start over (and so reuse the storage of every entry).
   bool startsOverFor(int nf) const;
   void clear();
-  // Changes at every clear: a factor kept from before is of this cache's matrix only while
-  // its generation stays (the solver clears a cache when the matrix changes).
+  // Changes at every clear, and differs between caches: a factor kept from before is of this
+  // cache's matrix only while its generation stays (the solver clears a cache when the matrix
+  // changes).
   std::uint64_t generation() const { return generation_; }
   std::size_t size() const { return filled_.size(); }
   long long hits() const { return hits_; }
