@@ -3,7 +3,6 @@
 // complete set's weights, over chosen frames. What every selector and every score of a layout
 // is measured by, so that all of them stand on one curve.
 #include <Eigen/Core>
-#include <functional>
 #include <vector>
 
 #include "core/animation/weight_solver.h"
@@ -27,34 +26,6 @@ struct SetError {
   double mse() const;                 // NaN without a single entry
   std::vector<double> shapeRmse() const;  // per shape, NaN where a shape has no entry
 };
-
-// The weights of the frames `frameUsed` marks in one take, solved with one set of face
-// markers a block of `blockFrames` such frames at a time: the block's rows are copied out, so
-// the solver sees only frames it solves, and `use` gets each block's weights (rows: the frames
-// in `frames`, ascending). One SetWeightSolver runs through every block, its warm start going
-// on from block to block, and with blockFrames a multiple of 256 its lanes of 16 frames hold
-// the frames one call on the whole take gives them: the weights are solveTakeWeights', bit for
-// bit, without its whole-take matrices (at 1M frames and 47 shapes, 0.35 GiB each, and
-// solveTakeWeights makes two). `startFrom` and `endedOn` as in solveTakeWeights (frames of the
-// take x shapes; endedOn's rows of frames not solved 0).
-void solveUsedFrames(const WeightSolver& solver, const FrameMatrix& displacementsMm,
-                     const std::vector<char>& frameUsed, const std::vector<int>& faceMarkers,
-                     Eigen::Index blockFrames,
-                     const std::function<void(const std::vector<Eigen::Index>& frames,
-                                              const RowMajorMatrix& weights)>& use,
-                     int* notConverged = nullptr, const FrameActiveSets* startFrom = nullptr,
-                     FrameActiveSets* endedOn = nullptr);
-
-// The blocks the evaluation and takeWeightsInBlocks solve: a multiple of 256, and small beside
-// a take worth blocking (4096 frames of 66 markers: 6.5 MB of displacements).
-inline constexpr Eigen::Index kSolveBlockFrames = 4096;
-
-// solveTakeWeights' matrix (frames x shapes, NaN rows for frames not used), bit for bit,
-// filled block by block by solveUsedFrames.
-Eigen::MatrixXd takeWeightsInBlocks(const WeightSolver& solver, const FrameMatrix& displacementsMm,
-                                    const std::vector<char>& frameUsed,
-                                    const std::vector<int>& faceMarkers,
-                                    int* notConverged = nullptr);
 
 class SetErrorEvaluator {
  public:

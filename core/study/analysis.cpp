@@ -232,10 +232,8 @@ void solveReference(PreparedActor& prepared, const Actor& actor, int threads) {
   out.referenceWeights.resize(solvedTakes);
   std::vector<int> notConverged(solvedTakes, 0);
   parallelFor(0, static_cast<int>(solvedTakes), threads, [&](int t) {
-    // Block by block into the one matrix (solveTakeWeights' weights, bit for bit, without its
-    // whole-take row-major copy beside them: 0.35 GiB at 1M frames).
-    out.referenceWeights[t] = takeWeightsInBlocks(*prepared.solver, out.displacementsMm[t],
-                                                  out.frameUsed[t], all, &notConverged[t]);
+    out.referenceWeights[t] = solveTakeWeights(*prepared.solver, out.displacementsMm[t],
+                                               out.frameUsed[t], all, &notConverged[t]);
   });
   for (int n : notConverged) out.solverNotConverged += n;
   // Ground truth, where the study has it (test data): how well the complete set does, summed
@@ -504,11 +502,7 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
   std::vector<Eigen::MatrixXd> screenReference;
   if (weights && parameters.greedy && parameters.solver != SolverMode::Unconstrained) {
     screenSolver.emplace(out.basis->shapesMm, SolverMode::Unconstrained);
-    std::vector<int> all(faceCount);
-    std::iota(all.begin(), all.end(), 0);
-    for (std::size_t t = 0; t < out.displacementsMm.size(); ++t)
-      screenReference.push_back(
-          takeWeightsInBlocks(*screenSolver, out.displacementsMm[t], out.frameUsed[t], all));
+    screenReference = completeSetWeights(*screenSolver, out.displacementsMm, out.frameUsed);
   }
   detail::SetJudge judge;
   if (weights) judge.shapes = evaluator->shapeCount();

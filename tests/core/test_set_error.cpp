@@ -52,6 +52,50 @@ Actor syntheticActor(const std::vector<int>& takeFrames = {300, 170}) {
   return a;
 }
 
+// A take's weights from one SetWeightSolver::solveFrames call on the whole take: what
+// solveTakeWeights gave before it solved blocks of frames (rows of frames not used NaN).
+Eigen::MatrixXd wholeTakeWeights(const WeightSolver& solver, const FrameMatrix& take,
+                                 const std::vector<char>& used, const std::vector<int>& set,
+                                 int* notConverged = nullptr,
+                                 const FrameActiveSets* startFrom = nullptr,
+                                 FrameActiveSets* endedOn = nullptr) {
+  SetWeightSolver solve(solver, set);
+  RowMajorMatrix weights;
+  solve.solveFrames(take, used, weights, startFrom, endedOn);
+  if (notConverged) *notConverged += solve.nonConverged();
+  return weights;
+}
+
+// The error as it was first computed: the whole take solved with the frames `used` marks, its
+// difference from the complete set's summed in storage order (shape by shape, frames in
+// order), takes in order; each take's frames started from its active sets in `startFrom` and
+// their final ones written to `endedOn`, when given.
+SetError storageOrderError(const WeightSolver& solver, const Actor& a,
+                           const std::vector<Eigen::MatrixXd>& complete,
+                           const std::vector<int>& set, const FrameSelection& used,
+                           const TakeActiveSets* startFrom = nullptr,
+                           TakeActiveSets* endedOn = nullptr) {
+  SetError e;
+  e.shapeSquaredSum = Eigen::VectorXd::Zero(solver.shapeCount());
+  e.shapeCount = Eigen::VectorXi::Zero(solver.shapeCount());
+  if (endedOn) endedOn->resize(a.takes.size());
+  for (std::size_t t = 0; t < a.takes.size(); ++t) {
+    const Eigen::MatrixXd diff = wholeTakeWeights(solver, a.takes[t], used[t], set, &e.notConverged,
+                                                  startFrom ? &(*startFrom)[t] : nullptr,
+                                                  endedOn ? &(*endedOn)[t] : nullptr) -
+                                 complete[t];
+    for (Eigen::Index i = 0; i < diff.size(); ++i) {
+      const double d = diff.data()[i];
+      if (!std::isfinite(d)) continue;
+      e.squaredSum += d * d;
+      ++e.count;
+      e.shapeSquaredSum[i / diff.rows()] += d * d;
+      ++e.shapeCount[i / diff.rows()];
+    }
+  }
+  return e;
+}
+
 }  // namespace
 
 TEST(SetError, FewChosenFramesGiveTheTextbookErrorAndTheWholeTakesBits) {
@@ -101,24 +145,13 @@ TEST(SetError, FewChosenFramesGiveTheTextbookErrorAndTheWholeTakesBits) {
 
         // What the evaluator computed before it solved copies of the chosen rows: the whole
         // take with only those frames marked, summed in storage order.
-        SetError whole;
-        whole.shapeSquaredSum = Eigen::VectorXd::Zero(solver.shapeCount());
-        whole.shapeCount = Eigen::VectorXi::Zero(solver.shapeCount());
-        TakeActiveSets endedWhole(a.takes.size()), ended;
-        for (std::size_t t = 0; t < a.takes.size(); ++t) {
-          std::vector<char> marked = a.used[t];
-          for (std::size_t f = 0; f < marked.size(); ++f) marked[f] = marked[f] && frames[t][f];
-          const Eigen::MatrixXd diff =
-              solveTakeWeights(solver, a.takes[t], marked, set, nullptr, nullptr, &endedWhole[t]) -
-              complete[t];
-          for (Eigen::Index i = 0; i < diff.size(); ++i) {
-            const double d = diff.data()[i];
-            if (!std::isfinite(d)) continue;
-            whole.squaredSum += d * d;
-            ++whole.count;
-            whole.shapeSquaredSum[i / diff.rows()] += d * d;
-          }
-        }
+        FrameSelection marked = a.used;
+        for (std::size_t t = 0; t < marked.size(); ++t)
+          for (std::size_t f = 0; f < marked[t].size(); ++f)
+            marked[t][f] = marked[t][f] && frames[t][f];
+        TakeActiveSets endedWhole, ended;
+        const SetError whole =
+            storageOrderError(solver, a, complete, set, marked, nullptr, &endedWhole);
         const SetError recorded = evaluator.evaluate(set, &frames, nullptr, &ended);
         EXPECT_TRUE(test::sameBits(e.squaredSum, whole.squaredSum))
             << toString(mode) << " stride " << stride;
@@ -129,17 +162,8 @@ TEST(SetError, FewChosenFramesGiveTheTextbookErrorAndTheWholeTakesBits) {
         ASSERT_EQ(ended.size(), a.takes.size());
         for (std::size_t t = 0; t < a.takes.size(); ++t) EXPECT_TRUE(ended[t] == endedWhole[t]);
         const SetError started = evaluator.evaluate(set, &frames, &ended, nullptr);
-        SetError startedWhole;
-        for (std::size_t t = 0; t < a.takes.size(); ++t) {
-          std::vector<char> marked = a.used[t];
-          for (std::size_t f = 0; f < marked.size(); ++f) marked[f] = marked[f] && frames[t][f];
-          const Eigen::MatrixXd diff =
-              solveTakeWeights(solver, a.takes[t], marked, set, nullptr, &endedWhole[t]) -
-              complete[t];
-          for (Eigen::Index i = 0; i < diff.size(); ++i)
-            if (std::isfinite(diff.data()[i]))
-              startedWhole.squaredSum += diff.data()[i] * diff.data()[i];
-        }
+        const SetError startedWhole =
+            storageOrderError(solver, a, complete, set, marked, &endedWhole);
         EXPECT_TRUE(test::sameBits(started.squaredSum, startedWhole.squaredSum));
       }
     }
@@ -147,7 +171,7 @@ TEST(SetError, FewChosenFramesGiveTheTextbookErrorAndTheWholeTakesBits) {
 }
 
 // The blocked solve behind the evaluation and the reference weights: one SetWeightSolver
-// through blocks of 256 solved frames, against solveTakeWeights on the whole take.
+// through blocks of 256 solved frames, against one solveFrames call on the whole take.
 TEST(SetError, WeightsSolvedInBlocksAreTheWholeTakesBitForBit) {
   const Actor a = syntheticActor({700, 170});
   for (SolverMode mode :
@@ -158,7 +182,7 @@ TEST(SetError, WeightsSolvedInBlocksAreTheWholeTakesBitForBit) {
       for (std::size_t t = 0; t < a.takes.size(); ++t) {
         int wholeNotConverged = 0, blockedNotConverged = 0;
         FrameActiveSets endedWhole, endedBlocked, endedStarted, endedStartedWhole;
-        const Eigen::MatrixXd whole = solveTakeWeights(solver, a.takes[t], a.used[t], set,
+        const Eigen::MatrixXd whole = wholeTakeWeights(solver, a.takes[t], a.used[t], set,
                                                        &wholeNotConverged, nullptr, &endedWhole);
         Eigen::MatrixXd blocked = Eigen::MatrixXd::Constant(a.takes[t].rows(), 20, std::nan(""));
         int blocks = 0;
@@ -175,10 +199,10 @@ TEST(SetError, WeightsSolvedInBlocksAreTheWholeTakesBitForBit) {
         EXPECT_TRUE(test::sameBits(blocked, whole)) << toString(mode) << " take " << t;
         EXPECT_EQ(blockedNotConverged, wholeNotConverged);
         EXPECT_TRUE(endedBlocked == endedWhole);
-        EXPECT_TRUE(test::sameBits(takeWeightsInBlocks(solver, a.takes[t], a.used[t], set), whole));
+        EXPECT_TRUE(test::sameBits(solveTakeWeights(solver, a.takes[t], a.used[t], set), whole));
         // Started from the active sets just recorded, as the greedy search starts a set's
         // frames from a neighbour's.
-        const Eigen::MatrixXd startedWhole = solveTakeWeights(
+        const Eigen::MatrixXd startedWhole = wholeTakeWeights(
             solver, a.takes[t], a.used[t], set, nullptr, &endedWhole, &endedStartedWhole);
         Eigen::MatrixXd started = Eigen::MatrixXd::Constant(a.takes[t].rows(), 20, std::nan(""));
         solveUsedFrames(
@@ -195,34 +219,6 @@ TEST(SetError, WeightsSolvedInBlocksAreTheWholeTakesBitForBit) {
   }
 }
 
-namespace {
-
-// The error as it was first computed: the whole take solved with the frames marked, its
-// difference from the complete set's summed in storage order (shape by shape, frames in
-// order), takes in order.
-SetError storageOrderError(const WeightSolver& solver, const Actor& a,
-                           const std::vector<Eigen::MatrixXd>& complete,
-                           const std::vector<int>& set) {
-  SetError e;
-  e.shapeSquaredSum = Eigen::VectorXd::Zero(solver.shapeCount());
-  e.shapeCount = Eigen::VectorXi::Zero(solver.shapeCount());
-  for (std::size_t t = 0; t < a.takes.size(); ++t) {
-    const Eigen::MatrixXd diff =
-        solveTakeWeights(solver, a.takes[t], a.used[t], set, &e.notConverged) - complete[t];
-    for (Eigen::Index i = 0; i < diff.size(); ++i) {
-      const double d = diff.data()[i];
-      if (!std::isfinite(d)) continue;
-      e.squaredSum += d * d;
-      ++e.count;
-      e.shapeSquaredSum[i / diff.rows()] += d * d;
-      ++e.shapeCount[i / diff.rows()];
-    }
-  }
-  return e;
-}
-
-}  // namespace
-
 // Takes of more solved frames than one block of the evaluation's solve: the error is the
 // storage order's of the whole take's solve, bit for bit.
 TEST(SetError, TakesSolvedInSeveralBlocksKeepTheStorageOrdersBits) {
@@ -232,7 +228,7 @@ TEST(SetError, TakesSolvedInSeveralBlocksKeepTheStorageOrdersBits) {
   const SetErrorEvaluator evaluator(solver, a.takes, a.used, complete);
   for (const std::vector<int>& set :
        {std::vector<int>{0, 2, 5}, std::vector<int>{1, 2, 3, 7, 9, 11}}) {
-    const SetError storage = storageOrderError(solver, a, complete, set);
+    const SetError storage = storageOrderError(solver, a, complete, set, a.used);
     const SetError e = evaluator.evaluate(set);
     EXPECT_TRUE(test::sameBits(e.squaredSum, storage.squaredSum));
     EXPECT_TRUE(test::sameBits(e.shapeSquaredSum, storage.shapeSquaredSum));
@@ -258,7 +254,7 @@ TEST(SetError, BeyondTheExactSizeTheErrorIsSummedBlockByBlock) {
   blocked.setExactSumMaxValues(largest - 1);  // the first take blocked, the second not
   for (const std::vector<int>& set :
        {std::vector<int>{0, 2, 5}, std::vector<int>{1, 2, 3, 7, 9, 11}}) {
-    const SetError storage = storageOrderError(solver, a, complete, set);
+    const SetError storage = storageOrderError(solver, a, complete, set, a.used);
     EXPECT_TRUE(test::sameBits(atLimit.evaluate(set).squaredSum, storage.squaredSum));
 
     const SetError b = blocked.evaluate(set);
@@ -272,7 +268,7 @@ TEST(SetError, BeyondTheExactSizeTheErrorIsSummedBlockByBlock) {
     double inOrder = 0.0;
     for (std::size_t t = 0; t < a.takes.size(); ++t) {
       const Eigen::MatrixXd diff =
-          solveTakeWeights(solver, a.takes[t], a.used[t], set) - complete[t];
+          wholeTakeWeights(solver, a.takes[t], a.used[t], set) - complete[t];
       std::vector<Eigen::Index> solved;
       for (Eigen::Index f = 0; f < diff.rows(); ++f)
         if (a.used[t][f]) solved.push_back(f);
