@@ -38,11 +38,22 @@ SelectionUnits selectionUnits(const Layout& layout) {
 std::vector<SetError> judgeSets(const SetJudge& judge, const std::vector<std::vector<int>>& sets,
                                 const FrameSelection* frames, int threads,
                                 const Progress* progress) {
+  // A set that comes again (a random layout drawn twice, a greedy count whose exchanges left
+  // the elimination's set) is judged once: the same numbers.
+  std::map<std::vector<int>, std::size_t> distinctAt;
+  std::vector<std::size_t> distinct, judged(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const auto [it, isNew] = distinctAt.emplace(sets[i], i);
+    if (isNew) distinct.push_back(i);
+    judged[i] = it->second;
+  }
   std::vector<SetError> out(sets.size());
-  parallelFor(0, static_cast<int>(sets.size()), threads, [&](int s) {
+  parallelFor(0, static_cast<int>(distinct.size()), threads, [&](int d) {
     if (progress) progress->throwIfCancelled();
-    out[s] = judge.judge(sets[s], frames);
+    out[distinct[d]] = judge.judge(sets[distinct[d]], frames);
   });
+  for (std::size_t i = 0; i < sets.size(); ++i)
+    if (judged[i] != i) out[i] = out[judged[i]];
   return out;
 }
 
@@ -150,17 +161,15 @@ std::vector<SelectedSet> runGreedy(const SetJudge& judge, const SelectionUnits& 
   // training frame, and the better is kept, so no count is worse than the plain elimination.
   // (Where the exchanges left the elimination's set as it was, it is judged once.)
   const int count = static_cast<int>(units.sizes.size());
-  std::vector<std::vector<int>> sets;
-  std::vector<std::pair<std::size_t, std::size_t>> candidates;  // per count: the two in `sets`
+  std::vector<std::vector<int>> sets;  // per count: the elimination's set, then the chosen one
   for (int c = 1; c < count; ++c) {
-    const std::size_t eliminated = sets.size();
     sets.push_back(units.faceMarkersOf(path.eliminated[c]));
-    if (path.chosen[c] != path.eliminated[c]) sets.push_back(units.faceMarkersOf(path.chosen[c]));
-    candidates.emplace_back(eliminated, sets.size() - 1);
+    sets.push_back(units.faceMarkersOf(path.chosen[c]));
   }
   const std::vector<SetError> e = judgeSets(judge, sets, training, parameters.pfa.threads, progress);
   std::vector<SelectedSet> out;
-  for (const auto& [eliminated, chosen] : candidates) {
+  for (std::size_t eliminated = 0; eliminated < sets.size(); eliminated += 2) {
+    const std::size_t chosen = eliminated + 1;
     const std::size_t keep = e[chosen].mse() < e[eliminated].mse() ? chosen : eliminated;
     out.push_back(selectedSet(judge, sets[keep], e[keep]));
   }
@@ -182,20 +191,8 @@ std::vector<RandomBandPoint> runRandomBand(const SetJudge& judge, const Selectio
   }
   first.push_back(sets.size());
   // Draws are with replacement: at the smallest and largest counts few layouts exist (about
-  // 30 of one pair), and the same layout drawn again is judged once, with the same numbers.
-  std::map<std::vector<int>, std::size_t> distinctAt;
-  std::vector<std::vector<int>> distinct;
-  std::vector<std::size_t> judged(sets.size());
-  for (std::size_t i = 0; i < sets.size(); ++i) {
-    const auto [it, isNew] = distinctAt.emplace(sets[i], distinct.size());
-    if (isNew) distinct.push_back(sets[i]);
-    judged[i] = it->second;
-  }
-  const std::vector<SetError> distinctErrors =
-      judgeSets(judge, distinct, frames, parameters.pfa.threads, progress);
-  std::vector<SetError> e;
-  e.reserve(sets.size());
-  for (std::size_t i = 0; i < sets.size(); ++i) e.push_back(distinctErrors[judged[i]]);
+  // 30 of one pair), and judgeSets judges a layout drawn again once.
+  const std::vector<SetError> e = judgeSets(judge, sets, frames, parameters.pfa.threads, progress);
   std::vector<RandomBandPoint> band;
   for (std::size_t c = 0; c < counts.size(); ++c) {
     std::vector<double> errors;
