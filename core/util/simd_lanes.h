@@ -5,7 +5,9 @@
 // FMA: a lane is rounded exactly as the scalar expression it stands for, whatever the width, so a
 // wider path computes the same numbers. Loads and stores go through unaligned, may_alias types
 // (MARKERLAB_LOAD/STORE), so that no function takes or returns a vector, whose calling convention
-// differs between the paths. The kernels themselves are [[gnu::always_inline]] templates on the
+// differs between the paths. (Those types are typedefs: clang drops an alignment below the
+// vector's own in an alias-declaration, `using`, and would then load and store as if aligned.)
+// The kernels themselves are [[gnu::always_inline]] templates on the
 // lane count, inlined into an entry point per path (core/util/simd_dispatch.h).
 
 namespace markerlab::simd {
@@ -16,19 +18,19 @@ template <>
 struct Lanes<2> {
   using Vec = double __attribute__((vector_size(16)));
   using Mask = long long __attribute__((vector_size(16)));
-  using Unaligned = double __attribute__((vector_size(16), aligned(8), may_alias));
+  typedef double Unaligned __attribute__((vector_size(16), aligned(8), may_alias));
 };
 template <>
 struct Lanes<4> {
   using Vec = double __attribute__((vector_size(32)));
   using Mask = long long __attribute__((vector_size(32)));
-  using Unaligned = double __attribute__((vector_size(32), aligned(8), may_alias));
+  typedef double Unaligned __attribute__((vector_size(32), aligned(8), may_alias));
 };
 template <>
 struct Lanes<8> {
   using Vec = double __attribute__((vector_size(64)));
   using Mask = long long __attribute__((vector_size(64)));
-  using Unaligned = double __attribute__((vector_size(64), aligned(8), may_alias));
+  typedef double Unaligned __attribute__((vector_size(64), aligned(8), may_alias));
 };
 
 }  // namespace markerlab::simd

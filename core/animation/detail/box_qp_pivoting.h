@@ -117,7 +117,8 @@ int solveBoxQp(Steps& steps, BoxQpIterate& it, int n, double lower, double upper
     const double below = lower - slack, above = upper + slack;
     for (int i = 0; i < n; ++i) {
       const int si = state[i];
-      const bool outside = (it.z[i] < below) | (it.z[i] > above);
+      const double zi = it.z[i];
+      const bool outside = (zi < below) | (zi > above);
       const bool pushesUp = it.gradient[i] < -it.gradientError[i];
       const bool pushesDown = it.gradient[i] > it.gradientError[i];
       const bool flag = ((si == 0) & outside) | ((si < 0) & pushesUp) | ((si > 0) & pushesDown);

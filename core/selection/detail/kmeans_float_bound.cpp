@@ -32,19 +32,19 @@ template <>
 struct FloatLanes<2> {
   using Vec = float __attribute__((vector_size(16)));
   using Ints = int __attribute__((vector_size(16)));
-  using Unaligned = float __attribute__((vector_size(16), aligned(4), may_alias));
+  typedef float Unaligned __attribute__((vector_size(16), aligned(4), may_alias));
 };
 template <>
 struct FloatLanes<4> {
   using Vec = float __attribute__((vector_size(32)));
   using Ints = int __attribute__((vector_size(32)));
-  using Unaligned = float __attribute__((vector_size(32), aligned(4), may_alias));
+  typedef float Unaligned __attribute__((vector_size(32), aligned(4), may_alias));
 };
 template <>
 struct FloatLanes<8> {
   using Vec = float __attribute__((vector_size(64)));
   using Ints = int __attribute__((vector_size(64)));
-  using Unaligned = float __attribute__((vector_size(64), aligned(4), may_alias));
+  typedef float Unaligned __attribute__((vector_size(64), aligned(4), may_alias));
 };
 
 #define MARKERLAB_FLOATS(L, p) (*reinterpret_cast<const typename FloatLanes<L>::Unaligned*>(p))
@@ -75,10 +75,11 @@ template <int L, int Dims>
 }
 
 // The smallest two of the distances in `first`/`second` so far and `d`, and the index of the
-// smallest.
+// smallest. (By reference: a vector passed by value from code without the path's target
+// attribute would change the ABI, which clang warns of even where it is inlined.)
 template <class Vec, class Ints>
-[[gnu::always_inline]] inline void keepSmallestTwo(Vec d, Ints c, Vec& first, Vec& second,
-                                                   Ints& index) {
+[[gnu::always_inline]] inline void keepSmallestTwo(const Vec& d, const Ints& c, Vec& first,
+                                                   Vec& second, Ints& index) {
   const Ints smaller = d < first;
   const Vec other = smaller ? first : d;
   second = other < second ? other : second;
@@ -110,15 +111,18 @@ template <int L>
       for (int h = 0; h < 2; ++h) {
         const float* column = distances + static_cast<std::ptrdiff_t>(c + h) * np + i;
         const Ints cc = Ints{} + (c + h);
-        for (int t = 0; t < 2; ++t)
-          keepSmallestTwo(MARKERLAB_FLOATS(L, column + F * t), cc, first[t][h], second[t][h],
-                          index[t][h]);
+        for (int t = 0; t < 2; ++t) {
+          const Vec d = MARKERLAB_FLOATS(L, column + F * t);
+          keepSmallestTwo(d, cc, first[t][h], second[t][h], index[t][h]);
+        }
       }
     if (c < k) {
       const float* column = distances + static_cast<std::ptrdiff_t>(c) * np + i;
-      for (int t = 0; t < 2; ++t)
-        keepSmallestTwo(MARKERLAB_FLOATS(L, column + F * t), Ints{} + c, first[t][0], second[t][0],
-                        index[t][0]);
+      const Ints cc = Ints{} + c;
+      for (int t = 0; t < 2; ++t) {
+        const Vec d = MARKERLAB_FLOATS(L, column + F * t);
+        keepSmallestTwo(d, cc, first[t][0], second[t][0], index[t][0]);
+      }
     }
     for (int t = 0; t < 2; ++t) {
       // The two chains' smallest two: the smaller first, and the smaller of the larger first
