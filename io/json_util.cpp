@@ -21,22 +21,34 @@ Json readJsonFile(const fs::path& path) {
   const std::string text = text_util::readTextFile(path, "JSON");
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw FileError(path, "", "the file is empty (expected a JSON object)");
-  try {
-    return Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann reports a byte offset; a person wants line and column.
+  // nlohmann reports a byte offset; a person wants line and column.
+  auto lineAndColumn = [&](std::size_t end) {
     std::size_t line = 1, column = 1;
-    const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    end = std::min(end, text.size());
     for (std::size_t i = 0; i < end; ++i) {
       if (text[i] == '\n')
         ++line, column = 1;
       else
         ++column;
     }
+    return "line " + std::to_string(line) + " column " + std::to_string(column);
+  };
+  try {
+    return Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
     std::string what = e.what();
     if (auto pos = what.find("syntax error"); pos != std::string::npos) what = what.substr(pos);
-    throw FileError(path, "line " + std::to_string(line) + " column " + std::to_string(column),
-                    "malformed JSON: " + what);
+    throw FileError(path, lineAndColumn(e.byte == 0 ? 0 : e.byte - 1), "malformed JSON: " + what);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double's range ("1E400"): nlohmann names the number but not where it is.
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    std::string place;
+    if (auto open = what.find('\''), close = what.rfind('\'');
+        open != std::string::npos && close > open)
+      if (auto at = text.find(what.substr(open + 1, close - open - 1)); at != std::string::npos)
+        place = lineAndColumn(at);
+    throw FileError(path, place, "malformed JSON: " + what + " (beyond the range of a number)");
   }
 }
 

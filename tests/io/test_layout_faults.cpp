@@ -83,6 +83,10 @@ TEST_F(Faults, LayoutFileStructure) {
       {R"({"format": "markerlab-layout", "version": 1, "markers": [)",
        "line 1 column 58: malformed JSON: syntax error while parsing value - unexpected end of "
        "input"},
+      // A number beyond double's range is refused where it stands (found by fuzz_json).
+      {"{\"format\": \"markerlab-layout\", \"version\": 1,\n \"markers\": [1E400]}",
+       "line 2 column 14: malformed JSON: number overflow parsing '1E400' (beyond the range of a "
+       "number)"},
       {R"({"format": "markerlab-layout", "version": 1, "markers": {}})",
        "markers: expected an array, found an object"},
       {R"({"format": "markerlab-layout", "version": 1})", "markers"},
