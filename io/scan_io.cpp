@@ -17,6 +17,7 @@
 
 #include "atomic_file.h"
 #include "file_error.h"
+#include "openmesh_guard.h"
 #include "text_util.h"
 
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
@@ -421,8 +422,14 @@ ScanMesh readScan(const std::filesystem::path& path) {
                         "' (expected .obj, .ply, .off or .stl)");
   requireReadableFile(path);
   if (ext == ".obj") return parseObj(path, text_util::readTextFile(path, "OBJ"));
-  if (ext == ".ply") return readWithOpenMesh(path, OpenMesh::IO::PLYReader(), "PLY", Feed::Stream);
-  if (ext == ".off") return readWithOpenMesh(path, OpenMesh::IO::OFFReader(), "OFF", Feed::Stream);
+  if (ext == ".ply") {
+    checkPlyFile(path);
+    return readWithOpenMesh(path, OpenMesh::IO::PLYReader(), "PLY", Feed::Stream);
+  }
+  if (ext == ".off") {
+    checkOffFile(path);
+    return readWithOpenMesh(path, OpenMesh::IO::OFFReader(), "OFF", Feed::Stream);
+  }
   return readWithOpenMesh(path, OpenMesh::IO::STLReader(), "STL", Feed::FileName);
 }
 

@@ -16,9 +16,11 @@ struct ScanMesh {
 // Reads positions and faces (colours, normals, texture coordinates are ignored) from
 //  - .obj: MarkerLab's own strict parser (double precision; `v` and `f` lines, 1-based or
 //    negative indices, `f a/t/n` accepted, every other statement ignored);
-//  - .ply (ASCII and binary), .off, .stl (ASCII and binary): OpenMesh, which stores single
-//    precision (about 1e-5 mm at head size). STL has no shared vertices: OpenMesh merges
-//    bit-identical corners, in order of first appearance, and drops degenerate triangles.
+//  - .ply (ASCII and binary; vertex and face elements), .off (ASCII), .stl (ASCII and
+//    binary): OpenMesh, which stores single precision (about 1e-5 mm at head size). PLY and OFF
+//    files are checked first (openmesh_guard.h), since OpenMesh's readers trust their counts. STL
+//    has no shared vertices: OpenMesh merges bit-identical corners, in order of first appearance,
+//    and drops degenerate triangles.
 // Fan triangles that repeat a vertex are dropped. A file with vertices but no faces (a point
 // cloud) gives an empty `triangles`. Safe to call from several threads (OpenMesh reads are
 // serialised; OBJ reads run in parallel).

@@ -431,14 +431,108 @@ TEST_F(ScanIo, BadOpenMeshFilesAreFileErrorsWithoutConsoleNoise) {
   for (int i = 0; i < 7; ++i) putLittleEndian(cutBinary, 1.0f);
   const std::string binary = errorOf(write("cut.ply", cutBinary));
   const std::string noise = ::testing::internal::GetCapturedStderr();
-  EXPECT_TRUE(contains(garbage, "garbage.ply: malformed or truncated PLY"));
-  EXPECT_TRUE(contains(badFace, "face.off: malformed or truncated OFF"));
+  EXPECT_TRUE(contains(garbage, "garbage.ply: vertex 1: expected a number, found 'x'")) << garbage;
+  EXPECT_TRUE(contains(badFace, "face.off: line 6: face 0: 'x' is not a vertex index below 3"))
+      << badFace;
   EXPECT_TRUE(contains(binary, "cut.ply"));
   EXPECT_TRUE(contains(range, "range.ply: face 0: vertex index 7 out of range"));
   EXPECT_TRUE(contains(notPly, "text.ply"));
   EXPECT_TRUE(contains(truncated, "cut.off"));
   EXPECT_TRUE(contains(badStl, "no vertices"));
   EXPECT_EQ(noise, "");
+}
+
+namespace {
+
+// A damaged file and the start of what readScan says of it, after the file's path.
+struct Refusal {
+  const char* file;
+  std::string text;
+  const char* message;
+};
+
+void expectRefused(const fs::path& dir, const std::vector<Refusal>& refusals) {
+  for (const Refusal& r : refusals) {
+    const fs::path path = dir / r.file;
+    std::ofstream(path, std::ios::binary) << r.text;
+    const std::string e = errorOf(path);
+    EXPECT_TRUE(contains(e, path.string() + ": " + r.message)) << e;
+  }
+}
+
+}  // namespace
+
+// OpenMesh's PLY reader trusts the header: a property before any element made it write
+// through an empty list (a crash, found by fuzz_scan), and a count of two billion in a small
+// file, or values that are not numbers, kept it looping or allocating. MarkerLab checks the
+// file first.
+TEST_F(ScanIo, DamagedPlyFilesAreRefusedBeforeOpenMeshReadsThem) {
+  const std::string vertex = "ply\nformat ascii 1.0\nelement vertex 1\n";
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  // A binary body one short of its promise (3 x 12 bytes of vertices, then a face's count),
+  // and one whose face promises 200 indices and holds 3.
+  std::string cut = plyHeader("binary_little_endian", 3, 1);
+  for (int i = 0; i < 9; ++i) putLittleEndian(cut, 1.0f);
+  std::string longList = cut;
+  putLittleEndian(longList, std::uint8_t{200});
+  for (int i = 0; i < 3; ++i) putLittleEndian(longList, std::int32_t{i});
+  expectRefused(
+      dir_,
+      {
+          {"early.ply",
+           "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n0\n",
+           "header line 3: a property before any element"},
+          // 3 vertices of 3 values and 1896711782 faces of at least a count: 2 bytes each.
+          {"huge.ply", plyHeader("ascii", 3, 1896711782) + "0 0 0\n1 0 0\n0 1 0\n",
+           "truncated: the header promises entries that need at least 3793423582 bytes, the file "
+           "has 18 after its header"},
+          {"open.ply", vertex + "property float x\n", "the PLY header has no 'end_header' line"},
+          {"type.ply", vertex + "property flt x\nend_header\n0\n",
+           "header line 4: expected 'property TYPE NAME'"},
+          {"edge.ply", "ply\nformat ascii 1.0\nelement edge 1\nproperty int a\nend_header\n0\n",
+           "header line 3: element 'edge' is not read"},
+          {"flat.ply", vertex + "property float x\nproperty float y\nend_header\n0 0\n",
+           "the vertex element has no x, y and z properties"},
+          {"bare.ply", vertex + xyz + "element face 1\nproperty int a\nend_header\n0 0 0\n0\n",
+           "the face element has no vertex_indices list"},
+          {"fmt.ply", "ply\nformat text 1.0\nend_header\n",
+           "header line 2: expected 'format ascii|"},
+          // The body as the header describes it: numbers, integers for the indices, whole lists.
+          {"value.ply", plyHeader("ascii", 1, 2) + "3 0 .1-2\n10 0\n0 0 10\n3 0 .1 2\n",
+           "vertex 0: expected a number, found '.1-2'"},
+          {"index.ply", plyHeader("ascii", 3, 1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n",
+           "face 0: expected an integer, found '1.5'"},
+          {"list.ply", plyHeader("ascii", 3, 1) + "0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n",
+           "face 0: the file ends inside it"},
+          {"long.ply", longList, "face 0: the file ends inside it"},
+          {"short.ply", cut,
+           "truncated: the header promises entries that need at least 37 bytes, the file has 36 "
+           "after its header"},
+      });
+}
+
+// OpenMesh's OFF reader leaves its counts uninitialised when they do not parse and then reads
+// that many entries (it allocated until memory ran out on fuzz_scan's input): MarkerLab checks
+// the counts and every line they promise first.
+TEST_F(ScanIo, DamagedOffFilesAreRefusedBeforeOpenMeshReadsThem) {
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n";
+  expectRefused(dir_,
+                {
+                    {"counts.off",
+                     "OFF \x80\xff"
+                     "0\xff\xff\n1 3\n",
+                     "line 1: expected the keyword [ST][C][N]OFF alone on the first line"},
+                    {"two.off", "OFF\n3 1\n" + vertices,
+                     "line 2: expected the counts 'VERTICES FACES EDGES' (three integers >= 0)"},
+                    {"vertex.off", "OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n",
+                     "line 4: vertex 1: expected x y z"},
+                    {"few.off", "OFF\n3 1 0\n" + vertices + "4 0 1 2\n",
+                     "line 6: face 0: 4 vertices promised, 3 values on the line"},
+                    {"faces.off", "OFF\n3 2 0\n" + vertices + "3 0 1 2\n",
+                     "truncated: the counts promise 2 faces, the file ends after 1"},
+                    {"binary.off", std::string("OFF BINARY\n\0\0\0\3", 15),
+                     "line 1: binary OFF is not supported"},
+                });
 }
 
 TEST_F(ScanIo, ConcurrentReadsGiveTheSameMeshes) {
