@@ -3,8 +3,7 @@
 #include "io/weights_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return markerlab::fuzz::readFromBytes(data, size, ".weights.csv",
-                                        [](const std::filesystem::path& p) {
-                                          markerlab::readWeightsCsv(p);
-                                        });
+  return markerlab::fuzz::readFromBytes(
+      data, size, ".weights.csv",
+      [](const std::filesystem::path& p) { markerlab::readWeightsCsv(p); });
 }
