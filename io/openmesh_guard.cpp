@@ -240,7 +240,9 @@ void checkPlyFile(const std::filesystem::path& path) {
 
 namespace {
 
-// The words of a line. (A '#' is not a comment to OpenMesh's OFF reader, so not here either.)
+// The words of a line. A '#' is not skipped as a comment: OpenMesh's OFF reader read a file
+// with a comment line otherwise than a check that skipped it (it looped), so such a line fails
+// the checks like any other.
 std::vector<std::string> wordsOf(const std::string& line) {
   std::istringstream in(line);
   std::vector<std::string> words;
