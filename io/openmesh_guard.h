@@ -12,7 +12,8 @@ namespace markerlab {
 // Throws FileError naming the header line unless the file starts with `ply`, a `format` line
 // (ascii, binary_little_endian or binary_big_endian, version 1.0), then only `comment`,
 // `obj_info`, `element vertex|face COUNT` and, after an element, `property TYPE NAME` or
-// `property list COUNT_TYPE ITEM_TYPE NAME` lines up to `end_header`; or, naming the entry
+// `property list COUNT_TYPE ITEM_TYPE NAME` lines up to `end_header`, the vertex element with
+// x, y and z, the face element with a vertex_indices (or vertex_index) list; or, naming the entry
 // ("face 12"), when the body does not hold the entries the header promises: ASCII values that
 // are not numbers (integers for the integer types), lists shorter than their length, a binary
 // list that runs past the end of the file.
@@ -21,8 +22,8 @@ void checkPlyFile(const std::filesystem::path& path);
 // Throws FileError naming the line unless the file is an ASCII OFF file: a [ST][C][N]OFF
 // keyword alone on its line, three counts that parse, that many vertex lines of at least three
 // numbers, then that many face lines of a vertex count k >= 1 and k vertex indices below the
-// vertex count. Binary OFF (`OFF BINARY`) is refused: none of the tools our users export from
-// writes it, and OpenMesh's reader trusts its counts just the same.
+// vertex count. Binary OFF (`OFF BINARY`) is refused: OpenMesh's reader trusts its counts just
+// the same, and this check reads ASCII only.
 void checkOffFile(const std::filesystem::path& path);
 
 }  // namespace markerlab
