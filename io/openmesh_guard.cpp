@@ -9,31 +9,66 @@
 #include <vector>
 
 #include "file_error.h"
+#include "text_util.h"
 
 namespace markerlab {
 
 namespace {
 
-// Bytes a value of the type takes in a binary body (0: not a PLY type).
-int binaryBytes(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32")
-    return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
+// The PLY types: bytes in a binary body, and whether the values are integers (signed ones may
+// be negative).
+struct PlyType {
+  const char* name;
+  int bytes;
+  bool integer, isSigned;
+};
+constexpr PlyType kPlyTypes[] = {
+    {"char", 1, true, true},     {"uchar", 1, true, false},   {"int8", 1, true, true},
+    {"uint8", 1, true, false},   {"short", 2, true, true},    {"ushort", 2, true, false},
+    {"int16", 2, true, true},    {"uint16", 2, true, false},  {"int", 4, true, true},
+    {"uint", 4, true, false},    {"int32", 4, true, true},    {"uint32", 4, true, false},
+    {"float", 4, false, true},   {"float32", 4, false, true}, {"double", 8, false, true},
+    {"float64", 8, false, true},
+};
+
+// The type named `name`; null for none.
+const PlyType* plyType(const std::string& name) {
+  for (const PlyType& t : kPlyTypes)
+    if (name == t.name) return &t;
+  return nullptr;
 }
 
-bool isCount(const std::string& text) {
-  long long value = -1;
+// The whole of `text` as an integer.
+bool isInteger(const std::string& text, long long& value) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc() && end == text.data() + text.size() && value >= 0 &&
-         value <= 2147483647LL;
+  return ec == std::errc() && end == text.data() + text.size();
+}
+
+// An integer in [0, below).
+bool isIndex(const std::string& text, long long below) {
+  long long value = -1;
+  return isInteger(text, value) && value >= 0 && value < below;
+}
+
+// A count of a header: an integer in [0, 2^31).
+bool isCount(const std::string& text) {
+  return isIndex(text, 2147483648LL);
+}
+
+// The words of a line. (In OFF files a '#' is not skipped as a comment: OpenMesh's OFF reader
+// read a file with a comment line otherwise than a check that skipped it (it looped), so such
+// a line fails the checks like any other.)
+std::vector<std::string> wordsOf(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
 }
 
 struct PlyProperty {
   bool list = false;
-  std::string type, countType;  // a list's items are of `type`
+  const PlyType* type = nullptr;       // of the value, or of a list's items
+  const PlyType* countType = nullptr;  // of a list's length
   std::string name;
 };
 struct PlyElement {
@@ -41,15 +76,6 @@ struct PlyElement {
   long long entries = 0, leastBytes = 0;  // the fewest bytes an entry can take in the body
   std::vector<PlyProperty> properties;
 };
-
-bool isIntegerType(const std::string& t) {
-  return t != "float" && t != "double" && t != "float32" && t != "float64";
-}
-
-bool isInteger(const std::string& text, long long& value) {
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc() && end == text.data() + text.size();
-}
 
 bool isNumber(const std::string& text) {
   double value = 0.0;
@@ -73,16 +99,16 @@ void checkAsciiBody(const std::filesystem::path& path, std::istream& in,
           if (!(in >> token) || !isInteger(token, count) || count < 0)
             throw FileError(path, entryName(e, i),
                             "expected a list's length, found " +
-                                (in ? "'" + token.substr(0, 24) + "'" : "the end of the file"));
+                                (in ? text_util::quoted(token) : "the end of the file"));
         }
         for (long long k = 0; k < count; ++k) {
           long long integer = 0;
           if (!(in >> token)) throw FileError(path, entryName(e, i), "the file ends inside it");
-          if (isIntegerType(p.type) ? !isInteger(token, integer) : !isNumber(token))
+          if (p.type->integer ? !isInteger(token, integer) : !isNumber(token))
             throw FileError(path, entryName(e, i),
                             std::string("expected ") +
-                                (isIntegerType(p.type) ? "an integer" : "a number") + ", found '" +
-                                token.substr(0, 24) + "'");
+                                (p.type->integer ? "an integer" : "a number") + ", found " +
+                                text_util::quoted(token));
         }
       }
 }
@@ -99,11 +125,11 @@ void checkBinaryBody(const std::filesystem::path& path, const std::string& body,
     for (long long i = 0; i < e.entries; ++i)
       for (const PlyProperty& p : e.properties) {
         if (!p.list) {
-          need(e, i, binaryBytes(p.type));
-          at += static_cast<std::size_t>(binaryBytes(p.type));
+          need(e, i, p.type->bytes);
+          at += static_cast<std::size_t>(p.type->bytes);
           continue;
         }
-        const int countBytes = binaryBytes(p.countType);
+        const int countBytes = p.countType->bytes;
         need(e, i, countBytes);
         unsigned char raw[8] = {};
         for (int b = 0; b < countBytes; ++b)
@@ -111,13 +137,10 @@ void checkBinaryBody(const std::filesystem::path& path, const std::string& body,
         at += static_cast<std::size_t>(countBytes);
         std::uint64_t bits = 0;
         for (int b = countBytes - 1; b >= 0; --b) bits = (bits << 8) | raw[b];
-        const bool isSigned = p.countType == "char" || p.countType == "int8" ||
-                              p.countType == "short" || p.countType == "int16" ||
-                              p.countType == "int" || p.countType == "int32";
-        const bool negative = isSigned && (bits >> (8 * countBytes - 1)) != 0;
-        if (negative || !isIntegerType(p.countType))
+        const bool negative = p.countType->isSigned && (bits >> (8 * countBytes - 1)) != 0;
+        if (negative || !p.countType->integer)
           throw FileError(path, entryName(e, i), "a list's length is not a count");
-        const long long bytes = static_cast<long long>(bits) * binaryBytes(p.type);
+        const long long bytes = static_cast<long long>(bits) * p.type->bytes;
         need(e, i, bytes);
         at += static_cast<std::size_t>(bytes);
       }
@@ -181,9 +204,7 @@ void checkPlyFile(const std::filesystem::path& path) {
     bytes += line.size() + 1;
     if (bytes > kMaxHeaderBytes) break;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::vector<std::string> w;
-    for (std::string word; words >> word;) w.push_back(word);
+    const std::vector<std::string> w = wordsOf(line);
     const std::string place = "header line " + std::to_string(number);
     if (number == 1) {
       if (w.size() != 1 || w[0] != "ply") throw FileError(path, place, "expected 'ply'");
@@ -212,24 +233,25 @@ void checkPlyFile(const std::filesystem::path& path) {
       // OpenMesh's reader loops on an element it does not know in a binary body.
       if (w[1] != "vertex" && w[1] != "face")
         throw FileError(path, place,
-                        "element '" + w[1].substr(0, 24) +
-                            "' is not read (a scan holds vertex and face elements)");
+                        "element " + text_util::quoted(w[1]) +
+                            " is not read (a scan holds vertex and face elements)");
       elements.push_back({w[1], std::stoll(w[2]), 0, {}});
       continue;
     }
     if (w[0] == "property") {
       if (elements.empty()) throw FileError(path, place, "a property before any element");
-      const bool scalar = w.size() == 3 && binaryBytes(w[1]) > 0;
-      const bool list =
-          w.size() == 5 && w[1] == "list" && binaryBytes(w[2]) > 0 && binaryBytes(w[3]) > 0;
+      const bool scalar = w.size() == 3 && plyType(w[1]);
+      const bool list = w.size() == 5 && w[1] == "list" && plyType(w[2]) && plyType(w[3]);
       if (!scalar && !list)
         throw FileError(path, place,
                         "expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE "
                         "NAME' with PLY types (char, uchar, ..., float, double)");
       // ASCII: a digit and a separator at least; binary: the value, or a list's count.
-      elements.back().leastBytes += format == "ascii" ? 2 : binaryBytes(scalar ? w[1] : w[2]);
-      elements.back().properties.push_back(scalar ? PlyProperty{false, w[1], "", w[2]}
-                                                  : PlyProperty{true, w[3], w[2], w[4]});
+      const PlyProperty property = scalar ? PlyProperty{false, plyType(w[1]), nullptr, w[2]}
+                                          : PlyProperty{true, plyType(w[3]), plyType(w[2]), w[4]};
+      elements.back().leastBytes +=
+          format == "ascii" ? 2 : (scalar ? property.type : property.countType)->bytes;
+      elements.back().properties.push_back(property);
       continue;
     }
     throw FileError(path, place,
@@ -239,22 +261,6 @@ void checkPlyFile(const std::filesystem::path& path) {
 }
 
 namespace {
-
-// The words of a line. A '#' is not skipped as a comment: OpenMesh's OFF reader read a file
-// with a comment line otherwise than a check that skipped it (it looped), so such a line fails
-// the checks like any other.
-std::vector<std::string> wordsOf(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> words;
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
-bool isIndex(const std::string& text, long long below) {
-  long long value = -1;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc() && end == text.data() + text.size() && value >= 0 && value < below;
-}
 
 bool isOffKeyword(std::string w) {
   for (const char* prefix : {"ST", "C", "N"})

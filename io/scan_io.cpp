@@ -47,12 +47,6 @@ std::string lineName(std::size_t line) {
   return "line " + std::to_string(line);
 }
 
-std::string quoted(std::string_view token) {
-  constexpr std::size_t kMax = 24;
-  if (token.size() > kMax) return "'" + std::string(token.substr(0, kMax)) + "...'";
-  return "'" + std::string(token) + "'";
-}
-
 bool isBlank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
 }
@@ -135,8 +129,9 @@ ScanMesh parseObj(const fs::path& path, std::string_view text) {
            token = nextToken(cur, eol)) {
         double value;
         if (!parseFinite(token, value))
-          throw FileError(path, lineName(line),
-                          "expected 'v x y z' with finite numbers, found " + quoted(token));
+          throw FileError(
+              path, lineName(line),
+              "expected 'v x y z' with finite numbers, found " + text_util::quoted(token));
         if (count < 3) xyz[count] = value;
         ++count;
       }
@@ -157,7 +152,7 @@ ScanMesh parseObj(const fs::path& path, std::string_view text) {
         const auto [ptr, ec] = std::from_chars(token.data(), tokenEnd, index);
         if (ec != std::errc() || (ptr != tokenEnd && *ptr != '/'))
           throw FileError(path, lineName(line),
-                          "expected a vertex index in 'f', found " + quoted(token));
+                          "expected a vertex index in 'f', found " + text_util::quoted(token));
         if (index == 0)
           throw FileError(path, lineName(line), "vertex index 0 in 'f' (OBJ counts from 1)");
         long long resolved;  // 0-based

@@ -88,6 +88,16 @@ std::string lowerExtension(const std::filesystem::path& path) {
   return extension;
 }
 
+std::string quoted(std::string_view token) {
+  constexpr std::size_t kMax = 24;
+  // Appended piece by piece: g++ 12 at -O3 warns of an overlap (-Wrestrict, a false alarm) in
+  // the chain of + operators here.
+  std::string out = "'";
+  out.append(token.substr(0, kMax));
+  out += token.size() > kMax ? "...'" : "'";
+  return out;
+}
+
 std::string printable(std::string_view s) {
   static const char* kHex = "0123456789ABCDEF";
   std::string out;

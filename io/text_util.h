@@ -33,6 +33,9 @@ std::string lowerExtension(
 // Text from a file for a message: bytes outside printable ASCII as \xNN.
 std::string printable(std::string_view s);
 
+// A token from a file for a message: in quotes, cut to 24 characters ("'...'" when cut).
+std::string quoted(std::string_view token);
+
 // The whole of `s` as a finite number (from_chars: locale-independent); a leading '+' is
 // allowed. False for anything else, "1.5x" included.
 bool parseDouble(std::string_view s, double& value);

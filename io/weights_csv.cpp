@@ -42,10 +42,7 @@ std::string place(std::size_t line, std::size_t column) {
 }
 
 std::string quoted(std::string_view cell) {
-  if (cell.empty()) return "an empty cell";
-  constexpr std::size_t kMax = 24;
-  if (cell.size() > kMax) return "'" + std::string(cell.substr(0, kMax)) + "...'";
-  return "'" + std::string(cell) + "'";
+  return cell.empty() ? "an empty cell" : text_util::quoted(cell);
 }
 
 bool parseFinite(std::string_view cell, double& value) {
