@@ -47,11 +47,20 @@ template <int L>
   return true;
 }
 
+// The terms of the final rows u0 and u1 subtracted from rows `first`.. of u, both in one pass
+// (y - a0 x0 - a1 x1, in that order: the bits of two passes with half the loads and stores).
+template <int L>
+[[gnu::always_inline]] inline void subtractTwoRows(double* u, int n, const double* u0,
+                                                   const double* u1, int first) {
+  for (int j = first; j < n; ++j)
+    subtractTwoScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, u0 + j, u0[j], u1 + j, u1[j],
+                         n - j);
+}
+
 // The rows from `first` on, each made final and its terms subtracted from the rows below it
 // (the forward solve of b along with it). Rows before `first` are final and their terms
 // already subtracted. Two rows at a time: rows k and k + 1 are made final, and then the rows
-// below get both terms in one pass (y - a0 x0 - a1 x1, in that order: the bits of two passes
-// with half the loads and stores).
+// below get both terms in one pass (subtractTwoRows).
 template <int L>
 [[gnu::always_inline]] inline bool eliminateRows(double* u, int n, double* b, int first) {
   int k = first;
@@ -61,9 +70,7 @@ template <int L>
     if (!finishRow<L>(u0, k, n, b)) return false;
     subtractScaled<L>(u1 + k + 1, u0 + k + 1, u0[k + 1], n - k - 1);
     if (!finishRow<L>(u1, k + 1, n, b)) return false;
-    for (int j = k + 2; j < n; ++j)
-      subtractTwoScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, u0 + j, u0[j], u1 + j, u1[j],
-                           n - j);
+    subtractTwoRows<L>(u, n, u0, u1, k + 2);
   }
   if (k < n) return finishRow<L>(u + static_cast<std::ptrdiff_t>(k) * n, k, n, b);
   return true;
@@ -123,9 +130,7 @@ template <int L>
   for (; k + 1 < prefix; k += 2) {
     const double* u0 = u + static_cast<std::ptrdiff_t>(k) * n;
     const double* u1 = u0 + n;
-    for (int j = prefix; j < n; ++j)
-      subtractTwoScaled<L>(u + static_cast<std::ptrdiff_t>(j) * n + j, u0 + j, u0[j], u1 + j, u1[j],
-                           n - j);
+    subtractTwoRows<L>(u, n, u0, u1, prefix);
   }
   if (k < prefix) {
     const double* uk = u + static_cast<std::ptrdiff_t>(k) * n;
