@@ -65,10 +65,10 @@ std::vector<GapReport> gapReport(const FrameMatrix& positions) {
   return report;
 }
 
-int fillShortGaps(FrameMatrix& positions, int maxGapFrames) {
+std::vector<GapFill> shortGapFills(const FrameMatrix& positions, int maxGapFrames) {
   const int frames = static_cast<int>(positions.rows());
   const int markers = static_cast<int>(positions.cols() / 3);
-  int filled = 0;
+  std::vector<GapFill> fills;
   for (int m = 0; m < markers; ++m) {
     int lastValid = -1;
     for (int f = 0; f < frames; ++f) {
@@ -77,16 +77,24 @@ int fillShortGaps(FrameMatrix& positions, int maxGapFrames) {
       if (lastValid >= 0 && gap > 0 && gap <= maxGapFrames) {
         for (int g = lastValid + 1; g < f; ++g) {
           const double t = static_cast<double>(g - lastValid) / (f - lastValid);
+          GapFill fill{g, m, {}};
           for (int a = 0; a < 3; ++a)
-            positions(g, 3 * m + a) =
+            fill.positionMm[a] =
                 (1.0 - t) * positions(lastValid, 3 * m + a) + t * positions(f, 3 * m + a);
-          ++filled;
+          fills.push_back(fill);
         }
       }
       lastValid = f;
     }
   }
-  return filled;
+  return fills;
+}
+
+int fillShortGaps(FrameMatrix& positions, int maxGapFrames) {
+  const std::vector<GapFill> fills = shortGapFills(positions, maxGapFrames);
+  for (const GapFill& fill : fills)
+    for (int a = 0; a < 3; ++a) positions(fill.frame, 3 * fill.marker + a) = fill.positionMm[a];
+  return static_cast<int>(fills.size());
 }
 
 }  // namespace markerlab

@@ -32,6 +32,17 @@ struct GapReport {
 };
 std::vector<GapReport> gapReport(const FrameMatrix& positions);
 
+// One interpolated sample of a short gap: marker `marker` in frame `frame`.
+struct GapFill {
+  int frame = 0;
+  int marker = 0;
+  double positionMm[3] = {0, 0, 0};
+};
+
+// The samples fillShortGaps writes, marker by marker and frames in order, without writing
+// them: the interpolation reads only valid samples, so the values are the same bits.
+std::vector<GapFill> shortGapFills(const FrameMatrix& positions, int maxGapFrames);
+
 // Fills gaps of at most maxGapFrames frames by linear interpolation between the valid samples
 // on either side, marker by marker. Longer gaps and gaps at the start or end of the take stay
 // NaN: interpolating them would invent motion. Returns the number of samples filled.

@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -56,23 +57,29 @@ StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& h
   return stabilise(positions, headMarkers, reference, all, 1);
 }
 
-StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& headMarkers,
+namespace {
+
+// Fits every frame of `positions` and writes its output markers (3 * outputMarkers.size()
+// values) where `rowOut(f)` points. A frame's values are computed into a scratch row before
+// any is written, so `rowOut(f)` may point into frame f's own row of `positions`. Frames are
+// independent; the head residuals are kept per frame and summed afterwards in frame order, so
+// the totals are the same bits for any split of the frames.
+template <typename RowOut>
+StabilisedTake fitFrames(const FrameMatrix& positions, const std::vector<int>& headMarkers,
                          const Eigen::Matrix3Xd& reference, const std::vector<int>& outputMarkers,
-                         int threads) {
+                         int threads, const RowOut& rowOut) {
   const int frames = static_cast<int>(positions.rows());
   const int markers = static_cast<int>(outputMarkers.size());
   const int heads = static_cast<int>(headMarkers.size());
   StabilisedTake out;
-  out.positionsMm.resize(frames, 3 * markers);
   out.frameValid.assign(frames, 0);
-  // Frames are independent; the head residuals are kept per frame and summed afterwards in
-  // frame order, so the totals are the same bits for any split of the frames.
   std::vector<double> residual2(static_cast<std::size_t>(frames) * heads);
   std::vector<int> residuals(frames, 0);
   constexpr int kBlock = 256;
   const int blocks = (frames + kBlock - 1) / kBlock;
   parallelFor(0, blocks, threads, [&](int block) {
     Eigen::Matrix3Xd from(3, heads), to(3, heads);
+    std::vector<double> row(static_cast<std::size_t>(3) * markers);
     const int end = std::min(frames, (block + 1) * kBlock);
     for (int f = block * kBlock; f < end; ++f) {
       int used = 0;
@@ -84,19 +91,21 @@ StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& h
         ++used;
       }
       if (used < 3 || collinear(from.leftCols(used))) {
-        out.positionsMm.row(f).setConstant(std::numeric_limits<double>::quiet_NaN());
-        continue;
+        std::fill(row.begin(), row.end(), std::numeric_limits<double>::quiet_NaN());
+      } else {
+        const RigidTransform t = fitRigid(from.leftCols(used), to.leftCols(used));
+        for (int i = 0; i < markers; ++i) {
+          const Eigen::Vector3d p = positions.block<1, 3>(f, 3 * outputMarkers[i]).transpose();
+          const Eigen::Vector3d q = t.apply(p);  // NaN stays NaN
+          std::copy(q.data(), q.data() + 3, row.begin() + 3 * i);
+        }
+        for (int i = 0; i < used; ++i)
+          residual2[static_cast<std::size_t>(f) * heads + i] =
+              (t.apply(from.col(i)) - to.col(i)).squaredNorm();
+        residuals[f] = used;
+        out.frameValid[f] = 1;
       }
-      const RigidTransform t = fitRigid(from.leftCols(used), to.leftCols(used));
-      for (int i = 0; i < markers; ++i) {
-        const Eigen::Vector3d p = positions.block<1, 3>(f, 3 * outputMarkers[i]).transpose();
-        out.positionsMm.block<1, 3>(f, 3 * i) = t.apply(p).transpose();  // NaN stays NaN
-      }
-      for (int i = 0; i < used; ++i)
-        residual2[static_cast<std::size_t>(f) * heads + i] =
-            (t.apply(from.col(i)) - to.col(i)).squaredNorm();
-      residuals[f] = used;
-      out.frameValid[f] = 1;
+      std::copy(row.begin(), row.end(), rowOut(f));
     }
   });
   double squaredSum = 0.0;
@@ -111,6 +120,49 @@ StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& h
     }
   }
   out.headResidualRmsMm = residualCount ? std::sqrt(squaredSum / residualCount) : 0.0;
+  return out;
+}
+
+// Keeps the first `columns` values of every row: the rows are moved up against each other
+// (row f's lead lands at f * columns, never past its own start, so in frame order nothing is
+// overwritten before it is moved) and the buffer's tail is given back by a realloc, which
+// shortens it in place. Eigen only reallocates a row-major matrix whose column count stays,
+// so the buffer is held as one column while it shrinks; resize() to the same number of
+// values keeps them.
+void keepLeadingColumns(FrameMatrix& m, Eigen::Index columns) {
+  const Eigen::Index rows = m.rows(), stride = m.cols();
+  if (columns == stride) return;
+  double* data = m.data();
+  for (Eigen::Index r = 1; r < rows; ++r)
+    std::memmove(data + r * columns, data + r * stride, sizeof(double) * columns);
+  m.resize(rows * stride, 1);
+  m.conservativeResize(rows * columns, 1);
+  m.resize(rows, columns);
+}
+
+}  // namespace
+
+StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& headMarkers,
+                         const Eigen::Matrix3Xd& reference, const std::vector<int>& outputMarkers,
+                         int threads) {
+  FrameMatrix stabilised(positions.rows(), 3 * static_cast<Eigen::Index>(outputMarkers.size()));
+  StabilisedTake out = fitFrames(positions, headMarkers, reference, outputMarkers, threads,
+                                 [&stabilised](int f) { return stabilised.row(f).data(); });
+  out.positionsMm = std::move(stabilised);
+  return out;
+}
+
+StabilisedTake stabiliseInPlace(FrameMatrix& positions, const std::vector<int>& headMarkers,
+                                const Eigen::Matrix3Xd& reference,
+                                const std::vector<int>& outputMarkers, int threads) {
+  const Eigen::Index columns = 3 * static_cast<Eigen::Index>(outputMarkers.size());
+  if (columns > positions.cols())
+    throw Error("stabiliseInPlace: more output markers than the take has columns for");
+  StabilisedTake out = fitFrames(positions, headMarkers, reference, outputMarkers, threads,
+                                 [&positions](int f) { return positions.row(f).data(); });
+  keepLeadingColumns(positions, columns);
+  out.positionsMm = std::move(positions);
+  positions.resize(0, 0);
   return out;
 }
 

@@ -47,6 +47,14 @@ StabilisedTake stabilise(const FrameMatrix& positions, const std::vector<int>& h
                          const Eigen::Matrix3Xd& reference, const std::vector<int>& outputMarkers,
                          int threads);
 
+// The same fit written over the take's own samples: `positions` is taken over and comes back
+// empty, and the stabilised markers are in its buffer, shortened in place, so that a take
+// handed over to the analysis never coexists with its stabilised copy (1.5 GiB each at 1M
+// frames). The same numbers, bit for bit, as stabilise() of the same arguments.
+StabilisedTake stabiliseInPlace(FrameMatrix& positions, const std::vector<int>& headMarkers,
+                                const Eigen::Matrix3Xd& reference,
+                                const std::vector<int>& outputMarkers, int threads);
+
 // The positions of `markers` in `frame`, as columns (NaN kept).
 Eigen::Matrix3Xd markerColumns(const FrameMatrix& positions, int frame,
                                const std::vector<int>& markers);

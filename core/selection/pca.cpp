@@ -58,60 +58,54 @@ PcaResult principalComponents(const Eigen::MatrixXd& samples, double variance) {
                         variance);
 }
 
-namespace {
-
-// PCA of `frames` frames that `fill(r, n, part)` copies, n at a time from frame r, into a
-// column-major block: up to `block` frames the one copy principalComponents takes, beyond it
-// the covariance summed over blocks.
-PcaResult principalComponentsOfBlocks(
-    Eigen::Index frames, Eigen::Index features, double variance, Eigen::Index block,
-    const std::function<void(Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part)>& fill) {
+PcaResult principalComponentsOfFrames(Eigen::Index frames, Eigen::Index features, double variance,
+                                      const CopyFrames& copy, Eigen::Index blockFrames) {
   checkPcaInput(frames, variance);
+  const Eigen::Index block = blockFrames > 0 ? blockFrames : pcaBlockFrames(features);
   Eigen::MatrixXd part;
   if (frames <= block) {
-    fill(0, frames, part);
+    copy(0, frames, part);
     return principalComponents(part, variance);
   }
   Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(features);
   for (Eigen::Index r = 0; r < frames; r += block) {
-    fill(r, std::min(block, frames - r), part);
+    copy(r, std::min(block, frames - r), part);
     sum += part.colwise().sum();
   }
   const Eigen::RowVectorXd mean = sum / static_cast<double>(frames);
   Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(features, features);
   for (Eigen::Index r = 0; r < frames; r += block) {
-    fill(r, std::min(block, frames - r), part);
+    copy(r, std::min(block, frames - r), part);
     part.rowwise() -= mean;
     covariance.noalias() += part.transpose() * part;
   }
   return fromCovariance(covariance / static_cast<double>(frames - 1), variance);
 }
 
-}  // namespace
-
 PcaResult principalComponents(
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
     double variance, Eigen::Index blockFrames) {
   const Eigen::Index features = samples.cols();
-  return principalComponentsOfBlocks(samples.rows(), features, variance,
-                                     blockFrames > 0 ? blockFrames : pcaBlockFrames(features),
-                                     [&](Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part) {
-                                       part = samples.middleRows(r, n);
-                                     });
+  return principalComponentsOfFrames(
+      samples.rows(), features, variance,
+      [&](Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part) {
+        part = samples.middleRows(r, n);
+      },
+      blockFrames);
 }
 
 PcaResult principalComponentsOfRows(
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
     const std::vector<Eigen::Index>& rows, double variance, Eigen::Index blockFrames) {
   const Eigen::Index features = samples.cols();
-  return principalComponentsOfBlocks(static_cast<Eigen::Index>(rows.size()), features, variance,
-                                     blockFrames > 0 ? blockFrames : pcaBlockFrames(features),
-                                     [&](Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part) {
-                                       part.resize(n, features);
-                                       for (Eigen::Index i = 0; i < n; ++i)
-                                         part.row(i) =
-                                             samples.row(rows[static_cast<std::size_t>(r + i)]);
-                                     });
+  return principalComponentsOfFrames(
+      static_cast<Eigen::Index>(rows.size()), features, variance,
+      [&](Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part) {
+        part.resize(n, features);
+        for (Eigen::Index i = 0; i < n; ++i)
+          part.row(i) = samples.row(rows[static_cast<std::size_t>(r + i)]);
+      },
+      blockFrames);
 }
 
 namespace {

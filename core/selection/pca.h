@@ -33,6 +33,15 @@ PcaResult principalComponentsOfRows(
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
     const std::vector<Eigen::Index>& rows, double variance, Eigen::Index blockFrames = 0);
 
+// The same from frames that `copy(first, count, block)` writes, frames as rows, into a
+// column-major block it sizes: frames first .. first + count - 1 of the `frames`. For frames
+// that are not one matrix (the analysis's gap-filled samples, read in place from the
+// stabilised takes); the same numbers as from a matrix of them.
+using CopyFrames =
+    std::function<void(Eigen::Index first, Eigen::Index count, Eigen::MatrixXd& block)>;
+PcaResult principalComponentsOfFrames(Eigen::Index frames, Eigen::Index features, double variance,
+                                      const CopyFrames& copy, Eigen::Index blockFrames = 0);
+
 // Frames per block of the covariance: 2^23 values (64 MiB), at least 4096 frames.
 Eigen::Index pcaBlockFrames(Eigen::Index features);
 

@@ -90,20 +90,28 @@ std::vector<int> inTake(const std::vector<int>& layoutInTake, const std::vector<
 // Stabilises straight from the take's own columns: re-ordering the whole take to the layout
 // first would copy (and fault in) every marker of every frame only to pick the head and face
 // markers out of it again. The numbers are those of the layout-ordered copy: the same samples
-// in the same order.
+// in the same order. With `handedOver` (the take's own positions, which the caller owns and
+// gives up) the face is stabilised over them in place and the take is left without frames.
 PreparedTake prepareTake(const Take& take, const Layout& layout, const std::vector<int>& head,
                          const std::vector<int>& face, const Eigen::Matrix3Xd& reference,
-                         int threads) {
+                         int threads, FrameMatrix* handedOver = nullptr) {
   PreparedTake p;
   const std::vector<int> columns = layoutMarkersInTake(take, layout, &p.summary.ignoredMarkers);
   const std::vector<GapReport> gaps = gapReport(take.positionsMm);
   for (int m : columns) p.summary.gaps.push_back(gaps[m]);
-  p.stabilised =
-      stabilise(take.positionsMm, inTake(columns, head), reference, inTake(columns, face), threads);
-  p.face = std::move(p.stabilised.positionsMm);
   p.summary.source = take.source;
   p.summary.frames = take.frameCount();
   p.summary.rateHz = take.rateHz;
+  if (handedOver) {
+    const Eigen::Index takeColumns = handedOver->cols();
+    p.stabilised = stabiliseInPlace(*handedOver, inTake(columns, head), reference,
+                                    inTake(columns, face), threads);
+    handedOver->resize(0, takeColumns);
+  } else {
+    p.stabilised = stabilise(take.positionsMm, inTake(columns, head), reference,
+                             inTake(columns, face), threads);
+  }
+  p.face = std::move(p.stabilised.positionsMm);
   p.summary.framesSkipped = p.stabilised.framesSkipped;
   p.summary.headResidualRmsMm = p.stabilised.headResidualRmsMm;
   p.summary.headResidualMaxMm = p.stabilised.headResidualMaxMm;
@@ -143,16 +151,26 @@ struct PreparedActor {
   std::optional<WeightSolver> solver;  // of actors with scans
 };
 
-// Called with a take's index once it is stabilised: nothing reads its marker positions after
-// that, and a caller that owns the actor may release them.
-using TakeStabilised = std::function<void(std::size_t take)>;
+// The displacements of every take from the basis's neutral, its face block taken over (the
+// same numbers as a difference into a new matrix: one subtraction per sample).
+void displacementsInPlace(PreparedActor& prepared, int threads) {
+  ActorAnalysis& out = prepared.out;
+  parallelFor(0, static_cast<int>(prepared.takes.size()), threads, [&](int t) {
+    FrameMatrix& face = prepared.takes[t].face;
+    face.rowwise() -= out.basis->neutralMm.transpose();
+    out.displacementsMm[t] = std::move(face);
+  });
+}
 
-// Everything before PCA: stabilise every take, build the basis, the displacements from its
-// neutral. Then, after PCA (solveReference), the complete set's weights. Shared by the
-// analysis and by views of results read back from results.json.
+// Everything before PCA: stabilise every take, build the basis. Shared by the analysis and by
+// views of results read back from results.json, which take the displacements from the basis's
+// neutral now (`displacementsNow`); the analysis turns the face blocks into them after PCA
+// (displacementsInPlace), so that the samples it reads in place and the displacements are not
+// held at once. Then (solveReference) the complete set's weights. `handedOver`: the actor's
+// own takes, which the caller gives up (stabilised in place, left without frames).
 PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parameters,
                             const std::function<void(const std::string&, double)>& report,
-                            const TakeStabilised& takeStabilised = {}) {
+                            bool displacementsNow, std::vector<Take>* handedOver = nullptr) {
   validateActor(actor);
   PreparedActor prepared;
   ActorAnalysis& out = prepared.out;
@@ -179,10 +197,9 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
       (actor.isPlainCapture() ? "take " : "basis take ") + referenceTake.source);
 
   // Frames are stabilised in parallel within each take (the takes one after the other).
-  for (std::size_t t = 0; t < actor.takes.size(); ++t) {
-    takes.push_back(prepareTake(actor.takes[t], layout, head, face, reference, threads));
-    if (takeStabilised) takeStabilised(t);
-  }
+  for (std::size_t t = 0; t < actor.takes.size(); ++t)
+    takes.push_back(prepareTake(actor.takes[t], layout, head, face, reference, threads,
+                                handedOver ? &(*handedOver)[t].positionsMm : nullptr));
 
   // The basis and the displacements from its neutral, which every set's weights are solved from.
   if (!actor.isPlainCapture()) {
@@ -208,9 +225,9 @@ PreparedActor prepareStages(const Actor& actor, const AnalysisParameters& parame
       std::vector<char>& valid = takes[t].stabilised.frameValid;
       for (int f = 0; f < takes[t].face.rows(); ++f)
         if (valid[f] && !takes[t].face.row(f).array().isFinite().any()) valid[f] = 0;
-      out.displacementsMm[t] = takes[t].face.rowwise() - out.basis->neutralMm.transpose();
       out.frameUsed[t] = valid;
     });
+    if (displacementsNow) displacementsInPlace(prepared, threads);
   }
 
   return prepared;
@@ -262,11 +279,14 @@ void solveReference(PreparedActor& prepared, const Actor& actor, int threads) {
 
 ActorAnalysis prepareActor(const Actor& actor, const AnalysisParameters& parameters,
                            const Progress* progress) {
-  PreparedActor prepared = prepareStages(actor, parameters, [&](const std::string& stage, double) {
-    if (!progress) return;
-    progress->throwIfCancelled();
-    progress->report("actor " + actor.name + ": " + stage, 0.0);
-  });
+  PreparedActor prepared = prepareStages(
+      actor, parameters,
+      [&](const std::string& stage, double) {
+        if (!progress) return;
+        progress->throwIfCancelled();
+        progress->report("actor " + actor.name + ": " + stage, 0.0);
+      },
+      true);
   solveReference(prepared, actor, parameters.pfa.threads);
   for (const auto& t : prepared.takes) prepared.out.takes.push_back(t.summary);
   return std::move(prepared.out);
@@ -276,33 +296,32 @@ namespace {
 
 using detail::PcaInput;
 
-// The PCA input from the stabilised face blocks, which are not needed after it (the weights
-// were solved from the displacements): they are moved in, filled and compacted in place.
-PcaInput pcaInput(std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnalysis& out) {
-  std::vector<FrameMatrix> faces;
+// The PCA input, read in place from the stabilised face blocks.
+PcaInput pcaInput(const std::vector<PreparedTake>& takes, int maxGapFrames, ActorAnalysis& out) {
+  std::vector<const FrameMatrix*> faces;
   std::vector<std::vector<char>> frameValid;
-  for (PreparedTake& t : takes) {
-    faces.push_back(std::move(t.face));
+  for (const PreparedTake& t : takes) {
+    faces.push_back(&t.face);
     frameValid.push_back(t.stabilised.frameValid);
   }
-  PcaInput input = detail::pcaInputOf(std::move(faces), frameValid, maxGapFrames);
+  PcaInput input = detail::pcaInputOf(faces, frameValid, maxGapFrames);
   out.samplesFilled += input.samplesFilled;
   out.framesIncomplete += input.framesIncomplete;
   return input;
 }
 
 // PCA, then the PFA sweep over k.
-// `rows` (when given): only those rows of the samples (a fold's training frames).
-PfaSweep pfaSweepOf(const FrameMatrix& samples, const FeatureGroups& groups,
+// `rows` (when given): only those samples (a fold's training frames).
+PfaSweep pfaSweepOf(const PcaInput& samples, const FeatureGroups& groups,
                     const AnalysisParameters& parameters, const std::string& actor,
                     const Progress* progress, double start, double span, PcaResult* pcaOut,
                     const std::vector<Eigen::Index>* rows = nullptr) {
-  const Eigen::Index frames = rows ? static_cast<Eigen::Index>(rows->size()) : samples.rows();
+  const Eigen::Index frames =
+      rows ? static_cast<Eigen::Index>(rows->size()) : samples.sampleCount();
   if (frames < 2)
     throw InputError("actor '" + actor + "': only " + std::to_string(frames) +
                      " frames are complete after gap filling; PCA needs at least 2");
-  PcaResult pca = rows ? principalComponentsOfRows(samples, *rows, parameters.variance)
-                       : principalComponents(samples, parameters.variance);
+  PcaResult pca = detail::principalComponentsOf(samples, parameters.variance, rows);
   // Its steps named after the actor, as every other stage of the actor is.
   std::optional<Progress> part;
   if (progress) part.emplace(progress, start, span, "actor " + actor + ": ");
@@ -342,10 +361,33 @@ std::vector<SelectedSet>* findSelection(ActorAnalysis& out, const std::string& s
   return nullptr;
 }
 
+// PCA and PFA of each fold's training frames, for the held-out error: before the evaluation,
+// which needs the displacements that the samples' face blocks become.
+std::vector<PfaSweep> foldPfaSweeps(const ActorAnalysis& out, const PcaInput& input,
+                                    const FeatureGroups& groups,
+                                    const AnalysisParameters& parameters,
+                                    const std::function<void(const std::string&, double)>& report) {
+  std::vector<PfaSweep> sweeps;
+  const int folds = parameters.folds;
+  for (int fold = 0; fold < folds; ++fold) {
+    report("fold " + std::to_string(fold + 1) + ": PFA on its training frames",
+           static_cast<double>(fold) / folds);
+    const FrameSelection training = detail::trainingFrames(out.frameUsed, fold, folds);
+    // The training samples, read in place (a copy would be half the take).
+    std::vector<Eigen::Index> rows;
+    for (std::size_t r = 0; r < input.origin.size(); ++r)
+      if (training[input.origin[r].first][input.origin[r].second])
+        rows.push_back(static_cast<Eigen::Index>(r));
+    sweeps.push_back(
+        pfaSweepOf(input, groups, parameters, out.name, nullptr, 0.0, 1.0, nullptr, &rows));
+  }
+  return sweeps;
+}
+
 // The held-out error of PFA and greedy: per fold the selector runs on the training frames
-// only (PCA and PFA, or greedy's search), its set of each count is judged on the held-out
-// frames, and the errors are averaged over the folds.
-void heldOutErrors(ActorAnalysis& out, const PcaInput& input, const FeatureGroups& groups,
+// only (PCA and PFA, whose sweeps `pfaFoldSweeps` are, or greedy's search), its set of each
+// count is judged on the held-out frames, and the errors are averaged over the folds.
+void heldOutErrors(ActorAnalysis& out, const std::vector<PfaSweep>& pfaFoldSweeps,
                    const detail::SelectionUnits& units, const detail::SetJudge& judge,
                    const AnalysisParameters& parameters, const Progress* progress,
                    const std::function<void(const std::string&, double)>& report,
@@ -361,14 +403,8 @@ void heldOutErrors(ActorAnalysis& out, const PcaInput& input, const FeatureGroup
     const FrameSelection training = detail::trainingFrames(out.frameUsed, fold, folds);
     const double within = static_cast<double>(fold) / folds;
     if (pfa) {
-      report("fold " + std::to_string(fold + 1) + ": PFA on its training frames", within);
-      // The training rows of the samples, read in place (a copy would be half the take).
-      std::vector<Eigen::Index> rows;
-      for (std::size_t r = 0; r < input.origin.size(); ++r)
-        if (training[input.origin[r].first][input.origin[r].second])
-          rows.push_back(static_cast<Eigen::Index>(r));
-      const PfaSweep sweep = pfaSweepOf(input.samples, groups, parameters, out.name, nullptr, 0.0,
-                                        1.0, nullptr, &rows);
+      report("fold " + std::to_string(fold + 1) + ": PFA's sets on its held-out frames", within);
+      const PfaSweep& sweep = pfaFoldSweeps[static_cast<std::size_t>(fold)];
       // The fold's set at each k of the whole-data curve; past its sweep's end the complete set.
       std::vector<std::vector<int>> sets;
       for (const SelectedSet& s : *pfa) {
@@ -435,7 +471,7 @@ namespace {
 
 ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& parameters,
                                 const Progress* progress, double progressStart, double progressSpan,
-                                const TakeStabilised& takeStabilised) {
+                                std::vector<Take>* handedOver) {
   auto report = [&](const std::string& stage, double within) {
     if (!progress) return;
     progress->throwIfCancelled();
@@ -446,7 +482,7 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
     return std::chrono::duration<double>(Clock::now() - since).count();
   };
   const auto started = Clock::now();
-  PreparedActor prepared = prepareStages(actor, parameters, report, takeStabilised);
+  PreparedActor prepared = prepareStages(actor, parameters, report, false, handedOver);
   ActorAnalysis& out = prepared.out;
   std::vector<PreparedTake>& takes = prepared.takes;
   const std::optional<WeightSolver>& solver = prepared.solver;
@@ -456,21 +492,37 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
 
   report("PCA", 0.08);
   PcaInput input = pcaInput(takes, parameters.maxGapFrames, out);
-  out.framesUsed = static_cast<int>(input.samples.rows());
+  out.framesUsed = static_cast<int>(input.sampleCount());
   const detail::SelectionUnits units = detail::selectionUnits(layout);
   const FeatureGroups featureGroups = featureGroupsOfMarkers(units.markers, faceCount);
 
   out.timings.preparation = seconds(started);
   const auto pfaStarted = Clock::now();
   PcaResult pca;
-  const PfaSweep sweep = pfaSweepOf(input.samples, featureGroups, parameters, actor.name, progress,
+  const PfaSweep sweep = pfaSweepOf(input, featureGroups, parameters, actor.name, progress,
                                     progressStart + progressSpan * 0.1, progressSpan * 0.35, &pca);
   out.q = pca.q;
   out.explainedVariance = pca.explainedVariance;
   out.timings.pfa = seconds(pfaStarted);
-  // The samples are read again only by the folds' PCA and by a plain capture's reconstruction
-  // error; otherwise they go now, before the evaluation (1.5 GiB at 1M frames).
-  if (weights && parameters.folds < 2) input = PcaInput();
+  // The folds' PCA reads the samples too, so it runs now; its time is the folds'.
+  const auto foldPfaStarted = Clock::now();
+  std::vector<PfaSweep> pfaFoldSweeps;
+  if (weights && parameters.folds >= 2)
+    pfaFoldSweeps = foldPfaSweeps(out, input, featureGroups, parameters,
+                                  [&](const std::string& stage, double) { report(stage, 0.45); });
+  const double foldPfaSeconds = seconds(foldPfaStarted);
+  // Then the face blocks become the displacements, and the samples read from them are gone;
+  // a plain capture's reconstruction error reads the samples as one matrix instead.
+  FrameMatrix completeFace;
+  if (weights) {
+    input = PcaInput();
+    displacementsInPlace(prepared, parameters.pfa.threads);
+  } else {
+    std::vector<FrameMatrix> faces;
+    for (PreparedTake& t : takes) faces.push_back(std::move(t.face));
+    completeFace = detail::samplesMatrix(input, std::move(faces));
+    input = PcaInput();
+  }
   const auto referenceStarted = Clock::now();
   solveReference(prepared, actor, parameters.pfa.threads);
   out.timings.preparation += seconds(referenceStarted);
@@ -491,7 +543,6 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
 
   // How any set is judged: the weights it yields against the complete set's, or for a plain
   // capture how well it predicts every face marker (mm).
-  const FrameMatrix& completeFace = input.samples;
   std::optional<SetErrorEvaluator> evaluator;
   if (weights)
     evaluator.emplace(*solver, out.displacementsMm, out.frameUsed, out.referenceWeights);
@@ -581,12 +632,11 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
   if (weights && parameters.folds >= 2) {
     const auto foldsStarted = Clock::now();
     out.folds = parameters.folds;
-    heldOutErrors(out, input, featureGroups, units, judge, parameters, progress,
-                          [&](const std::string& stage, double within) {
-                            report(stage, 0.7 + 0.3 * within);
-                          },
-                          progressStart + progressSpan * 0.7, progressSpan * 0.3, actor.name);
-    out.timings.folds = seconds(foldsStarted);
+    heldOutErrors(
+        out, pfaFoldSweeps, units, judge, parameters, progress,
+        [&](const std::string& stage, double within) { report(stage, 0.7 + 0.3 * within); },
+        progressStart + progressSpan * 0.7, progressSpan * 0.3, actor.name);
+    out.timings.folds = foldPfaSeconds + seconds(foldsStarted);
   }
 
   std::vector<CurvePoint> curve;
@@ -615,16 +665,12 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
 
 ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& parameters,
                            const Progress* progress, double progressStart, double progressSpan) {
-  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan, {});
+  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan, nullptr);
 }
 
 ActorAnalysis analyzeActor(Actor&& actor, const AnalysisParameters& parameters,
                            const Progress* progress, double progressStart, double progressSpan) {
-  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan,
-                           [&actor](std::size_t t) {
-                             FrameMatrix& positions = actor.takes[t].positionsMm;
-                             positions.resize(0, positions.cols());
-                           });
+  return analyzeActorTakes(actor, parameters, progress, progressStart, progressSpan, &actor.takes);
 }
 
 namespace {

@@ -186,9 +186,10 @@ ActorAnalysis analyzeActor(const Actor& actor, const AnalysisParameters& paramet
                            const Progress* progress = nullptr, double progressStart = 0.0,
                            double progressSpan = 1.0);
 
-// The same analysis of an actor handed over: each take's marker positions are released as soon
-// as it is stabilised (nothing reads them after that; a take of 1M frames of 72 markers holds
-// 1.6 GiB), so the actor's takes come back with no frames. The rest of the actor is left as
+// The same analysis of an actor handed over: each take's face markers are stabilised over its
+// own marker positions, in their buffer, which then holds just the face (a take of 1M frames of
+// 72 markers holds 1.6 GiB, its stabilised face 1.5), so the actor's takes come back with no
+// frames. The rest of the actor is left as
 // it was, and the result is the one above, field by field. For callers that do not need the
 // raw takes after the analysis (the CLI); the desktop tool keeps its study.
 ActorAnalysis analyzeActor(Actor&& actor, const AnalysisParameters& parameters,

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "core/capture/marker_data.h"
+#include "core/capture/stabilizer.h"
 #include "core/study/analysis.h"
 #include "demo/demo_study.h"
 #include "same_bits.h"
@@ -209,5 +211,73 @@ TEST(ActorHandedOver, StudyHandedOverGivesEveryActorsAnalysis) {
     const std::vector<SelectedSet>* common = fromHanded.actors[a].selection("consensus");
     ASSERT_NE(common, nullptr);
     EXPECT_FALSE(common->empty());
+  }
+}
+
+namespace {
+
+// The demo's first actor with a second take, and gaps of every kind in both: short ones (filled
+// for PCA), long ones (their frames left out of PCA but judged), and frames without head
+// markers (not stabilised).
+Actor gappyActor() {
+  Actor actor = makeDemoStudy().actors.front();
+  actor.takes.push_back(actor.takes.front());
+  actor.takes.back().source += " (again)";
+  if (!actor.truth.empty()) actor.truth.push_back(actor.truth.front());
+  const std::vector<int> columns = layoutMarkersInTake(actor.takes.front(), actor.layout);
+  const std::vector<int> face = actor.layout.faceMarkers(), head = actor.layout.headMarkers();
+  for (std::size_t t = 0; t < actor.takes.size(); ++t) {
+    FrameMatrix& p = actor.takes[t].positionsMm;
+    const double nan = std::nan("");
+    for (int f = 0; f < p.rows(); ++f) {
+      if (f % 50 == 10 + static_cast<int>(t) && f + 1 < p.rows())
+        p.block<2, 3>(f, 3 * columns[face[3]]).setConstant(nan);
+      if (f >= 100 && f < 160) p.block<1, 3>(f, 3 * columns[face[5 + t]]).setConstant(nan);
+      if (f % 97 == 5)
+        for (int h : head) p.block<1, 3>(f, 3 * columns[h]).setConstant(nan);
+    }
+  }
+  return actor;
+}
+
+std::vector<int> inTake(const Take& take, const Layout& layout, const std::vector<int>& markers) {
+  const std::vector<int> columns = layoutMarkersInTake(take, layout);
+  std::vector<int> out;
+  for (int m : markers) out.push_back(columns[m]);
+  return out;
+}
+
+}  // namespace
+
+// With every kind of gap, the analysis of an actor kept and of one handed over are the same, and
+// its displacements are those of the copying stabilisation minus the basis's neutral, NaN
+// gaps and all, bit for bit: the face blocks the PCA samples were read from in place are the
+// ones that became the displacements.
+TEST(ActorHandedOver, GapsOfEveryKindGiveTheSameAnalysisAndTheCopysDisplacements) {
+  const Actor kept = gappyActor();
+  const AnalysisParameters p = everyStage();
+  const ActorAnalysis fromKept = analyzeActor(kept, p);
+  const ActorAnalysis fromHanded = analyzeActor(Actor(kept), p);
+  expectSameAnalysis(fromKept, fromHanded);
+  EXPECT_GT(fromKept.samplesFilled, 0);
+  EXPECT_GT(fromKept.framesIncomplete, 0);
+  ASSERT_EQ(fromKept.takes.size(), 2u);
+  EXPECT_GT(fromKept.takes[0].framesSkipped, 0);
+
+  const Layout& layout = kept.layout;
+  const Eigen::Matrix3Xd reference = referenceHead(
+      kept.basisTake->positionsMm, inTake(*kept.basisTake, layout, layout.headMarkers()),
+      kept.basis->neutralFrame, "basis take");
+  ASSERT_TRUE(fromKept.basis.has_value());
+  ASSERT_EQ(fromKept.displacementsMm.size(), 2u);
+  const ActorAnalysis prepared = prepareActor(kept, p);
+  for (std::size_t t = 0; t < kept.takes.size(); ++t) {
+    const Take& take = kept.takes[t];
+    const StabilisedTake s = stabilise(take.positionsMm, inTake(take, layout, layout.headMarkers()),
+                                       reference, inTake(take, layout, layout.faceMarkers()), 1);
+    const FrameMatrix expected = s.positionsMm.rowwise() - fromKept.basis->neutralMm.transpose();
+    EXPECT_TRUE(sameBits(fromKept.displacementsMm[t], expected)) << t;
+    EXPECT_TRUE(sameBits(prepared.displacementsMm[t], expected)) << t;
+    EXPECT_TRUE(std::isnan(expected(100, 3 * 5 + 3 * static_cast<int>(t))));
   }
 }

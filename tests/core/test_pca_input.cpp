@@ -1,7 +1,8 @@
-// The PCA input (core/study/detail/pca_input): the face blocks gap-filled and compacted in
-// place give the rows that a separate copy of every filled block's complete frames held, as
-// the analysis built them before, bit for bit and with the same origin; a short gap is filled
-// by hand's interpolation, and the counts are the hand-counted ones.
+// The PCA input (core/study/detail/pca_input): the samples read in place from the face blocks,
+// their fills laid over the frames, are the rows that a separate copy of every filled block's
+// complete frames held, as the analysis built them before, bit for bit and with the same
+// origin, and so is their PCA; a short gap is filled by hand's interpolation, and the counts
+// are the hand-counted ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,8 +42,15 @@ Faces syntheticFaces(const std::vector<int>& frames) {
 
 // The PCA input as the analysis built it before: every block filled in place, then a second
 // matrix with a copy of every complete valid row.
-detail::PcaInput copiedInput(Faces faces, int maxGap) {
-  detail::PcaInput in;
+struct CopiedInput {
+  FrameMatrix samples;
+  std::vector<std::pair<int, int>> origin;
+  int framesIncomplete = 0;
+  int samplesFilled = 0;
+};
+
+CopiedInput copiedInput(Faces faces, int maxGap) {
+  CopiedInput in;
   long complete = 0;
   for (std::size_t t = 0; t < faces.blocks.size(); ++t) {
     in.samplesFilled += fillShortGaps(faces.blocks[t], maxGap);
@@ -65,55 +73,96 @@ detail::PcaInput copiedInput(Faces faces, int maxGap) {
   return in;
 }
 
-void expectSameInput(const detail::PcaInput& a, const detail::PcaInput& b) {
-  EXPECT_EQ(a.samples.rows(), b.samples.rows());
-  EXPECT_EQ(a.samples.cols(), b.samples.cols());
-  EXPECT_TRUE(test::sameBits(a.samples, b.samples));
-  EXPECT_EQ(a.origin, b.origin);
-  EXPECT_EQ(a.framesIncomplete, b.framesIncomplete);
-  EXPECT_EQ(a.samplesFilled, b.samplesFilled);
+std::vector<const FrameMatrix*> pointers(const Faces& faces) {
+  std::vector<const FrameMatrix*> out;
+  for (const FrameMatrix& f : faces.blocks) out.push_back(&f);
+  return out;
+}
+
+// Every way the analysis reads the samples gives the copy's rows: all of them, a subset by
+// rows, the matrix built in place (which takes the blocks over), and PCA of them, on both of
+// its paths (one block, and blocks of 64 frames).
+void expectSameInput(const Faces& faces, int maxGap) {
+  const CopiedInput copied = copiedInput(faces, maxGap);
+  const detail::PcaInput in = detail::pcaInputOf(pointers(faces), faces.valid, maxGap);
+  EXPECT_EQ(in.sampleCount(), copied.samples.rows());
+  EXPECT_EQ(in.origin, copied.origin);
+  EXPECT_EQ(in.framesIncomplete, copied.framesIncomplete);
+  EXPECT_EQ(in.samplesFilled, copied.samplesFilled);
+  Eigen::MatrixXd block;
+  in.copy(0, in.sampleCount(), nullptr, block);
+  EXPECT_TRUE(test::sameBits(block, Eigen::MatrixXd(copied.samples)));
+  std::vector<Eigen::Index> odd;
+  for (Eigen::Index r = 1; r < in.sampleCount(); r += 2) odd.push_back(r);
+  ASSERT_GE(odd.size(), 2u);
+  in.copy(1, static_cast<Eigen::Index>(odd.size()) - 1, &odd, block);
+  Eigen::MatrixXd expected(static_cast<Eigen::Index>(odd.size()) - 1, copied.samples.cols());
+  for (std::size_t i = 1; i < odd.size(); ++i)
+    expected.row(static_cast<Eigen::Index>(i) - 1) = copied.samples.row(odd[i]);
+  EXPECT_TRUE(test::sameBits(block, expected));
+  if (copied.samples.rows() >= 2)
+    for (Eigen::Index blockFrames : {Eigen::Index{0}, Eigen::Index{64}}) {
+      const PcaResult fromCopy = principalComponents(copied.samples, 0.98, blockFrames);
+      const PcaResult inPlace = detail::principalComponentsOf(in, 0.98, nullptr, blockFrames);
+      EXPECT_TRUE(test::sameBits(fromCopy.eigenvalues, inPlace.eigenvalues));
+      EXPECT_TRUE(test::sameBits(fromCopy.components, inPlace.components));
+      const PcaResult oddOfCopy = principalComponentsOfRows(copied.samples, odd, 0.98, blockFrames);
+      const PcaResult oddInPlace = detail::principalComponentsOf(in, 0.98, &odd, blockFrames);
+      EXPECT_TRUE(test::sameBits(oddOfCopy.eigenvalues, oddInPlace.eigenvalues));
+      EXPECT_TRUE(test::sameBits(oddOfCopy.components, oddInPlace.components));
+    }
+  const FrameMatrix matrix = detail::samplesMatrix(in, faces.blocks);
+  EXPECT_TRUE(test::sameBits(matrix, copied.samples));
 }
 
 }  // namespace
 
-TEST(PcaInput, OneTakeCompactedInPlaceHoldsTheCopysRows) {
+TEST(PcaInput, OneTakeReadInPlaceHoldsTheCopysRows) {
   const Faces faces = syntheticFaces({300});
-  const detail::PcaInput in = detail::pcaInputOf(faces.blocks, faces.valid, 30);
-  expectSameInput(in, copiedInput(faces, 30));
+  const Faces unread = faces;
+  expectSameInput(faces, 30);
+  const detail::PcaInput in = detail::pcaInputOf(pointers(faces), faces.valid, 30);
+  // The block is not filled: frame 10's marker 1 is still the NaN of its gap.
+  EXPECT_TRUE(std::isnan(faces.blocks[0](10, 3)));
+  EXPECT_TRUE(test::sameBits(faces.blocks[0], unread.blocks[0]));
   // By hand: 300 frames, 43 of them (r % 7 == 3) not stabilised; of the rest those in frames
   // 50..89 lack marker 2 for good: 40 frames, 6 of them (52, 59, ..., 87) already out.
   EXPECT_EQ(in.framesIncomplete, 40 - 6);
-  EXPECT_EQ(in.samples.rows(), 300 - 43 - 34);
+  EXPECT_EQ(in.sampleCount(), 300 - 43 - 34);
   EXPECT_EQ(in.samplesFilled, 2);  // marker 1 in frames 10 and 11
-  // Frame 11 (row 9 of the samples: frames 3 and 10 are out) has marker 1 interpolated
-  // between frames 9 and 12 at 2/3 of the way.
+  // Frame 11 (sample 9: frames 3 and 10 are out) has marker 1 interpolated between frames 9
+  // and 12 at 2/3 of the way; frame 10 is not stabilised, so only frame 11's fill is kept.
   ASSERT_EQ(in.origin[9], std::make_pair(0, 11));
+  EXPECT_EQ(in.fills.size(), 1u);
+  Eigen::MatrixXd sample;
+  in.copy(9, 1, nullptr, sample);
   for (int a = 0; a < 3; ++a) {
     const double before = faces.blocks[0](9, 3 + a), after = faces.blocks[0](12, 3 + a);
-    EXPECT_NEAR(in.samples(9, 3 + a), before + (after - before) * 2.0 / 3.0, 1e-12);
+    EXPECT_NEAR(sample(0, 3 + a), before + (after - before) * 2.0 / 3.0, 1e-12);
   }
 }
 
-TEST(PcaInput, SeveralTakesAppendedOneAfterTheOtherHoldTheCopysRows) {
+TEST(PcaInput, SeveralTakesReadInPlaceHoldTheCopysRows) {
   // An empty take, one of a few frames without gaps, and one whose every frame is out.
   Faces faces = syntheticFaces({250, 0, 17, 120, 9});
   for (char& v : faces.valid[4]) v = 0;
   for (int maxGap : {0, 1, 30}) {
-    const detail::PcaInput in = detail::pcaInputOf(faces.blocks, faces.valid, maxGap);
-    expectSameInput(in, copiedInput(faces, maxGap));
+    expectSameInput(faces, maxGap);
+    const detail::PcaInput in = detail::pcaInputOf(pointers(faces), faces.valid, maxGap);
     EXPECT_EQ(in.origin.front(), std::make_pair(0, 0));
     EXPECT_EQ(in.origin.back().first, 3);
   }
   // The first take's rows are all left out: the samples start with the next one's.
   Faces firstOut = faces;
   for (char& v : firstOut.valid[0]) v = 0;
-  const detail::PcaInput in = detail::pcaInputOf(firstOut.blocks, firstOut.valid, 30);
-  expectSameInput(in, copiedInput(firstOut, 30));
+  expectSameInput(firstOut, 30);
+  const detail::PcaInput in = detail::pcaInputOf(pointers(firstOut), firstOut.valid, 30);
   EXPECT_EQ(in.origin.front(), std::make_pair(2, 0));
 }
 
 TEST(PcaInput, NoTakeGivesNoSamples) {
   const detail::PcaInput in = detail::pcaInputOf({}, {}, 30);
-  EXPECT_EQ(in.samples.rows(), 0);
+  EXPECT_EQ(in.sampleCount(), 0);
   EXPECT_TRUE(in.origin.empty());
+  EXPECT_EQ(detail::samplesMatrix(in, {}).rows(), 0);
 }

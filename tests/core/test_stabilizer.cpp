@@ -195,10 +195,11 @@ TEST(Stabilizer, ReferencePoseOfAPlainCaptureIsTheFirstFrameWithEveryHeadMarker)
 
 using markerlab::test::sameBits;
 
-// Chosen output markers and frames fitted on several threads give the numbers of the plain
-// stabilisation of every marker, bit for bit: the same columns, the same skipped frames, the
-// same residual sums (added in frame order whatever the split of the frames).
-TEST(Stabilizer, OutputMarkersAndThreadsDoNotChangeABit) {
+namespace {
+
+// 8 markers moving rigidly with noise over 1000 frames (several blocks of frames), with gaps
+// in every 7th and 13th frame and 20 frames without enough head markers.
+FrameMatrix movingMarkers() {
   Random random(11);
   Eigen::Matrix3Xd rest(3, 8);
   for (int m = 0; m < 8; ++m)
@@ -216,6 +217,16 @@ TEST(Stabilizer, OutputMarkersAndThreadsDoNotChangeABit) {
     if (f % 13 == 0) positions.block<1, 3>(f, 3 * 6).setConstant(std::nan(""));
     if (f >= 300 && f < 320) positions.block<1, 9>(f, 0).setConstant(std::nan(""));  // skipped
   }
+  return positions;
+}
+
+}  // namespace
+
+// Chosen output markers and frames fitted on several threads give the numbers of the plain
+// stabilisation of every marker, bit for bit: the same columns, the same skipped frames, the
+// same residual sums (added in frame order whatever the split of the frames).
+TEST(Stabilizer, OutputMarkersAndThreadsDoNotChangeABit) {
+  const FrameMatrix positions = movingMarkers();
   const std::vector<int> head = {3, 0, 2, 1};
   const Eigen::Matrix3Xd reference = markerColumns(positions, 1, head);
   const StabilisedTake all = stabilise(positions, head, reference);
@@ -229,4 +240,35 @@ TEST(Stabilizer, OutputMarkersAndThreadsDoNotChangeABit) {
     EXPECT_TRUE(sameBits(s.headResidualRmsMm, all.headResidualRmsMm)) << threads;
     EXPECT_TRUE(sameBits(s.headResidualMaxMm, all.headResidualMaxMm)) << threads;
   }
+}
+
+// Written over the take's own samples, the stabilised markers are those of the copying fit, bit
+// for bit, whichever markers are kept and in whatever order: output marker i lands in columns
+// that other output or head markers are read from (marker 1 is both), and all of them are
+// read before any is written. The take's buffer is handed on, so it comes back empty.
+TEST(Stabilizer, InPlaceOverTheTakesSamplesGivesTheCopysNumbers) {
+  const FrameMatrix positions = movingMarkers();
+  const std::vector<int> head = {3, 0, 2, 1};
+  const Eigen::Matrix3Xd reference = markerColumns(positions, 1, head);
+  for (const std::vector<int>& output :
+       {std::vector<int>{6, 4, 7, 1}, std::vector<int>{7, 6, 5, 4, 3, 2, 1, 0},
+        std::vector<int>{1, 0}, std::vector<int>{}}) {
+    for (int threads : {1, 2}) {
+      const StabilisedTake copied = stabilise(positions, head, reference, output, threads);
+      FrameMatrix taken = positions;
+      const StabilisedTake inPlace = stabiliseInPlace(taken, head, reference, output, threads);
+      EXPECT_EQ(taken.size(), 0);
+      EXPECT_EQ(inPlace.positionsMm.rows(), positions.rows());
+      EXPECT_EQ(inPlace.positionsMm.cols(), 3 * static_cast<Eigen::Index>(output.size()));
+      EXPECT_TRUE(sameBits(inPlace.positionsMm, copied.positionsMm)) << output.size();
+      EXPECT_EQ(inPlace.frameValid, copied.frameValid);
+      EXPECT_EQ(inPlace.framesSkipped, 20);
+      EXPECT_TRUE(sameBits(inPlace.headResidualRmsMm, copied.headResidualRmsMm));
+      EXPECT_TRUE(sameBits(inPlace.headResidualMaxMm, copied.headResidualMaxMm));
+    }
+  }
+  FrameMatrix none(0, 24);
+  EXPECT_EQ(stabiliseInPlace(none, head, reference, {6, 4}, 2).positionsMm.rows(), 0);
+  FrameMatrix narrow = positions.leftCols(3);
+  EXPECT_THROW(stabiliseInPlace(narrow, {0}, reference.leftCols(1), {0, 0}, 1), Error);
 }
