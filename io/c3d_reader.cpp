@@ -63,9 +63,14 @@ void fillInfo(const c3d::Header& header, const c3d::PointSection& section, long 
 
 }  // namespace
 
+// Point data past the file's start is read this many bytes of frames at a time.
+constexpr std::size_t kChunkBytes = std::size_t{16} << 20;
+
 Take readC3d(const fs::path& path, C3dInfo* info, Eigen::MatrixXf* residualWords) {
-  const c3d::Bytes file = c3d::readWholeFile(path);
-  const c3d::Header header = c3d::readHeader(path, file);
+  c3d::FileReader reader(path);
+  c3d::Bytes file;
+  reader.read(0, std::min(reader.size(), c3d::kStartBytes), file, "header");
+  const c3d::Header header = c3d::readHeader(path, file, reader.size());
   const c3d::Parameters params = c3d::parseParameters(
       path, file, header.decoder, header.parameterStart, parameterBound(header));
   const c3d::ParameterValues values(file, header.decoder, params);
@@ -77,10 +82,29 @@ Take readC3d(const fs::path& path, C3dInfo* info, Eigen::MatrixXf* residualWords
   take.markerNames = std::move(section.labels);
   take.positionsMm.resize(section.frames, 3 * section.points);
   if (residualWords) residualWords->resize(section.frames, section.points);
-  const long nonFinite = c3d::decodePoints(header.decoder.processor, section.floatStorage,
-                                           file.data() + section.dataOffset, section.frameBytes,
-                                           static_cast<float>(std::abs(section.scale)),
-                                           section.unitFactor, take, residualWords);
+  const auto scale = static_cast<float>(std::abs(section.scale));
+  const auto decode = [&](const unsigned char* data, Eigen::Index first, Eigen::Index frames) {
+    return c3d::decodePoints(header.decoder.processor, section.floatStorage, data,
+                             section.frameBytes, first, frames, scale, section.unitFactor, take,
+                             residualWords);
+  };
+  // The section's size was checked against the file's: the frames are all in the file.
+  long nonFinite = 0;
+  const Eigen::Index frames = section.frames;
+  if (section.dataOffset + static_cast<std::size_t>(frames) * section.frameBytes <= file.size()) {
+    nonFinite = decode(file.data() + section.dataOffset, 0, frames);
+  } else {
+    const auto chunkFrames =
+        static_cast<Eigen::Index>(std::max<std::size_t>(1, kChunkBytes / section.frameBytes));
+    c3d::Bytes chunk;
+    for (Eigen::Index first = 0; first < frames; first += chunkFrames) {
+      const Eigen::Index n = std::min(chunkFrames, frames - first);
+      reader.read(section.dataOffset + static_cast<std::size_t>(first) * section.frameBytes,
+                  static_cast<std::size_t>(n) * section.frameBytes, chunk,
+                  "frame " + std::to_string(first));
+      nonFinite += decode(chunk.data(), first, n);
+    }
+  }
   if (info) fillInfo(header, section, nonFinite, *info);
   return take;
 }

@@ -1,10 +1,15 @@
 #include "sha256.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <fstream>
+#include <vector>
+
+#include "file_error.h"
+#include "text_util.h"
 
 #include "study_io.h"
-#include "text_util.h"
 
 namespace markerlab {
 
@@ -47,22 +52,48 @@ void compress(std::array<std::uint32_t, 8>& h, const unsigned char* block) {
   for (int i = 0; i < 8; ++i) h[i] += v[i];
 }
 
+// The hash of a file's bytes, read a MiB at a time; FileError naming the file (a `kind` file)
+// when it cannot be read.
+std::string hashOfFile(const std::filesystem::path& path, const std::string& kind) {
+  std::ifstream in = text_util::openForReading(path, kind);
+  Sha256 hash;
+  std::vector<char> buffer(std::size_t{1} << 20);
+  while (in.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || in.gcount() > 0)
+    hash.update(reinterpret_cast<const unsigned char*>(buffer.data()),
+                static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw FileError(path, "", "read failed");
+  return hash.hex();
+}
+
 }  // namespace
 
-std::string sha256Hex(std::string_view bytes) {
-  std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  std::size_t whole = bytes.size() / 64 * 64;
-  for (std::size_t at = 0; at < whole; at += 64) compress(h, data + at);
+void Sha256::update(const unsigned char* data, std::size_t n) {
+  length_ += n;
+  if (pending_ > 0) {
+    const std::size_t take = std::min(n, block_.size() - pending_);
+    std::copy(data, data + take, block_.begin() + static_cast<std::ptrdiff_t>(pending_));
+    pending_ += take;
+    data += take;
+    n -= take;
+    if (pending_ < block_.size()) return;
+    compress(h_, block_.data());
+    pending_ = 0;
+  }
+  const std::size_t whole = n / 64 * 64;
+  for (std::size_t at = 0; at < whole; at += 64) compress(h_, data + at);
+  std::copy(data + whole, data + n, block_.begin());
+  pending_ = n - whole;
+}
+
+std::string Sha256::hex() const {
+  std::array<std::uint32_t, 8> h = h_;
   // The tail, the 0x80 marker, zeros and the length in bits (big-endian) fill one or two
   // last blocks.
   std::array<unsigned char, 128> last{};
-  const std::size_t tail = bytes.size() - whole;
-  for (std::size_t i = 0; i < tail; ++i) last[i] = data[whole + i];
-  last[tail] = 0x80;
-  const std::size_t blocks = tail + 1 + 8 <= 64 ? 1 : 2;
-  const std::uint64_t bits = static_cast<std::uint64_t>(bytes.size()) * 8;
+  std::copy(block_.begin(), block_.begin() + static_cast<std::ptrdiff_t>(pending_), last.begin());
+  last[pending_] = 0x80;
+  const std::size_t blocks = pending_ + 1 + 8 <= 64 ? 1 : 2;
+  const std::uint64_t bits = length_ * 8;
   for (int i = 0; i < 8; ++i)
     last[blocks * 64 - 1 - i] = static_cast<unsigned char>(bits >> (8 * i));
   for (std::size_t b = 0; b < blocks; ++b) compress(h, last.data() + 64 * b);
@@ -73,14 +104,20 @@ std::string sha256Hex(std::string_view bytes) {
   return out;
 }
 
+std::string sha256Hex(std::string_view bytes) {
+  Sha256 hash;
+  hash.update(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+  return hash.hex();
+}
+
 std::string fileSha256(const std::filesystem::path& path) {
-  return sha256Hex(text_util::readTextFile(path, "study"));
+  return hashOfFile(path, "study");
 }
 
 std::string studyFilesSha256(const std::filesystem::path& studyPath) {
   std::string lines;
   for (const auto& [name, path] : studyNamedFiles(studyPath))
-    lines += name + "\t" + sha256Hex(text_util::readTextFile(path, "named")) + "\n";
+    lines += name + "\t" + hashOfFile(path, "named") + "\n";
   return sha256Hex(lines);
 }
 

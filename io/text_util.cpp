@@ -13,12 +13,18 @@ namespace markerlab::text_util {
 
 namespace fs = std::filesystem;
 
-std::string readTextFile(const fs::path& path, const std::string& kind) {
+std::ifstream openForReading(const fs::path& path, const std::string& kind) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw FileError(path, "", "no such file");
   if (fs::is_directory(path, ec)) throw FileError(path, "", "is a folder, not a " + kind + " file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  return in;
+}
+
+std::string readTextFile(const fs::path& path, const std::string& kind) {
+  std::ifstream in = openForReading(path, kind);
+  std::error_code ec;
   // In one read where the size is known (a character at a time through an iterator costs
   // more than parsing the text), then whatever is left: a file that grew, or one whose size
   // the file system does not know.

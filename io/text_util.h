@@ -2,6 +2,7 @@
 // Small pieces the readers share (the text formats CSV and TRC most of them): whole-file reading
 // with FileErrors, lines, exact number parsing and shortest round-trip number printing.
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,6 +12,10 @@ namespace markerlab::text_util {
 // The file's bytes; FileError for a missing file, a folder ("is a folder, not a <kind> file")
 // or a read failure.
 std::string readTextFile(const std::filesystem::path& path, const std::string& kind);
+
+// The file opened for reading in binary; FileError as readTextFile's for a missing file, a
+// folder (named "not a `kind` file") or one that cannot be opened.
+std::ifstream openForReading(const std::filesystem::path& path, const std::string& kind);
 
 // The lines of `text` without their "\n" or "\r\n", after a UTF-8 byte order mark. Views into
 // `text`; line i is line i + 1 as an editor counts.

@@ -11,8 +11,9 @@ inline bool sameBits(double a, double b) {
 
 template <typename A, typename B>
 bool sameBits(const A& a, const B& b) {
+  // An empty matrix may have no buffer, and memcmp must not be given a null pointer.
   return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(*a.data()) * a.size()) == 0;
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(*a.data()) * a.size()) == 0);
 }
 
 }  // namespace markerlab::test

@@ -5,7 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -30,8 +32,27 @@ constexpr std::size_t kBlock = 512;
 
 enum class Processor { Intel, Dec, Mips };
 
-// The whole file; FileError for a missing file, a folder or a read failure.
-Bytes readWholeFile(const std::filesystem::path& path);
+// All that the header and the parameters can reach: the parameters end before the point data,
+// and header word 9 names at most block 65535.
+constexpr std::size_t kStartBytes = std::size_t{65536} * kBlock;
+
+// A C3D file open for reading: its start at once, a long take's point data in pieces, so that
+// the file's bytes are never held beside all of the take's samples (1.1 GB and 1.6 GiB for
+// 1M frames of 72 points).
+class FileReader {
+ public:
+  // FileError for a missing file, a folder or one that cannot be opened.
+  explicit FileReader(const std::filesystem::path& path);
+  std::size_t size() const { return size_; }
+  // Bytes [offset, offset + count) into `out` (resized); FileError naming `where` (the part of
+  // the file, for the message) when the read fails or the file ends first.
+  void read(std::size_t offset, std::size_t count, Bytes& out, const std::string& where);
+
+ private:
+  std::filesystem::path path_;
+  std::ifstream in_;
+  std::size_t size_ = 0;
+};
 
 // The byte order is explicit rather than "host order plus swap", so that the reader does not
 // depend on the machine it runs on; compilers turn these into one load (and a bswap).

@@ -28,8 +28,8 @@ Processor processorOf(const fs::path& path, const Bytes& file, std::size_t at) {
 
 }  // namespace
 
-Header readHeader(const fs::path& path, const Bytes& file) {
-  const std::size_t size = file.size();
+Header readHeader(const fs::path& path, const Bytes& file, std::size_t fileSize) {
+  const std::size_t size = fileSize;
   if (size == 0) throw FileError(path, "", "the file is empty (expected a C3D file)");
   if (size < kBlock)
     throw FileError(path, "header",
@@ -41,6 +41,7 @@ Header readHeader(const fs::path& path, const Bytes& file) {
                         " (expected 80 = 0x50, as in every C3D file): not a C3D file");
   Header header;
   header.file = &file;
+  header.fileSize = fileSize;
   header.parameterBlock = file[0];
   if (header.parameterBlock < 2)
     throw FileError(path, "header byte 1",

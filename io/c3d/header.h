@@ -8,7 +8,8 @@
 namespace markerlab::c3d {
 
 struct Header {
-  const Bytes* file = nullptr;
+  const Bytes* file = nullptr;     // the file's start (up to kStartBytes)
+  std::size_t fileSize = 0;        // the whole file's
   Decoder decoder;                 // from the processor byte of the first parameter block
   int parameterBlock = 0;          // 1-based, as the file counts blocks
   std::size_t parameterStart = 0;  // byte offset of the parameter section
@@ -16,12 +17,12 @@ struct Header {
   // Word k (1-based, as spec/c3d.md numbers them) in the file's byte order.
   int word(int k) const { return decoder.u16(&(*file)[2 * (k - 1)]); }
   double real(int k) const { return decoder.f32(&(*file)[2 * (k - 1)]); }
-  std::size_t blocks() const { return (file->size() + kBlock - 1) / kBlock; }
+  std::size_t blocks() const { return (fileSize + kBlock - 1) / kBlock; }
 };
 
 // Throws FileError naming the header byte: an empty or too short file, a wrong key byte (not a
-// C3D file), a parameter section outside the file, an unknown processor type. `file` must
-// outlive the Header.
-Header readHeader(const std::filesystem::path& path, const Bytes& file);
+// C3D file), a parameter section outside the file, an unknown processor type. `file` is the
+// start of a file of `fileSize` bytes (all of it, or kStartBytes), and must outlive the Header.
+Header readHeader(const std::filesystem::path& path, const Bytes& file, std::size_t fileSize);
 
 }  // namespace markerlab::c3d

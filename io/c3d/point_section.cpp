@@ -162,7 +162,7 @@ void setDataStart(int block, PointSection& out) {
 // warning; when neither is in the file the take is refused, naming both.
 void readDataStart(const Source& src, PointSection& out) {
   const int headerStart = src.header.word(9);
-  const std::size_t size = src.header.file->size();
+  const std::size_t size = src.header.fileSize;
   const std::string blocks = std::to_string(src.header.blocks()) + " blocks";
   const auto d = src.values.number("POINT", "DATA_START");
   if (!d) {
@@ -213,7 +213,7 @@ bool fits(double frames, std::size_t completeFrames) {
 // whose frames end with the file (ezc3d and BTK read the header's count), else the parameter.
 void resolveFrames(const Source& src, const FrameClaims& claims, PointSection& out) {
   out.frameBytes = frameBytesOf(src, out);
-  const std::size_t available = src.header.file->size() - out.dataOffset;
+  const std::size_t available = src.header.fileSize - out.dataOffset;
   const std::size_t completeFrames = available / out.frameBytes;
   const FrameClaim& p = claims.parameters;
   const FrameClaim& h = claims.header;

@@ -10,15 +10,15 @@ namespace {
 // One pass over the frames, instantiated per processor and storage so that the inner loop
 // has no branches on either; writes straight into the take's row-major storage.
 template <Processor P, bool Float>
-long decode(const unsigned char* data, std::size_t frameBytes, [[maybe_unused]] float scale,
-            double factor, Take& take, Eigen::MatrixXf* residualWords) {
+long decode(const unsigned char* data, std::size_t frameBytes, Eigen::Index first,
+            Eigen::Index frames, [[maybe_unused]] float scale, double factor, Take& take,
+            Eigen::MatrixXf* residualWords) {
   long nonFinite = 0;
   constexpr std::size_t kValue = Float ? 4 : 2;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const Eigen::Index frames = take.positionsMm.rows();
   const int points = take.markerCount();
-  for (Eigen::Index f = 0; f < frames; ++f) {
-    const unsigned char* s = data + static_cast<std::size_t>(f) * frameBytes;
+  for (Eigen::Index f = first; f < first + frames; ++f) {
+    const unsigned char* s = data + static_cast<std::size_t>(f - first) * frameBytes;
     double* row = take.positionsMm.data() + f * take.positionsMm.cols();
     for (int m = 0; m < points; ++m, s += 4 * kValue) {
       double x, y, z;
@@ -52,29 +52,31 @@ long decode(const unsigned char* data, std::size_t frameBytes, [[maybe_unused]] 
 }
 
 template <Processor P>
-long decode(bool floatStorage, const unsigned char* data, std::size_t frameBytes, float scale,
-            double factor, Take& take, Eigen::MatrixXf* residualWords) {
-  if (floatStorage) return decode<P, true>(data, frameBytes, scale, factor, take, residualWords);
-  return decode<P, false>(data, frameBytes, scale, factor, take, residualWords);
+long decode(bool floatStorage, const unsigned char* data, std::size_t frameBytes,
+            Eigen::Index first, Eigen::Index frames, float scale, double factor, Take& take,
+            Eigen::MatrixXf* residualWords) {
+  if (floatStorage)
+    return decode<P, true>(data, frameBytes, first, frames, scale, factor, take, residualWords);
+  return decode<P, false>(data, frameBytes, first, frames, scale, factor, take, residualWords);
 }
 
 }  // namespace
 
 long decodePoints(Processor processor, bool floatStorage, const unsigned char* data,
-                  std::size_t frameBytes, float scale, double unitFactor, Take& take,
-                  Eigen::MatrixXf* residualWords) {
+                  std::size_t frameBytes, Eigen::Index first, Eigen::Index frames, float scale,
+                  double unitFactor, Take& take, Eigen::MatrixXf* residualWords) {
   switch (processor) {
     case Processor::Dec:
-      return decode<Processor::Dec>(floatStorage, data, frameBytes, scale, unitFactor, take,
-                                    residualWords);
+      return decode<Processor::Dec>(floatStorage, data, frameBytes, first, frames, scale,
+                                    unitFactor, take, residualWords);
     case Processor::Mips:
-      return decode<Processor::Mips>(floatStorage, data, frameBytes, scale, unitFactor, take,
-                                     residualWords);
+      return decode<Processor::Mips>(floatStorage, data, frameBytes, first, frames, scale,
+                                     unitFactor, take, residualWords);
     case Processor::Intel:
       break;
   }
-  return decode<Processor::Intel>(floatStorage, data, frameBytes, scale, unitFactor, take,
-                                  residualWords);
+  return decode<Processor::Intel>(floatStorage, data, frameBytes, first, frames, scale, unitFactor,
+                                  take, residualWords);
 }
 
 }  // namespace markerlab::c3d

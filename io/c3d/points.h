@@ -9,13 +9,14 @@
 
 namespace markerlab::c3d {
 
-// Fills take.positionsMm (already sized frames x 3 points) from `data`, one frame every
-// `frameBytes`; integer samples times `scale`, then everything times `unitFactor` (to mm).
+// Fills frames first .. first + frames - 1 of take.positionsMm (already sized: every frame x
+// 3 points) from `data`, which holds those frames, one every `frameBytes`; integer samples
+// times `scale`, then everything times `unitFactor` (to mm).
 // Invalid samples (negative residual word) and valid ones with non-finite coordinates become
 // NaN. residualWords, when given (already sized frames x points), receives every raw word.
 // Returns the number of samples marked valid whose coordinates are not finite.
 long decodePoints(Processor processor, bool floatStorage, const unsigned char* data,
-                  std::size_t frameBytes, float scale, double unitFactor, Take& take,
-                  Eigen::MatrixXf* residualWords);
+                  std::size_t frameBytes, Eigen::Index first, Eigen::Index frames, float scale,
+                  double unitFactor, Take& take, Eigen::MatrixXf* residualWords);
 
 }  // namespace markerlab::c3d

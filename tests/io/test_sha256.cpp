@@ -3,6 +3,7 @@
 // block (55/56 bytes) or the data fills whole blocks (64, 120).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "io/file_error.h"
@@ -34,7 +35,45 @@ TEST(Sha256, EveryPaddingCaseAsSha256sumGivesIt) {
     EXPECT_EQ(sha256Hex(std::string(length, 'a')), hex) << length << " bytes";
 }
 
+namespace {
+
+// 3 MiB and 37 bytes: byte i is (7 i + 3) mod 251, so that no block repeats another.
+std::string threeMegabytes() {
+  std::string bytes(3 * 1024 * 1024 + 37, '\0');
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>((i * 7 + 3) % 251);
+  return bytes;
+}
+
+// What sha256sum printed for a file of those bytes.
+constexpr const char* kThreeMegabytesSha256 =
+    "86405be98049b2bad97408bfde600443403c7d743420312d0985ee4567cf6709";
+
+}  // namespace
+
+// Given in pieces of any size (none, fewer than a block, a block and a bit, a MiB and a bit),
+// the hash is that of the bytes at once.
+TEST(Sha256, InPiecesAsAtOnce) {
+  const std::string bytes = threeMegabytes();
+  EXPECT_EQ(sha256Hex(bytes), kThreeMegabytesSha256);
+  for (std::size_t piece : {std::size_t{1}, std::size_t{63}, std::size_t{65}, std::size_t{1000},
+                            (std::size_t{1} << 20) + 7}) {
+    Sha256 hash;
+    hash.update(nullptr, 0);
+    for (std::size_t at = 0; at < bytes.size(); at += piece)
+      hash.update(reinterpret_cast<const unsigned char*>(bytes.data()) + at,
+                  std::min(piece, bytes.size() - at));
+    EXPECT_EQ(hash.hex(), kThreeMegabytesSha256) << piece;
+  }
+  Sha256 nothing;
+  EXPECT_EQ(nothing.hex(), sha256Hex(""));
+}
+
 class Sha256File : public test::TempFolderTest {};
+
+// A file of several MiB is hashed through a buffer, a MiB at a time, as sha256sum hashes it.
+TEST_F(Sha256File, OfAFileLargerThanTheBuffer) {
+  EXPECT_EQ(fileSha256(write("big.study.json", threeMegabytes())), kThreeMegabytesSha256);
+}
 
 TEST_F(Sha256File, OfTheFileBytesAndAMissingFileNamed) {
   EXPECT_EQ(fileSha256(write("s.study.json", "abc")),

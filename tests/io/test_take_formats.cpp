@@ -167,6 +167,30 @@ TEST_F(TakeFormats, MoreThan65535FramesUseLongFramesAndTrialFields) {
   expectEqualTakes(t, back, true);
 }
 
+// A take whose point data reaches past the file's start (kStartBytes, 32 MiB) is read in
+// pieces of 16 MiB of frames: every frame comes back, the gaps and residual words of the last
+// pieces included, and a file cut short is still refused before anything is read.
+TEST_F(TakeFormats, ATakeLongerThanTheFilesStartIsReadInPieces) {
+  Take t = synthetic(16, 270000, 1000.0);  // 256 bytes a frame: 69 MB, five pieces
+  t.positionsMm.block(200000, 3 * 5, 1, 3).setConstant(kNan);
+  t.positionsMm.block(269999, 3 * 15, 1, 3).setConstant(kNan);
+  writeC3d(dir_ / "long.c3d", t);
+  ASSERT_GT(fs::file_size(dir_ / "long.c3d"), 2 * (std::size_t{32} << 20));
+  Eigen::MatrixXf words;
+  C3dInfo info;
+  const Take back = readC3d(dir_ / "long.c3d", &info, &words);
+  EXPECT_EQ(info.frames, 270000);
+  expectEqualTakes(t, back, true);
+  ASSERT_EQ(words.rows(), 270000);
+  EXPECT_EQ(words(200000, 5), -1.0f);
+  EXPECT_EQ(words(269999, 15), -1.0f);
+  EXPECT_EQ(words(269999, 14), 0.0f);
+  EXPECT_EQ((words.array() < 0.0f).count(), 3);  // and synthetic()'s gap in frame 1
+
+  fs::resize_file(dir_ / "long.c3d", fs::file_size(dir_ / "long.c3d") - 1000);
+  EXPECT_NE(errorOf(dir_ / "long.c3d").find("the file ends in frame"), std::string::npos);
+}
+
 TEST_F(TakeFormats, NonFiniteCoordinatesInFloatStorageAreCountedGaps) {
   const Take t = synthetic(2, 4);
   std::string bytes = c3dBytes(t);
