@@ -16,6 +16,7 @@
 
 #include "atomic_file.h"
 #include "file_error.h"
+#include "frame_rows.h"
 #include "text_util.h"
 
 namespace markerlab {
@@ -37,33 +38,37 @@ std::string place(std::size_t line, std::size_t column) {
 }  // namespace
 
 Take readCsvTake(const fs::path& path, double rateHz) {
-  const std::string text = text_util::readTextFile(path, "CSV");
-  if (text.empty())
+  // Line numbers from 1, as an editor shows them. Spreadsheets put a UTF-8 byte order mark in
+  // front of the header: skipped.
+  text_util::LineReader lines(path, "CSV");
+  if (lines.fileEmpty())
     throw FileError(path, "", "the file is empty (expected a header 'frame,<name>_X,...')");
 
-  // Lines as views; line numbers from 1, as an editor shows them. Spreadsheets put a UTF-8
-  // byte order mark in front of the header: skipped.
-  const std::vector<std::string_view> lines = text_util::splitLines(text);
-
   double rate = rateHz;
-  std::size_t i = 0;
-  for (; i < lines.size(); ++i) {
-    const std::string_view line = trim(lines[i]);
+  std::string_view raw;
+  bool found = false;
+  while (lines.next(raw)) {
+    const std::string_view line = trim(raw);
     if (line.empty()) continue;
-    if (line.front() != '#') break;
+    if (line.front() != '#') {
+      found = true;
+      break;
+    }
     const std::string_view comment = trim(line.substr(1));
     if (comment.substr(0, kRateKey.size()) != kRateKey) continue;  // other comments: ignored
     const std::string_view value = trim(comment.substr(kRateKey.size()));
     if (!parseDouble(value, rate) || rate <= 0.0)
       throw FileError(
-          path, "line " + std::to_string(i + 1),
+          path, "line " + std::to_string(lines.lineNumber()),
           "expected a positive frame rate after 'rate_hz=', found '" + std::string(value) + "'");
   }
-  if (i == lines.size())
+  if (!found)
     throw FileError(path, "", "no header line (expected 'frame,<name>_X,<name>_Y,<name>_Z,...')");
 
-  const std::size_t headerLine = i + 1;
-  const std::vector<std::string_view> header = text_util::splitCells(lines[i], ',');
+  const std::size_t headerLine = lines.lineNumber();
+  // Kept as strings: the reader's next line may reuse the memory of this one.
+  std::vector<std::string> header;
+  for (std::string_view cell : text_util::splitCells(raw, ',')) header.emplace_back(cell);
   if (trim(header[0]) != "frame")
     throw FileError(
         path, place(headerLine, 1),
@@ -103,12 +108,12 @@ Take readCsvTake(const fs::path& path, double rateHz) {
 
   const std::size_t columns = header.size() - 1;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> values;
+  FrameRows rows(take.positionsMm, static_cast<Eigen::Index>(columns));
   std::size_t frames = 0;
-  for (++i; i < lines.size(); ++i) {
-    if (trim(lines[i]).empty()) continue;  // e.g. the empty "line" after the final newline
-    const std::size_t lineNumber = i + 1;
-    const std::vector<std::string_view> cells = text_util::splitCells(lines[i], ',');
+  while (lines.next(raw)) {
+    if (trim(raw).empty()) continue;
+    const std::size_t lineNumber = lines.lineNumber();
+    const std::vector<std::string_view> cells = text_util::splitCells(raw, ',');
     if (cells.size() != header.size())
       throw FileError(path, place(lineNumber, std::min(cells.size(), header.size()) + 1),
                       "the row has " + std::to_string(cells.size()) + " cells, the header has " +
@@ -119,8 +124,7 @@ Take readCsvTake(const fs::path& path, double rateHz) {
       throw FileError(path, place(lineNumber, 1),
                       "expected frame index " + std::to_string(frames) + ", found '" +
                           std::string(frameCell) + "' (rows are frames 0, 1, 2, ... in order)");
-    const std::size_t rowStart = values.size();
-    values.resize(rowStart + columns);
+    double* row = rows.append();
     for (std::size_t c = 1; c < cells.size(); ++c) {
       const std::string_view cell = trim(cells[c]);
       double v = nan;
@@ -128,18 +132,17 @@ Take readCsvTake(const fs::path& path, double rateHz) {
         throw FileError(path, place(lineNumber, c + 1),
                         "expected a number, found '" + std::string(cell) + "' (column " +
                             std::string(header[c]) + "; empty or NaN for a missing sample)");
-      values[rowStart + c - 1] = v;
+      row[c - 1] = v;
     }
     // A marker is present or absent as a whole: a lone missing coordinate makes a gap.
     for (std::size_t m = 0; m < columns; m += 3) {
-      double* xyz = &values[rowStart + m];
+      double* xyz = row + m;
       if (std::isnan(xyz[0]) || std::isnan(xyz[1]) || std::isnan(xyz[2]))
         xyz[0] = xyz[1] = xyz[2] = nan;
     }
     ++frames;
   }
-  take.positionsMm = Eigen::Map<const FrameMatrix>(values.data(), static_cast<Eigen::Index>(frames),
-                                                   static_cast<Eigen::Index>(columns));
+  rows.finish();
   return take;
 }
 

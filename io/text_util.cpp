@@ -1,5 +1,6 @@
 #include "text_util.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -41,18 +42,46 @@ std::string readTextFile(const fs::path& path, const std::string& kind) {
   return text;
 }
 
-std::vector<std::string_view> splitLines(const std::string& text) {
-  std::vector<std::string_view> lines;
-  const std::size_t bom = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
-  for (std::size_t start = bom; start < text.size();) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    start = end + 1;
+LineReader::LineReader(const fs::path& path, const std::string& kind, std::size_t pieceBytes)
+    : path_(path),
+      in_(openForReading(path, kind)),
+      pieceBytes_(std::max<std::size_t>(1, pieceBytes)) {
+  readPiece();
+  fileEmpty_ = buffer_.empty();
+  while (buffer_.size() < 3 && readPiece()) {
   }
-  return lines;
+  if (std::string_view(buffer_).starts_with("\xEF\xBB\xBF")) at_ = 3;
+}
+
+bool LineReader::readPiece() {
+  if (ended_) return false;
+  const std::size_t had = buffer_.size();
+  buffer_.resize(had + pieceBytes_);
+  in_.read(buffer_.data() + had, static_cast<std::streamsize>(pieceBytes_));
+  buffer_.resize(had + static_cast<std::size_t>(in_.gcount()));
+  if (in_.bad())
+    throw FileError(path_, "", "read failed after line " + std::to_string(lineNumber_));
+  if (!in_) ended_ = true;
+  return buffer_.size() > had;
+}
+
+bool LineReader::next(std::string_view& line) {
+  std::size_t end;
+  while ((end = buffer_.find('\n', at_)) == std::string::npos) {
+    // The line so far moves to the front, and the next piece goes after it.
+    buffer_.erase(0, at_);
+    at_ = 0;
+    if (!readPiece()) break;
+  }
+  if (end == std::string::npos) {
+    if (at_ >= buffer_.size()) return false;
+    end = buffer_.size();
+  }
+  line = std::string_view(buffer_.data() + at_, end - at_);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  at_ = end + 1;
+  ++lineNumber_;
+  return true;
 }
 
 std::vector<std::string_view> splitCells(std::string_view line, char separator) {

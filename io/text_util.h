@@ -17,9 +17,33 @@ std::string readTextFile(const std::filesystem::path& path, const std::string& k
 // folder (named "not a `kind` file") or one that cannot be opened.
 std::ifstream openForReading(const std::filesystem::path& path, const std::string& kind);
 
-// The lines of `text` without their "\n" or "\r\n", after a UTF-8 byte order mark. Views into
-// `text`; line i is line i + 1 as an editor counts.
-std::vector<std::string_view> splitLines(const std::string& text);
+// The lines of a text file, read a piece at a time so that a long take's text is never held
+// whole: without their "\n" or "\r\n", after a UTF-8 byte order mark, the last one also
+// without an end; an end at the end of the file starts no further line.
+class LineReader {
+ public:
+  // FileError as openForReading's; `pieceBytes` is how much is read at a time (tests).
+  LineReader(const std::filesystem::path& path, const std::string& kind,
+             std::size_t pieceBytes = std::size_t{1} << 20);
+  // The next line, valid until the next call; false after the last.
+  bool next(std::string_view& line);
+  // The line last given, as an editor counts from 1; after the last, the number of lines.
+  std::size_t lineNumber() const { return lineNumber_; }
+  // Whether the file has no bytes at all (not even a byte order mark).
+  bool fileEmpty() const { return fileEmpty_; }
+
+ private:
+  bool readPiece();  // appends to buffer_; false at the end of the file
+
+  std::filesystem::path path_;
+  std::ifstream in_;
+  std::size_t pieceBytes_;
+  std::string buffer_;
+  std::size_t at_ = 0;  // the next line's start in buffer_
+  std::size_t lineNumber_ = 0;
+  bool ended_ = false;
+  bool fileEmpty_ = false;
+};
 
 // `line` cut at every `separator`; always at least one cell.
 std::vector<std::string_view> splitCells(std::string_view line, char separator);

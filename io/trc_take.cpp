@@ -11,6 +11,7 @@
 
 #include "atomic_file.h"
 #include "file_error.h"
+#include "frame_rows.h"
 #include "text_util.h"
 
 namespace markerlab {
@@ -66,20 +67,23 @@ struct HeaderValues {
 }  // namespace
 
 Take readTrcTake(const fs::path& path) {
-  const std::string text = text_util::readTextFile(path, "TRC");
-  if (text.empty()) throw FileError(path, "", "the file is empty (expected a TRC header)");
-  const std::vector<std::string_view> lines = text_util::splitLines(text);
-  if (lines.empty() || !trim(lines[0]).starts_with("PathFileType"))
+  text_util::LineReader lines(path, "TRC");
+  if (lines.fileEmpty()) throw FileError(path, "", "the file is empty (expected a TRC header)");
+  // The five header lines, kept as strings: the reader's next line may reuse their memory.
+  std::vector<std::string> head;
+  std::string_view raw;
+  while (head.size() < 5 && lines.next(raw)) head.emplace_back(raw);
+  if (head.empty() || !trim(head[0]).starts_with("PathFileType"))
     throw FileError(path, "line 1",
                     "expected 'PathFileType' (the first line of a TRC file), found '" +
-                        std::string(lines.empty() ? "" : lines[0].substr(0, 40)) + "'");
-  if (lines.size() < 5)
-    throw FileError(path, "line " + std::to_string(lines.size() + 1),
+                        (head.empty() ? std::string() : head[0].substr(0, 40)) + "'");
+  if (head.size() < 5)
+    throw FileError(path, "line " + std::to_string(head.size() + 1),
                     "the file ends in the header (expected 5 header lines: PathFileType, the "
                     "keys, their values, the marker names and the X/Y/Z columns)");
   HeaderValues header;
-  header.keys = text_util::splitCells(lines[1], '\t');
-  header.values = text_util::splitCells(lines[2], '\t');
+  header.keys = text_util::splitCells(head[1], '\t');
+  header.values = text_util::splitCells(head[2], '\t');
 
   const double rate = header.number(path, "DataRate");
   if (rate <= 0.0)
@@ -105,7 +109,7 @@ Take readTrcTake(const fs::path& path) {
                         "' (expected mm, cm or m)");
 
   // Line 4: "Frame#", "Time", then a name every third column.
-  const std::vector<std::string_view> nameCells = text_util::splitCells(lines[3], '\t');
+  const std::vector<std::string_view> nameCells = text_util::splitCells(head[3], '\t');
   if (nameCells.size() < 2 || trim(nameCells[0]) != "Frame#" || trim(nameCells[1]) != "Time")
     throw FileError(path, place(4, 1), "expected 'Frame#<tab>Time' and then the marker names");
   Take take;
@@ -138,13 +142,13 @@ Take readTrcTake(const fs::path& path) {
 
   const std::size_t columns = 3 * markers;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> values;
+  FrameRows rows(take.positionsMm, static_cast<Eigen::Index>(columns));
   std::size_t frames = 0;
   // Line 5 holds the X1 Y1 Z1 ... captions; data follows, after an optional empty line.
-  for (std::size_t i = 5; i < lines.size(); ++i) {
-    if (trim(lines[i]).empty()) continue;
-    const std::size_t lineNumber = i + 1;
-    const std::vector<std::string_view> cells = text_util::splitCells(lines[i], '\t');
+  while (lines.next(raw)) {
+    if (trim(raw).empty()) continue;
+    const std::size_t lineNumber = lines.lineNumber();
+    const std::vector<std::string_view> cells = text_util::splitCells(raw, '\t');
     // Writers drop the trailing cells of missing markers, and some add a trailing tab.
     std::size_t used = cells.size();
     while (used > 2 + columns && trim(cells[used - 1]).empty()) --used;
@@ -164,8 +168,8 @@ Take readTrcTake(const fs::path& path) {
     if (static_cast<double>(frames) >= numFrames)
       throw FileError(path, place(lineNumber, 1),
                       "more data rows than NumFrames " + std::string(header.text(path, "NumFrames")));
-    const std::size_t rowStart = values.size();
-    values.resize(rowStart + columns, nan);
+    double* row = rows.append();
+    std::fill(row, row + columns, nan);
     for (std::size_t c = 2; c < used; ++c) {
       const std::string_view cell = trim(cells[c]);
       double v = nan;
@@ -173,21 +177,20 @@ Take readTrcTake(const fs::path& path) {
         throw FileError(path, place(lineNumber, c + 1),
                         "expected a number, found '" + std::string(cell) + "' (marker '" +
                             take.markerNames[(c - 2) / 3] + "'; empty for a missing sample)");
-      values[rowStart + c - 2] = v * factor;
+      row[c - 2] = v * factor;
     }
     for (std::size_t m = 0; m < columns; m += 3) {
-      double* xyz = &values[rowStart + m];
+      double* xyz = row + m;
       if (std::isnan(xyz[0]) || std::isnan(xyz[1]) || std::isnan(xyz[2]))
         xyz[0] = xyz[1] = xyz[2] = nan;
     }
     ++frames;
   }
   if (static_cast<double>(frames) != numFrames)
-    throw FileError(path, "line " + std::to_string(lines.size() + 1),
+    throw FileError(path, "line " + std::to_string(lines.lineNumber() + 1),
                     "the file has " + std::to_string(frames) + " data rows but NumFrames is " +
                         std::string(header.text(path, "NumFrames")) + " (truncated?)");
-  take.positionsMm = Eigen::Map<const FrameMatrix>(values.data(), static_cast<Eigen::Index>(frames),
-                                                   static_cast<Eigen::Index>(columns));
+  rows.finish();
   return take;
 }
 

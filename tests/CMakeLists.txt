@@ -23,7 +23,7 @@ markerlab_test(markerlab_io_tests LIBS markerlab_io markerlab_demo LABELS io SOU
   io/test_atomic_file.cpp io/test_c3d.cpp io/test_csv_take.cpp io/test_scan_io.cpp
   io/test_weights_csv.cpp io/test_study_io.cpp io/test_take_formats.cpp
   io/test_layout_from_take.cpp io/test_layout_faults.cpp io/test_results_io.cpp
-  io/test_file_kind.cpp io/test_csv_writer.cpp io/test_sha256.cpp)
+  io/test_file_kind.cpp io/test_csv_writer.cpp io/test_sha256.cpp io/test_line_reader.cpp)
 
 # The pipeline on the shared real and virtual data (skips without it).
 markerlab_test(markerlab_analysis_tests LIBS markerlab_io markerlab_test_reference LABELS analysis SOURCES
