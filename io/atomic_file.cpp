@@ -11,6 +11,13 @@
 namespace markerlab {
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view contents) {
+  writeFileAtomically(path, [contents](std::ostream& out) {
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  });
+}
+
+void writeFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream& out)>& write) {
   namespace fs = std::filesystem;
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::error_code ec;
@@ -29,7 +36,13 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
     if (!out)
       throw FileError(path, "",
                       std::string("cannot create temporary file: ") + std::strerror(errno));
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      fs::remove(temp, ec);
+      throw;
+    }
     out.flush();
     if (!out) {
       out.close();
@@ -43,6 +56,23 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
     fs::remove(temp, ignored);
     throw FileError(path, "", "cannot rename temporary file into place: " + ec.message());
   }
+}
+
+void writeRowsAtomically(const std::filesystem::path& path, std::string head, long long rows,
+                         const std::function<void(long long row, std::string& text)>& row) {
+  constexpr std::size_t kPieceBytes = std::size_t{4} << 20;
+  writeFileAtomically(path, [&](std::ostream& out) {
+    std::string& text = head;
+    const auto writeText = [&] {
+      out.write(text.data(), static_cast<std::streamsize>(text.size()));
+      text.clear();
+    };
+    for (long long r = 0; r < rows; ++r) {
+      row(r, text);
+      if (text.size() >= kPieceBytes) writeText();
+    }
+    writeText();
+  });
 }
 
 std::filesystem::path outputFileIn(const std::filesystem::path& folder, std::string_view name,

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -114,9 +115,8 @@ class ParameterWriter {
   std::optional<std::size_t> lastOffsetField_;
 };
 
-}  // namespace
-
-std::string c3dBytes(const Take& take, const std::filesystem::path& path) {
+// FileError for a take that C3D cannot hold (see c3dBytes).
+void checkC3dTake(const Take& take, const std::filesystem::path& path) {
   const int points = take.markerCount();
   const long long frames = take.positionsMm.rows();
   if (points == 0) throw FileError(path, "", "cannot write a take without markers as C3D");
@@ -142,6 +142,15 @@ std::string c3dBytes(const Take& take, const std::filesystem::path& path) {
                       "cannot write the label '" + name + "' of marker " + std::to_string(m) +
                           " as C3D (expected 1 to 255 characters, no trailing space)");
   }
+}
+
+// The file's bytes given to `put` in pieces: the header and the parameters, then the frames a
+// few MiB at a time, then the last block's padding. Throws FileError before the first piece.
+void c3dPieces(const Take& take, const std::filesystem::path& path,
+               const std::function<void(const std::string&)>& put) {
+  checkC3dTake(take, path);
+  const int points = take.markerCount();
+  const long long frames = take.positionsMm.rows();
 
   const unsigned shortFrames = static_cast<unsigned>(std::min<long long>(frames, 65535));
   const auto rate = static_cast<float>(take.rateHz);
@@ -180,8 +189,7 @@ std::string c3dBytes(const Take& take, const std::filesystem::path& path) {
   const std::string section = parameters(static_cast<unsigned>(dataStart));
 
   std::string out;
-  const std::size_t dataBytes = static_cast<std::size_t>(frames) * points * 16;
-  out.reserve(kBlock + section.size() + dataBytes + kBlock);
+  out.reserve(kBlock + section.size());
   // Header, words numbered from 1.
   putU8(out, 2);     // word 1: the parameter section's block
   putU8(out, 0x50);  //         and the key
@@ -196,7 +204,16 @@ std::string c3dBytes(const Take& take, const std::filesystem::path& path) {
   putF32(out, rate);                              // 11-12
   out.resize(kBlock, '\0');
   out += section;
+  std::size_t written = 0;
+  const auto flush = [&] {
+    put(out);
+    written += out.size();
+    out.clear();
+  };
+  flush();
 
+  constexpr std::size_t kPieceBytes = std::size_t{4} << 20;
+  out.reserve(kPieceBytes + static_cast<std::size_t>(points) * 16);
   for (long long f = 0; f < frames; ++f) {
     const double* row = take.positionsMm.data() + f * take.positionsMm.cols();
     for (int m = 0; m < points; ++m) {
@@ -210,13 +227,29 @@ std::string c3dBytes(const Take& take, const std::filesystem::path& path) {
       putF32(out, valid ? fz : 0.0f);
       putF32(out, valid ? 0.0f : -1.0f);
     }
+    if (out.size() >= kPieceBytes) flush();
   }
-  out.resize((out.size() + kBlock - 1) / kBlock * kBlock, '\0');
-  return out;
+  const std::size_t size = written + out.size();
+  out.resize(out.size() + (size + kBlock - 1) / kBlock * kBlock - size, '\0');
+  flush();
+}
+
+}  // namespace
+
+std::string c3dBytes(const Take& take, const std::filesystem::path& path) {
+  std::string bytes;
+  c3dPieces(take, path, [&bytes](const std::string& piece) { bytes += piece; });
+  return bytes;
 }
 
 void writeC3d(const std::filesystem::path& path, const Take& take) {
-  writeFileAtomically(path, c3dBytes(take, path));
+  // Checked before the temporary file is made: a take C3D cannot hold leaves nothing behind.
+  checkC3dTake(take, path);
+  writeFileAtomically(path, [&](std::ostream& out) {
+    c3dPieces(take, path, [&out](const std::string& piece) {
+      out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    });
+  });
 }
 
 }  // namespace markerlab

@@ -160,7 +160,6 @@ void writeCsvTake(const fs::path& path, const Take& take) {
                           "line breaks)");
 
   std::string out;
-  out.reserve(static_cast<std::size_t>(take.positionsMm.size()) * 12 + 64);
   if (std::isfinite(take.rateHz) && take.rateHz > 0.0) {
     out += "# ";
     out += kRateKey;
@@ -176,15 +175,16 @@ void writeCsvTake(const fs::path& path, const Take& take) {
       out += kAxes[a];
     }
   out += '\n';
-  for (Eigen::Index f = 0; f < take.positionsMm.rows(); ++f) {
-    out += std::to_string(f);
-    for (Eigen::Index c = 0; c < take.positionsMm.cols(); ++c) {
-      out += ',';
-      if (const double v = take.positionsMm(f, c); std::isfinite(v)) appendNumber(out, v);
-    }
-    out += '\n';
-  }
-  writeFileAtomically(path, out);
+  writeRowsAtomically(path, std::move(out), take.positionsMm.rows(),
+                      [&](long long f, std::string& text) {
+                        text += std::to_string(f);
+                        for (Eigen::Index c = 0; c < take.positionsMm.cols(); ++c) {
+                          text += ',';
+                          if (const double v = take.positionsMm(f, c); std::isfinite(v))
+                            appendNumber(text, v);
+                        }
+                        text += '\n';
+                      });
 }
 
 }  // namespace markerlab

@@ -217,7 +217,6 @@ void writeTrcTake(const fs::path& path, const Take& take) {
   std::string rate;
   appendNumber(rate, take.rateHz);
   std::string out;
-  out.reserve(static_cast<std::size_t>(take.positionsMm.size()) * 12 + 256);
   out += "PathFileType\t4\t(X/Y/Z)\t" + path.filename().string() + "\n";
   out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame"
          "\tOrigNumFrames\n";
@@ -231,17 +230,16 @@ void writeTrcTake(const fs::path& path, const Take& take) {
     out += "\tX" + k + "\tY" + k + "\tZ" + k;
   }
   out += "\n\n";
-  for (long long f = 0; f < frames; ++f) {
-    out += std::to_string(f + 1);
-    out += '\t';
-    appendNumber(out, static_cast<double>(f) / take.rateHz);
+  writeRowsAtomically(path, std::move(out), frames, [&](long long f, std::string& text) {
+    text += std::to_string(f + 1);
+    text += '\t';
+    appendNumber(text, static_cast<double>(f) / take.rateHz);
     for (Eigen::Index c = 0; c < take.positionsMm.cols(); ++c) {
-      out += '\t';
-      if (const double v = take.positionsMm(f, c); std::isfinite(v)) appendNumber(out, v);
+      text += '\t';
+      if (const double v = take.positionsMm(f, c); std::isfinite(v)) appendNumber(text, v);
     }
-    out += '\n';
-  }
-  writeFileAtomically(path, out);
+    text += '\n';
+  });
 }
 
 }  // namespace markerlab

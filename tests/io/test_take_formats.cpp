@@ -191,6 +191,20 @@ TEST_F(TakeFormats, ATakeLongerThanTheFilesStartIsReadInPieces) {
   EXPECT_NE(errorOf(dir_ / "long.c3d").find("the file ends in frame"), std::string::npos);
 }
 
+// Takes of more text than one written piece (4 MiB) go out piece by piece and read back, line
+// by line, as every other take does: every value and gap, in TRC and in CSV.
+TEST_F(TakeFormats, TextTakesOfManyPiecesReadBackIdentical) {
+  Take t = synthetic(16, 30000);  // about 10 MB of text
+  t.positionsMm.block(29999, 3 * 15, 1, 3).setConstant(kNan);
+  for (const char* name : {"many.trc", "many.csv"}) {
+    writeTake(dir_ / name, t);
+    ASSERT_GT(fs::file_size(dir_ / name), std::size_t{8} << 20) << name;
+    Take back = readTake(dir_ / name);
+    back.source = t.source;
+    expectEqualTakes(t, back, false);
+  }
+}
+
 TEST_F(TakeFormats, NonFiniteCoordinatesInFloatStorageAreCountedGaps) {
   const Take t = synthetic(2, 4);
   std::string bytes = c3dBytes(t);
