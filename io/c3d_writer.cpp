@@ -213,7 +213,7 @@ void c3dPieces(const Take& take, const std::filesystem::path& path,
   flush();
 
   constexpr std::size_t kPieceBytes = std::size_t{4} << 20;
-  out.reserve(kPieceBytes + static_cast<std::size_t>(points) * 16);
+  out.reserve(std::min(kPieceBytes, static_cast<std::size_t>(frames) * points * 16) + kBlock);
   for (long long f = 0; f < frames; ++f) {
     const double* row = take.positionsMm.data() + f * take.positionsMm.cols();
     for (int m = 0; m < points; ++m) {

@@ -46,6 +46,11 @@ LineReader::LineReader(const fs::path& path, const std::string& kind, std::size_
     : path_(path),
       in_(openForReading(path, kind)),
       pieceBytes_(std::max<std::size_t>(1, pieceBytes)) {
+  // A piece is zero-filled before it is read into: a small file's is no larger than the file
+  // (one byte more, so that the first read meets its end).
+  std::error_code ec;
+  if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size < pieceBytes_)
+    pieceBytes_ = static_cast<std::size_t>(size) + 1;
   readPiece();
   fileEmpty_ = buffer_.empty();
   while (buffer_.size() < 3 && readPiece()) {
