@@ -4,7 +4,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <vector>
 
@@ -115,8 +114,9 @@ class ParameterWriter {
   std::optional<std::size_t> lastOffsetField_;
 };
 
-// FileError for a take that C3D cannot hold (see c3dBytes).
-void checkC3dTake(const Take& take, const std::filesystem::path& path) {
+// The header and the parameter section: the file up to the point data. Throws FileError for a
+// take that C3D cannot hold (see c3dBytes).
+std::string c3dHead(const Take& take, const std::filesystem::path& path) {
   const int points = take.markerCount();
   const long long frames = take.positionsMm.rows();
   if (points == 0) throw FileError(path, "", "cannot write a take without markers as C3D");
@@ -142,15 +142,6 @@ void checkC3dTake(const Take& take, const std::filesystem::path& path) {
                       "cannot write the label '" + name + "' of marker " + std::to_string(m) +
                           " as C3D (expected 1 to 255 characters, no trailing space)");
   }
-}
-
-// The file's bytes given to `put` in pieces: the header and the parameters, then the frames a
-// few MiB at a time, then the last block's padding. Throws FileError before the first piece.
-void c3dPieces(const Take& take, const std::filesystem::path& path,
-               const std::function<void(const std::string&)>& put) {
-  checkC3dTake(take, path);
-  const int points = take.markerCount();
-  const long long frames = take.positionsMm.rows();
 
   const unsigned shortFrames = static_cast<unsigned>(std::min<long long>(frames, 65535));
   const auto rate = static_cast<float>(take.rateHz);
@@ -204,51 +195,52 @@ void c3dPieces(const Take& take, const std::filesystem::path& path,
   putF32(out, rate);                              // 11-12
   out.resize(kBlock, '\0');
   out += section;
-  std::size_t written = 0;
-  const auto flush = [&] {
-    put(out);
-    written += out.size();
-    out.clear();
-  };
-  flush();
+  return out;
+}
 
-  constexpr std::size_t kPieceBytes = std::size_t{4} << 20;
-  out.reserve(std::min(kPieceBytes, static_cast<std::size_t>(frames) * points * 16) + kBlock);
-  for (long long f = 0; f < frames; ++f) {
-    const double* row = take.positionsMm.data() + f * take.positionsMm.cols();
-    for (int m = 0; m < points; ++m) {
-      const double x = row[3 * m], y = row[3 * m + 1], z = row[3 * m + 2];
-      const auto fx = static_cast<float>(x), fy = static_cast<float>(y),
-                 fz = static_cast<float>(z);
-      // A coordinate past float range would read back as a gap anyway: write it as one.
-      const bool valid = std::isfinite(fx) && std::isfinite(fy) && std::isfinite(fz);
-      putF32(out, valid ? fx : 0.0f);
-      putF32(out, valid ? fy : 0.0f);
-      putF32(out, valid ? fz : 0.0f);
-      putF32(out, valid ? 0.0f : -1.0f);
-    }
-    if (out.size() >= kPieceBytes) flush();
+// Frame f's points, 16 bytes each.
+void appendFrame(const Take& take, long long f, std::string& out) {
+  const double* row = take.positionsMm.data() + f * take.positionsMm.cols();
+  for (int m = 0; m < take.markerCount(); ++m) {
+    const double x = row[3 * m], y = row[3 * m + 1], z = row[3 * m + 2];
+    const auto fx = static_cast<float>(x), fy = static_cast<float>(y), fz = static_cast<float>(z);
+    // A coordinate past float range would read back as a gap anyway: write it as one.
+    const bool valid = std::isfinite(fx) && std::isfinite(fy) && std::isfinite(fz);
+    putF32(out, valid ? fx : 0.0f);
+    putF32(out, valid ? fy : 0.0f);
+    putF32(out, valid ? fz : 0.0f);
+    putF32(out, valid ? 0.0f : -1.0f);
   }
-  const std::size_t size = written + out.size();
-  out.resize(out.size() + (size + kBlock - 1) / kBlock * kBlock - size, '\0');
-  flush();
+}
+
+// The zeros after the point data that end the file with a whole block.
+std::size_t paddingAfter(const std::string& head, const Take& take) {
+  const std::size_t size =
+      head.size() + static_cast<std::size_t>(take.positionsMm.rows()) * take.markerCount() * 16;
+  return (size + kBlock - 1) / kBlock * kBlock - size;
 }
 
 }  // namespace
 
 std::string c3dBytes(const Take& take, const std::filesystem::path& path) {
-  std::string bytes;
-  c3dPieces(take, path, [&bytes](const std::string& piece) { bytes += piece; });
-  return bytes;
+  std::string out = c3dHead(take, path);
+  const std::size_t padding = paddingAfter(out, take);
+  out.reserve(out.size() +
+              static_cast<std::size_t>(take.positionsMm.rows()) * take.markerCount() * 16 +
+              padding);
+  for (long long f = 0; f < take.positionsMm.rows(); ++f) appendFrame(take, f, out);
+  out.append(padding, '\0');
+  return out;
 }
 
 void writeC3d(const std::filesystem::path& path, const Take& take) {
-  // Checked before the temporary file is made: a take C3D cannot hold leaves nothing behind.
-  checkC3dTake(take, path);
-  writeFileAtomically(path, [&](std::ostream& out) {
-    c3dPieces(take, path, [&out](const std::string& piece) {
-      out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
-    });
+  // The head first: a take C3D cannot hold leaves nothing behind, not even a temporary file.
+  std::string head = c3dHead(take, path);
+  const std::size_t padding = paddingAfter(head, take);
+  const long long frames = take.positionsMm.rows();  // at least 1 (c3dHead)
+  writeRowsAtomically(path, std::move(head), frames, [&](long long f, std::string& text) {
+    appendFrame(take, f, text);
+    if (f + 1 == frames) text.append(padding, '\0');
   });
 }
 

@@ -7,9 +7,8 @@
 #include <vector>
 
 #include "file_error.h"
-#include "text_util.h"
-
 #include "study_io.h"
+#include "text_util.h"
 
 namespace markerlab {
 
