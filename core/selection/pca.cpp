@@ -94,20 +94,6 @@ PcaResult principalComponents(
       blockFrames);
 }
 
-PcaResult principalComponentsOfRows(
-    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
-    const std::vector<Eigen::Index>& rows, double variance, Eigen::Index blockFrames) {
-  const Eigen::Index features = samples.cols();
-  return principalComponentsOfFrames(
-      static_cast<Eigen::Index>(rows.size()), features, variance,
-      [&](Eigen::Index r, Eigen::Index n, Eigen::MatrixXd& part) {
-        part.resize(n, features);
-        for (Eigen::Index i = 0; i < n; ++i)
-          part.row(i) = samples.row(rows[static_cast<std::size_t>(r + i)]);
-      },
-      blockFrames);
-}
-
 namespace {
 
 PcaResult fromCovariance(const Eigen::MatrixXd& covariance, double variance) {

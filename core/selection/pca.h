@@ -27,12 +27,6 @@ PcaResult principalComponents(
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
     double variance, Eigen::Index blockFrames = 0);
 
-// The same from the rows `rows` (ascending) of frames held row by row, as if those rows had
-// been copied out first (a fold's training frames), without the copy: the same numbers.
-PcaResult principalComponentsOfRows(
-    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& samples,
-    const std::vector<Eigen::Index>& rows, double variance, Eigen::Index blockFrames = 0);
-
 // The same from frames that `copy(first, count, block)` writes, frames as rows, into a
 // column-major block it sizes: frames first .. first + count - 1 of the `frames`. For frames
 // that are not one matrix (the analysis's gap-filled samples, read in place from the

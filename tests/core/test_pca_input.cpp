@@ -106,7 +106,10 @@ void expectSameInput(const Faces& faces, int maxGap) {
       const PcaResult inPlace = detail::principalComponentsOf(in, 0.98, nullptr, blockFrames);
       EXPECT_TRUE(test::sameBits(fromCopy.eigenvalues, inPlace.eigenvalues));
       EXPECT_TRUE(test::sameBits(fromCopy.components, inPlace.components));
-      const PcaResult oddOfCopy = principalComponentsOfRows(copied.samples, odd, 0.98, blockFrames);
+      FrameMatrix oddRows(static_cast<Eigen::Index>(odd.size()), copied.samples.cols());
+      for (std::size_t i = 0; i < odd.size(); ++i)
+        oddRows.row(static_cast<Eigen::Index>(i)) = copied.samples.row(odd[i]);
+      const PcaResult oddOfCopy = principalComponents(oddRows, 0.98, blockFrames);
       const PcaResult oddInPlace = detail::principalComponentsOf(in, 0.98, &odd, blockFrames);
       EXPECT_TRUE(test::sameBits(oddOfCopy.eigenvalues, oddInPlace.eigenvalues));
       EXPECT_TRUE(test::sameBits(oddOfCopy.components, oddInPlace.components));

@@ -100,8 +100,19 @@ TEST(Pca, RowsReadInPlaceGiveWhatTheirCopyGives) {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> copied(rows.size(), 3);
   for (std::size_t i = 0; i < rows.size(); ++i)
     copied.row(static_cast<Eigen::Index>(i)) = samples.row(rows[i]);
+  // The rows read in place, as the analysis reads a fold's training samples.
+  const auto ofRows = [&](const std::vector<Eigen::Index>& which, Eigen::Index block) {
+    return principalComponentsOfFrames(
+        static_cast<Eigen::Index>(which.size()), 3, 0.98,
+        [&](Eigen::Index first, Eigen::Index n, Eigen::MatrixXd& part) {
+          part.resize(n, 3);
+          for (Eigen::Index i = 0; i < n; ++i)
+            part.row(i) = samples.row(which[static_cast<std::size_t>(first + i)]);
+        },
+        block);
+  };
   for (Eigen::Index block : {Eigen::Index{0}, Eigen::Index{700}}) {
-    const PcaResult inPlace = principalComponentsOfRows(samples, rows, 0.98, block);
+    const PcaResult inPlace = ofRows(rows, block);
     const PcaResult ofCopy = principalComponents(copied, 0.98, block);
     EXPECT_TRUE(inPlace.eigenvalues == ofCopy.eigenvalues) << "block " << block;
     EXPECT_TRUE(inPlace.components == ofCopy.components) << "block " << block;
@@ -110,7 +121,7 @@ TEST(Pca, RowsReadInPlaceGiveWhatTheirCopyGives) {
     EXPECT_NEAR(inPlace.eigenvalues[1], 4.0, 0.2);
     EXPECT_NEAR(inPlace.eigenvalues[2], 0.25, 0.015);
   }
-  EXPECT_THROW(principalComponentsOfRows(samples, {3}, 0.98), InputError);
+  EXPECT_THROW(ofRows({3}, 0), InputError);
 }
 
 TEST(KMeans, SeparatesWellSeparatedClusters) {
