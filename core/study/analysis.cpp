@@ -366,12 +366,11 @@ std::vector<SelectedSet>* findSelection(ActorAnalysis& out, const std::string& s
 std::vector<PfaSweep> foldPfaSweeps(const ActorAnalysis& out, const PcaInput& input,
                                     const FeatureGroups& groups,
                                     const AnalysisParameters& parameters,
-                                    const std::function<void(const std::string&, double)>& report) {
+                                    const std::function<void(const std::string&)>& report) {
   std::vector<PfaSweep> sweeps;
   const int folds = parameters.folds;
   for (int fold = 0; fold < folds; ++fold) {
-    report("fold " + std::to_string(fold + 1) + ": PFA on its training frames",
-           static_cast<double>(fold) / folds);
+    report("fold " + std::to_string(fold + 1) + ": PFA on its training frames");
     const FrameSelection training = detail::trainingFrames(out.frameUsed, fold, folds);
     // The training samples, read in place (a copy would be half the take).
     std::vector<Eigen::Index> rows;
@@ -509,7 +508,7 @@ ActorAnalysis analyzeActorTakes(const Actor& actor, const AnalysisParameters& pa
   std::vector<PfaSweep> pfaFoldSweeps;
   if (weights && parameters.folds >= 2)
     pfaFoldSweeps = foldPfaSweeps(out, input, featureGroups, parameters,
-                                  [&](const std::string& stage, double) { report(stage, 0.45); });
+                                  [&](const std::string& stage) { report(stage, 0.45); });
   const double foldPfaSeconds = seconds(foldPfaStarted);
   // Then the face blocks become the displacements, and the samples read from them are gone;
   // a plain capture's reconstruction error reads the samples as one matrix instead.
