@@ -299,17 +299,42 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
   ProgressPrinter printer(quiet);
   Progress progress([&](const ProgressStep& s) { printer(s); });
   if (!quiet) std::cerr << "loading " << studyPath.string() << "\n";
-  Study study = readStudy(studyPath, &progress, parameters.pfa.threads, actors);
+  const int threads = parameters.pfa.threads;
+  const std::vector<std::string> names = readStudyActorNames(studyPath, actors);
+  std::optional<Study> study;
+  std::optional<Actor> first;  // the first actor, read last and kept for its analysis
+  if (parameters.consensus) {
+    // The consensus's search reads every actor's frames at once.
+    study = readStudy(studyPath, &progress, threads, actors);
+  } else {
+    // Every actor's files read and checked first, so that a fault in any of them stops the run
+    // before the work rather than after it; but one actor at a time, and the others are read
+    // again just before their analysis, so that a study of long takes holds one actor's frames
+    // at a time, not every actor's. (One actor, as a cluster task runs, is read once.)
+    const Progress checking(&progress, 0.0, 0.0, "checking: ");
+    for (std::size_t a = 1; a < names.size(); ++a)
+      readStudy(studyPath, &checking, threads, {names[a]});
+    first = std::move(readStudy(studyPath, &progress, threads, {names.front()}).actors.front());
+  }
   // The bytes just read, so that merge can tell parts of this study from parts of an edited one.
   const std::string studySha256 = fileSha256(studyPath);
   const std::string filesSha256 = studyFilesSha256(studyPath);
-  if (figures && !force) {
-    std::vector<std::string> names;
-    for (const Actor& a : study.actors) names.push_back(a.name);
-    refuseExistingFigures(names, out);
-  }
+  if (figures && !force) refuseExistingFigures(names, out);
   // Handed over: nothing below reads the takes, which then go as soon as they are stabilised.
-  const StudyAnalysis analysis = analyzeStudy(std::move(study), parameters, &progress);
+  const StudyAnalysis analysis =
+      study ? analyzeStudy(std::move(*study), parameters, &progress)
+            : analyzeActorsInTurn(
+                  names.size(),
+                  [&](std::size_t a, const Progress* loading) {
+                    if (a == 0 && first) {
+                      Actor kept = std::move(*first);
+                      first.reset();
+                      return kept;
+                    }
+                    return std::move(
+                        readStudy(studyPath, loading, threads, {names[a]}).actors.front());
+                  },
+                  parameters, &progress);
   printer.finish();
   writeResults(out, analysis, kTool, force, studyPath.string(), studySha256, filesSha256);
   printSummary(analysis);

@@ -320,6 +320,26 @@ std::string actorName(const Json& actors, std::size_t i, const fs::path& path) {
   return json_util::stringField(actors[i], "name", path, place);
 }
 
+// The indices of the actors named in `only` (empty: all), in the study's order.
+std::vector<std::size_t> wantedActors(const Json& actors, const fs::path& path,
+                                      const std::vector<std::string>& only) {
+  std::vector<std::size_t> wanted;
+  if (only.empty()) {
+    for (std::size_t i = 0; i < actors.size(); ++i) wanted.push_back(i);
+    return wanted;
+  }
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < actors.size(); ++i) names.push_back(actorName(actors, i, path));
+  for (const std::string& name : only)
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw FileError(
+          path, "actors",
+          "has no actor '" + name + "' (its actors: " + text_util::joinNames(names) + ")");
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (std::find(only.begin(), only.end(), names[i]) != only.end()) wanted.push_back(i);
+  return wanted;
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, fs::path>> studyNamedFiles(const fs::path& path) {
@@ -340,10 +360,11 @@ std::vector<std::pair<std::string, fs::path>> studyNamedFiles(const fs::path& pa
   return files;
 }
 
-std::vector<std::string> readStudyActorNames(const fs::path& path) {
+std::vector<std::string> readStudyActorNames(const fs::path& path,
+                                             const std::vector<std::string>& only) {
   const Json j = readStudyJson(path);
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < j["actors"].size(); ++i)
+  for (std::size_t i : wantedActors(j["actors"], path, only))
     names.push_back(actorName(j["actors"], i, path));
   return names;
 }
@@ -354,20 +375,7 @@ Study readStudy(const fs::path& path, const Progress* progress, int threads,
   const Json& actors = j["actors"];
   // Which entries of the study are read, by their index in it (so that faults keep naming
   // the study's own "actors[i]").
-  std::vector<std::size_t> wanted;
-  if (only.empty()) {
-    for (std::size_t i = 0; i < actors.size(); ++i) wanted.push_back(i);
-  } else {
-    std::vector<std::string> names;
-    for (std::size_t i = 0; i < actors.size(); ++i) names.push_back(actorName(actors, i, path));
-    for (const std::string& name : only)
-      if (std::find(names.begin(), names.end(), name) == names.end())
-        throw FileError(
-            path, "actors",
-            "has no actor '" + name + "' (its actors: " + text_util::joinNames(names) + ")");
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (std::find(only.begin(), only.end(), names[i]) != only.end()) wanted.push_back(i);
-  }
+  const std::vector<std::size_t> wanted = wantedActors(actors, path, only);
   // The file cache reads what the wanted actors name, and nothing of the others.
   Json subset = j;
   subset["actors"] = Json::array();

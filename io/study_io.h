@@ -26,8 +26,10 @@ Study readStudy(const std::filesystem::path& path, const Progress* progress = nu
                 int threads = 0, const std::vector<std::string>& actors = {});
 
 // The names of the study's actors in its order, from the study file alone (no layout, take
-// or scan is read): what `merge` orders its parts by.
-std::vector<std::string> readStudyActorNames(const std::filesystem::path& path);
+// or scan is read): what `merge` orders its parts by. With `only` (names; empty: all), those
+// of them, in the study's order; a name the study does not have is readStudy's FileError.
+std::vector<std::string> readStudyActorNames(const std::filesystem::path& path,
+                                             const std::vector<std::string>& only = {});
 
 // The files the study names (layouts, takes, basis takes, scans, the truth of analysed takes),
 // each once, in the study's order: the name as the study writes it and the path it resolves

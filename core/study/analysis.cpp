@@ -709,4 +709,29 @@ StudyAnalysis analyzeStudy(Study&& study, const AnalysisParameters& parameters,
   });
 }
 
+StudyAnalysis analyzeActorsInTurn(std::size_t actorCount,
+                                  const std::function<Actor(std::size_t, const Progress*)>& load,
+                                  const AnalysisParameters& parameters, const Progress* progress) {
+  if (parameters.consensus)
+    throw InputError("the consensus reads every actor's frames at once: analyse the study whole");
+  StudyAnalysis out;
+  out.parameters = parameters;
+  const double span = actorCount == 0 ? 1.0 : 1.0 / static_cast<double>(actorCount);
+  for (std::size_t a = 0; a < actorCount; ++a) {
+    const double start = span * static_cast<double>(a);
+    ActorAnalysis actor = [&] {
+      // Its loading reports at the actor's place on the bar, not back at the start.
+      std::optional<Progress> loading;
+      if (progress) loading.emplace(progress, start, 0.0);
+      Actor loaded = load(a, loading ? &*loading : nullptr);
+      return analyzeActor(std::move(loaded), parameters, progress, start, span);
+    }();
+    actor.displacementsMm = {};
+    actor.referenceWeights = {};
+    actor.frameUsed = {};
+    out.actors.push_back(std::move(actor));
+  }
+  return out;
+}
+
 }  // namespace markerlab

@@ -2,6 +2,7 @@
 // One analysis of a study, actor by actor: stabilise, build the basis, solve the weights with
 // all markers, run the PFA sweep, evaluate the most stable set of every k, choose the best.
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -207,5 +208,17 @@ StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& paramet
 // frames (its layouts, scans and basis takes as they were).
 StudyAnalysis analyzeStudy(Study&& study, const AnalysisParameters& parameters,
                            const Progress* progress = nullptr);
+
+// The actors of a study one at a time, for studies whose takes do not fit in memory together:
+// `load(a, progress)` gives actor a of `actorCount` just before its analysis (reporting to
+// `progress`, at the actor's place on the bar), which takes it over as
+// analyzeActor(Actor&&) does, and what only views read of an analysed actor goes after it (its
+// displacements, weights and used frames per frame), so one actor's frames are held at a time.
+// The results are otherwise analyzeStudy's, field by field. Not with the consensus, whose
+// search reads every actor's frames at once (InputError).
+StudyAnalysis analyzeActorsInTurn(std::size_t actorCount,
+                                  const std::function<Actor(std::size_t, const Progress*)>& load,
+                                  const AnalysisParameters& parameters,
+                                  const Progress* progress = nullptr);
 
 }  // namespace markerlab

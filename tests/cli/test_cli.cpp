@@ -89,6 +89,39 @@ TEST_F(Cli, LayoutMarkerMissingFromATakeNamesMarkerAndTake) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
 }
 
+TEST_F(Cli, AFaultInALaterActorsFileStopsTheRunBeforeAnyAnalysis) {
+  // analyze reads the actors one at a time, each again just before its analysis; every actor's
+  // files are checked first, so a fault in the last one is found before the first one's work.
+  write("a.layout.json", kLayout);
+  auto take = [](bool withChin) {
+    std::string csv = "frame";
+    for (const char* m : {"H1", "H2", "H3", "Brow_L", "Brow_R", "Chin"}) {
+      if (!withChin && std::string(m) == "Chin") continue;
+      for (const char* a : {"_X", "_Y", "_Z"}) csv += std::string(",") + m + a;
+    }
+    csv += "\n";
+    for (int f = 0; f < 5; ++f) {
+      csv += std::to_string(f);
+      for (int c = 0; c < (withChin ? 18 : 15); ++c) csv += ',' + std::to_string(c * 10 + f);
+      csv += "\n";
+    }
+    return csv;
+  };
+  write("good.csv", take(true));
+  write("bad.csv", take(false));
+  const fs::path study = write("s.study.json", R"({"format": "markerlab-study", "version": 1,
+    "actors": [{"name": "A", "layout": "a.layout.json", "takes": ["good.csv"]},
+               {"name": "B", "layout": "a.layout.json", "takes": ["bad.csv"]}]})");
+  const CliRun r = run("analyze " + study.string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("layout marker 'Chin' is missing from take"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("bad.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("checking: loading actor B"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("actor A: stabilising"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
+}
+
 TEST_F(Cli, FailedAnalysisKeepsTheEarlierResultsEvenWithForce) {
   // A take whose head markers are never all seen: the analysis fails after the study has
   // loaded. The results of an earlier run stay as they were, and no temporary file is left.

@@ -214,6 +214,48 @@ TEST(ActorHandedOver, StudyHandedOverGivesEveryActorsAnalysis) {
   }
 }
 
+// The actors loaded one at a time (analyzeActorsInTurn, what `analyze` runs): each is loaded
+// at its place on the progress bar, in the study's order, and analysed as the study whole
+// analyses it, without the per-frame data that only views read.
+TEST(ActorHandedOver, ActorsInTurnGiveTheStudysAnalysesWithoutTheirFrames) {
+  const Study demo = makeDemoStudy();
+  ASSERT_EQ(demo.actors.size(), 3u);
+  const AnalysisParameters p = everyStage();
+  const StudyAnalysis whole = analyzeStudy(demo, p);
+  std::vector<std::size_t> loaded;
+  std::vector<double> loadedAt;
+  double lastFraction = -1.0;
+  const Progress progress([&](const ProgressStep& s) { lastFraction = s.fraction; });
+  const StudyAnalysis inTurn = analyzeActorsInTurn(
+      demo.actors.size(),
+      [&](std::size_t a, const Progress* loading) {
+        loaded.push_back(a);
+        EXPECT_NE(loading, nullptr);
+        if (loading) loading->report("loading", 0.5);
+        loadedAt.push_back(lastFraction);
+        return demo.actors[a];
+      },
+      p, &progress);
+  EXPECT_EQ(loaded, (std::vector<std::size_t>{0, 1, 2}));
+  ASSERT_EQ(loadedAt.size(), 3u);
+  for (std::size_t a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(loadedAt[a], a / 3.0) << a;
+  ASSERT_EQ(inTurn.actors.size(), 3u);
+  for (std::size_t a = 0; a < 3; ++a) {
+    ActorAnalysis expected = whole.actors[a];
+    ASSERT_FALSE(expected.displacementsMm.empty());
+    ASSERT_FALSE(expected.referenceWeights.empty());
+    expected.displacementsMm.clear();
+    expected.referenceWeights.clear();
+    expected.frameUsed.clear();
+    expectSameAnalysis(expected, inTurn.actors[a]);
+  }
+  AnalysisParameters consensus = p;
+  consensus.consensus = true;
+  EXPECT_THROW(analyzeActorsInTurn(
+                   1, [&](std::size_t, const Progress*) { return demo.actors.front(); }, consensus),
+               InputError);
+}
+
 namespace {
 
 // The demo's first actor with a second take, and gaps of every kind in both: short ones (filled
