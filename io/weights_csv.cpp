@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -13,6 +14,7 @@
 
 #include "atomic_file.h"
 #include "file_error.h"
+#include "frame_rows.h"
 #include "text_util.h"
 
 namespace markerlab {
@@ -62,22 +64,17 @@ bool parseFrame(std::string_view cell, int& frame) {
 }  // namespace
 
 WeightTable readWeightsCsv(const std::filesystem::path& path) {
-  const std::string text = text_util::readTextFile(path, "weights CSV");
-  std::string_view rest = text;
-  if (rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);
-
+  // A MiB of lines at a time into a row-major matrix that grows by realloc (the take readers'
+  // way): a long table's text is never held whole, nor its values twice while reading.
+  text_util::LineReader lines(path, "weights CSV");
   WeightTable table;
-  std::vector<double> values;  // row-major while reading
+  FrameMatrix rowMajor;
+  std::optional<FrameRows> rows;
   std::vector<std::string_view> cells;
-  std::size_t line = 0;
-  bool haveHeader = false;
-  while (!rest.empty()) {
-    const std::size_t eol = rest.find('\n');
-    const std::string_view raw = rest.substr(0, eol);
-    rest.remove_prefix(eol == std::string_view::npos ? rest.size() : eol + 1);
-    ++line;
-
-    if (!haveHeader) {
+  std::string_view raw;
+  while (lines.next(raw)) {
+    const std::size_t line = lines.lineNumber();
+    if (!rows) {
       if (trimmed(raw).empty())
         throw FileError(path, "line " + std::to_string(line),
                         "empty header, expected 'frame,<shape>,...'");
@@ -97,7 +94,7 @@ WeightTable readWeightsCsv(const std::filesystem::path& path) {
                               std::to_string(it->second) + ")");
         table.shapeNames.emplace_back(cells[c]);
       }
-      haveHeader = true;
+      rows.emplace(rowMajor, static_cast<Eigen::Index>(table.shapeNames.size()));
       continue;
     }
 
@@ -119,22 +116,16 @@ WeightTable readWeightsCsv(const std::filesystem::path& path) {
                       "frame " + std::to_string(frame) + " after frame " +
                           std::to_string(table.frames.back()) + ": frames must increase strictly");
     table.frames.push_back(frame);
-    for (std::size_t c = 1; c < cells.size(); ++c) {
-      double value = 0.0;
-      if (!parseFinite(cells[c], value))
+    double* row = rows->append();
+    for (std::size_t c = 1; c < cells.size(); ++c)
+      if (!parseFinite(cells[c], row[c - 1]))
         throw FileError(path, place(line, c + 1),
                         "expected a number (weight of '" + table.shapeNames[c - 1] + "'), found " +
                             quoted(cells[c]));
-      values.push_back(value);
-    }
   }
-  if (!haveHeader) throw FileError(path, "line 1", "empty header, expected 'frame,<shape>,...'");
-
-  const auto rows = static_cast<Eigen::Index>(table.frames.size());
-  const auto cols = static_cast<Eigen::Index>(table.shapeNames.size());
-  table.values =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          values.data(), rows, cols);
+  if (!rows) throw FileError(path, "line 1", "empty header, expected 'frame,<shape>,...'");
+  rows->finish();
+  table.values = rowMajor;
   return table;
 }
 

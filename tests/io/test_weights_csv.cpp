@@ -131,6 +131,34 @@ TEST_F(WeightsCsv, AnyDoubleRoundTripsBitForBit) {
   EXPECT_EQ(first, "0,0.3333333333333333,-0,5e-324");  // shortest forms, not %.17g
 }
 
+// The reader takes a MiB of lines at a time: a table of several MiB reads back bit for bit,
+// and its lines are counted across the pieces (a fault on the last line names it).
+TEST_F(WeightsCsv, ATableOfManyPiecesReadsBackBitForBit) {
+  WeightTable t;
+  t.shapeNames = {"jawOpen", "eyeBlink_L", "mouthSmile_R"};
+  const int frames = 40000;
+  t.values.resize(frames, 3);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> w(-0.1, 1.1);
+  for (int f = 0; f < frames; ++f) {
+    t.frames.push_back(2 * f);
+    for (Eigen::Index c = 0; c < 3; ++c) t.values(f, c) = w(rng);
+  }
+  const fs::path p = dir_ / "long.weights.csv";
+  writeWeightsCsv(p, t);
+  ASSERT_GT(fs::file_size(p), 2u << 20);
+  expectIdentical(readWeightsCsv(p), t);
+
+  std::ofstream(p, std::ios::app) << "80000,0.5,x,0.5\n";
+  try {
+    readWeightsCsv(p);
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_TRUE(contains(e.what(), "line 40002, column 3")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "weight of 'eyeBlink_L'")) << e.what();
+  }
+}
+
 TEST_F(WeightsCsv, AcceptsSpreadsheetQuirks) {
   const WeightTable t = readWeightsCsv(write("excel.csv",
                                              "\xEF\xBB\xBF"
