@@ -326,11 +326,7 @@ int analyzeCommand(std::vector<std::string> args, bool demo) {
             : analyzeActorsInTurn(
                   names.size(),
                   [&](std::size_t a, const Progress* loading) {
-                    if (a == 0 && first) {
-                      Actor kept = std::move(*first);
-                      first.reset();
-                      return kept;
-                    }
+                    if (a == 0) return std::move(*first);  // loaded once, in this order
                     return std::move(
                         readStudy(studyPath, loading, threads, {names[a]}).actors.front());
                   },

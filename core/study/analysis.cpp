@@ -674,21 +674,24 @@ ActorAnalysis analyzeActor(Actor&& actor, const AnalysisParameters& parameters,
 
 namespace {
 
-// Every actor by `analyse`, then the consensus, which reads only the actors' layouts.
+// Every one of `actorCount` actors by `analyse`, then the consensus (with `study`, which it
+// reads only the actors' layouts of; without it, there is none to run).
 template <typename AnalyseActor>
-StudyAnalysis analyzeStudyBy(const Study& study, const AnalysisParameters& parameters,
-                             const Progress* progress, const AnalyseActor& analyse) {
+StudyAnalysis analyzeStudyBy(std::size_t actorCount, const Study* study,
+                             const AnalysisParameters& parameters, const Progress* progress,
+                             const AnalyseActor& analyse) {
   StudyAnalysis out;
   out.parameters = parameters;
-  const double span = study.actors.empty() ? 1.0 : 1.0 / study.actors.size();
+  const double span = actorCount == 0 ? 1.0 : 1.0 / actorCount;
   // With --consensus the actors take the first 70 % of the bar, the common search the rest.
-  const double actorsShare = parameters.consensus ? 0.7 : 1.0;
-  for (std::size_t a = 0; a < study.actors.size(); ++a)
+  const bool consensus = parameters.consensus && study;
+  const double actorsShare = consensus ? 0.7 : 1.0;
+  for (std::size_t a = 0; a < actorCount; ++a)
     out.actors.push_back(analyse(a, actorsShare * a * span, actorsShare * span));
-  if (parameters.consensus) {
+  if (consensus) {
     std::optional<Progress> part;
     if (progress) part.emplace(progress, actorsShare, 1.0 - actorsShare, "every actor: ");
-    addConsensus(study, out, parameters, part ? &*part : nullptr);
+    addConsensus(*study, out, parameters, part ? &*part : nullptr);
   }
   return out;
 }
@@ -697,16 +700,19 @@ StudyAnalysis analyzeStudyBy(const Study& study, const AnalysisParameters& param
 
 StudyAnalysis analyzeStudy(const Study& study, const AnalysisParameters& parameters,
                            const Progress* progress) {
-  return analyzeStudyBy(study, parameters, progress, [&](std::size_t a, double start, double span) {
-    return analyzeActor(study.actors[a], parameters, progress, start, span);
-  });
+  return analyzeStudyBy(study.actors.size(), &study, parameters, progress,
+                        [&](std::size_t a, double start, double span) {
+                          return analyzeActor(study.actors[a], parameters, progress, start, span);
+                        });
 }
 
 StudyAnalysis analyzeStudy(Study&& study, const AnalysisParameters& parameters,
                            const Progress* progress) {
-  return analyzeStudyBy(study, parameters, progress, [&](std::size_t a, double start, double span) {
-    return analyzeActor(std::move(study.actors[a]), parameters, progress, start, span);
-  });
+  return analyzeStudyBy(study.actors.size(), &study, parameters, progress,
+                        [&](std::size_t a, double start, double span) {
+                          return analyzeActor(std::move(study.actors[a]), parameters, progress,
+                                              start, span);
+                        });
 }
 
 StudyAnalysis analyzeActorsInTurn(std::size_t actorCount,
@@ -714,24 +720,18 @@ StudyAnalysis analyzeActorsInTurn(std::size_t actorCount,
                                   const AnalysisParameters& parameters, const Progress* progress) {
   if (parameters.consensus)
     throw InputError("the consensus reads every actor's frames at once: analyse the study whole");
-  StudyAnalysis out;
-  out.parameters = parameters;
-  const double span = actorCount == 0 ? 1.0 : 1.0 / static_cast<double>(actorCount);
-  for (std::size_t a = 0; a < actorCount; ++a) {
-    const double start = span * static_cast<double>(a);
-    ActorAnalysis actor = [&] {
-      // Its loading reports at the actor's place on the bar, not back at the start.
-      std::optional<Progress> loading;
-      if (progress) loading.emplace(progress, start, 0.0);
-      Actor loaded = load(a, loading ? &*loading : nullptr);
-      return analyzeActor(std::move(loaded), parameters, progress, start, span);
-    }();
-    actor.displacementsMm = {};
-    actor.referenceWeights = {};
-    actor.frameUsed = {};
-    out.actors.push_back(std::move(actor));
-  }
-  return out;
+  return analyzeStudyBy(
+      actorCount, nullptr, parameters, progress, [&](std::size_t a, double start, double span) {
+        // Its loading reports at the actor's place on the bar, not back at the start.
+        std::optional<Progress> loading;
+        if (progress) loading.emplace(progress, start, 0.0);
+        ActorAnalysis actor =
+            analyzeActor(load(a, loading ? &*loading : nullptr), parameters, progress, start, span);
+        actor.displacementsMm = {};
+        actor.referenceWeights = {};
+        actor.frameUsed = {};
+        return actor;
+      });
 }
 
 }  // namespace markerlab
