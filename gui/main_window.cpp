@@ -237,6 +237,10 @@ void MainWindow::arrangeFor(QSize size, QDockWidget* curves) {
       animation->raise();
     }
   }
+  // The least size of the docks as they are arranged now, not as the layout last saw them:
+  // resize clamps to the window's minimum size, and the layout would otherwise recompute it
+  // only later, from the event loop, after the window was made too wide.
+  if (QLayout* l = layout()) l->activate();
   resize(size);
   // Room for the chart's axes, the head keeps the rest.
   resizeDocks({curves}, {std::min(460, size.width() * 36 / 100)}, Qt::Horizontal);
